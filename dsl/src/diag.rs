@@ -1,0 +1,340 @@
+//! Diagnostics: every problem found in a scenario, with where it is and how to fix it.
+//!
+//! A [`Diagnostic`] names the kind of problem, the span it was found at, what was found, what
+//! was expected and a one-line hint. Loading collects every problem of a validation pass and
+//! returns them together as an [`Error`] (the source map included, so it can render itself).
+//! Rendering uses `codespan-reporting` for source snippets; `--json` callers use
+//! [`Error::to_json`].
+
+use crate::source::{SourceMap, Span};
+use codespan_reporting::diagnostic::{Diagnostic as CsDiagnostic, Label};
+use codespan_reporting::files::{Error as FilesError, Files};
+use codespan_reporting::term::{self, termcolor};
+use std::fmt;
+use std::ops::Range;
+
+/// What kind of problem a diagnostic reports. Scripts may match on [`ErrorKind::code`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// A file could not be read.
+    Io,
+    /// The file is not UTF-8 text.
+    NotText,
+    /// The YAML itself is malformed (syntax, tabs, duplicate keys, alias bombs, nesting).
+    Yaml,
+    /// The file holds no scenario.
+    Empty,
+    /// A key that the format does not define.
+    UnknownKey,
+    /// A required key is missing.
+    MissingKey,
+    /// A value of the wrong shape (a list where a number belongs, …).
+    WrongType,
+    /// A quantity of the wrong physical dimension (a force where a length belongs).
+    WrongDimension,
+    /// A unit the grammar does not know.
+    UnknownUnit,
+    /// NaN or an infinity.
+    NotFinite,
+    /// A value outside the field's allowed range.
+    OutOfRange,
+    /// Text that does not parse (quantities, distributions, formulas).
+    Syntax,
+    /// A signal name that no part of the scenario publishes.
+    UnknownSignal,
+    /// A reference to a target, body or grasp that is not defined.
+    UndefinedName,
+    /// An unknown model, controller kind, role or other enumerated word.
+    UnknownVariant,
+    /// Two things with the same name.
+    Duplicate,
+    /// A distribution whose parameters make no sense (low > high, σ ≤ 0, …).
+    BadDistribution,
+    /// A time interval `[a, b]` with a > b, negative or infinite bounds.
+    BadInterval,
+    /// A human with no intent timeline.
+    EmptyTimeline,
+    /// An `include:` that is missing, cyclic or leaves the scenario's folder.
+    Include,
+    /// A resource limit (file size, ticks, list lengths).
+    Limit,
+    /// A bug in Dyad rather than in the scenario.
+    Internal,
+}
+
+impl ErrorKind {
+    /// Stable short code, e.g. `unknown-key`.
+    pub fn code(self) -> &'static str {
+        match self {
+            ErrorKind::Io => "io",
+            ErrorKind::NotText => "not-text",
+            ErrorKind::Yaml => "yaml",
+            ErrorKind::Empty => "empty",
+            ErrorKind::UnknownKey => "unknown-key",
+            ErrorKind::MissingKey => "missing-key",
+            ErrorKind::WrongType => "wrong-type",
+            ErrorKind::WrongDimension => "wrong-dimension",
+            ErrorKind::UnknownUnit => "unknown-unit",
+            ErrorKind::NotFinite => "not-finite",
+            ErrorKind::OutOfRange => "out-of-range",
+            ErrorKind::Syntax => "syntax",
+            ErrorKind::UnknownSignal => "unknown-signal",
+            ErrorKind::UndefinedName => "undefined-name",
+            ErrorKind::UnknownVariant => "unknown-variant",
+            ErrorKind::Duplicate => "duplicate",
+            ErrorKind::BadDistribution => "bad-distribution",
+            ErrorKind::BadInterval => "bad-interval",
+            ErrorKind::EmptyTimeline => "empty-timeline",
+            ErrorKind::Include => "include",
+            ErrorKind::Limit => "limit",
+            ErrorKind::Internal => "internal",
+        }
+    }
+}
+
+/// One problem in a scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    /// What kind of problem.
+    pub kind: ErrorKind,
+    /// Where (absent only for whole-file problems such as an unreadable file).
+    pub span: Option<Span>,
+    /// What was found, in one sentence.
+    pub message: String,
+    /// What the format expects there.
+    pub expected: Option<String>,
+    /// A one-line fix.
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    /// A diagnostic at `span`.
+    pub fn new(kind: ErrorKind, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            kind,
+            span: Some(span),
+            message: message.into(),
+            expected: None,
+            help: None,
+        }
+    }
+
+    /// A diagnostic about a whole file.
+    pub fn whole_file(kind: ErrorKind, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            kind,
+            span: None,
+            message: message.into(),
+            expected: None,
+            help: None,
+        }
+    }
+
+    /// Adds what was expected.
+    pub fn expected(mut self, e: impl Into<String>) -> Diagnostic {
+        self.expected = Some(e.into());
+        self
+    }
+
+    /// Adds a one-line fix.
+    pub fn help(mut self, h: impl Into<String>) -> Diagnostic {
+        self.help = Some(h.into());
+        self
+    }
+
+    /// Adds a "did you mean" hint when one of `candidates` is close to `found`.
+    pub fn suggest<'a>(self, found: &str, candidates: impl IntoIterator<Item = &'a str>) -> Diagnostic {
+        match did_you_mean(found, candidates) {
+            Some(s) => self.help(format!("did you mean `{s}`?")),
+            None => self,
+        }
+    }
+}
+
+/// Similarity above which a candidate is offered as "did you mean" (Jaro–Winkler, the
+/// threshold nickel uses for its Damerau–Levenshtein score).
+pub const SUGGEST_THRESHOLD: f64 = 0.8;
+
+/// The candidate most similar to `found`, if it is similar enough.
+pub fn did_you_mean<'a>(found: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let lower = found.to_ascii_lowercase();
+    candidates
+        .into_iter()
+        .map(|c| (strsim::jaro_winkler(&lower, &c.to_ascii_lowercase()), c))
+        .filter(|(s, _)| *s >= SUGGEST_THRESHOLD)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| c)
+}
+
+/// Every problem found while loading a scenario, with the files they point into.
+#[derive(Clone, Debug)]
+pub struct Error {
+    /// The files read (for rendering).
+    pub sources: SourceMap,
+    /// The problems, in file order.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Error {
+    /// An error of one diagnostic.
+    pub fn single(sources: SourceMap, d: Diagnostic) -> Error {
+        Error {
+            sources,
+            diagnostics: vec![d],
+        }
+    }
+
+    /// Renders every diagnostic with source snippets (ANSI colours when `color`).
+    pub fn render(&self, color: bool) -> String {
+        let mut buf = if color {
+            termcolor::Buffer::ansi()
+        } else {
+            termcolor::Buffer::no_color()
+        };
+        let config = term::Config::default();
+        for d in &self.diagnostics {
+            let cs = self.to_codespan(d);
+            if term::emit(&mut buf, &config, &FilesView(&self.sources), &cs).is_err() {
+                // A span outside its file is a bug of ours; still say what was wrong.
+                buf_write(&mut buf, &format!("error[{}]: {}\n", d.kind.code(), d.message));
+            }
+        }
+        String::from_utf8_lossy(buf.as_slice()).into_owned()
+    }
+
+    fn to_codespan(&self, d: &Diagnostic) -> CsDiagnostic<usize> {
+        let mut cs = CsDiagnostic::error()
+            .with_code(d.kind.code())
+            .with_message(&d.message);
+        match d.span {
+            Some(span) => {
+                let label = Label::primary(span.file.0 as usize, span.start as usize..span.end as usize);
+                cs = cs.with_labels(vec![match &d.expected {
+                    Some(e) => label.with_message(format!("expected {e}")),
+                    None => label,
+                }]);
+            }
+            None => {
+                if let Some(f) = self.sources.files().first() {
+                    cs = cs.with_notes(vec![format!("in {}", f.name)]);
+                }
+                if let Some(e) = &d.expected {
+                    cs = cs.with_notes(vec![format!("expected {e}")]);
+                }
+            }
+        }
+        if let Some(h) = &d.help {
+            cs.notes.push(format!("help: {h}"));
+        }
+        if d.kind == ErrorKind::Internal {
+            cs.notes
+                .push("this is a bug in dyad, not in the scenario: please report it".into());
+        }
+        cs
+    }
+
+    /// The diagnostics as JSON: `[{code, file, line, column, message, expected, help}]`.
+    pub fn to_json(&self) -> serde_json::Value {
+        let items: Vec<serde_json::Value> = self
+            .diagnostics
+            .iter()
+            .map(|d| {
+                let (file, line, col) = match d.span.and_then(|s| self.sources.get(s.file).map(|f| (s, f))) {
+                    Some((s, f)) => {
+                        let (l, c) = f.line_col(s.start as usize);
+                        (f.name.clone(), l, c)
+                    }
+                    None => (
+                        self.sources.files().first().map(|f| f.name.clone()).unwrap_or_default(),
+                        0,
+                        0,
+                    ),
+                };
+                serde_json::json!({
+                    "code": d.kind.code(),
+                    "file": file,
+                    "line": line,
+                    "column": col,
+                    "message": d.message,
+                    "expected": d.expected,
+                    "help": d.help,
+                })
+            })
+            .collect();
+        serde_json::Value::Array(items)
+    }
+
+    /// `file:line:col` of each diagnostic (for tests and one-line summaries).
+    pub fn locations(&self) -> Vec<String> {
+        self.diagnostics
+            .iter()
+            .map(|d| match d.span {
+                Some(s) => self.sources.location(s),
+                None => self.sources.files().first().map(|f| f.name.clone()).unwrap_or_default(),
+            })
+            .collect()
+    }
+
+    /// Whether any diagnostic is of `kind`.
+    pub fn has(&self, kind: ErrorKind) -> bool {
+        self.diagnostics.iter().any(|d| d.kind == kind)
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.render(false))
+    }
+}
+
+impl std::error::Error for Error {}
+
+fn buf_write(buf: &mut termcolor::Buffer, s: &str) {
+    use std::io::Write;
+    let _ = buf.write_all(s.as_bytes());
+}
+
+/// Adapter from our [`SourceMap`] to codespan's `Files`.
+struct FilesView<'a>(&'a SourceMap);
+
+impl<'a> Files<'a> for FilesView<'a> {
+    type FileId = usize;
+    type Name = &'a str;
+    type Source = &'a str;
+
+    fn name(&'a self, id: usize) -> Result<&'a str, FilesError> {
+        self.0
+            .files()
+            .get(id)
+            .map(|f| f.name.as_str())
+            .ok_or(FilesError::FileMissing)
+    }
+
+    fn source(&'a self, id: usize) -> Result<&'a str, FilesError> {
+        self.0
+            .files()
+            .get(id)
+            .map(|f| f.text.as_str())
+            .ok_or(FilesError::FileMissing)
+    }
+
+    fn line_index(&'a self, id: usize, byte_index: usize) -> Result<usize, FilesError> {
+        let f = self.0.files().get(id).ok_or(FilesError::FileMissing)?;
+        Ok(match f.line_starts().binary_search(&byte_index) {
+            Ok(i) => i,
+            Err(i) => i - 1,
+        })
+    }
+
+    fn line_range(&'a self, id: usize, line_index: usize) -> Result<Range<usize>, FilesError> {
+        let f = self.0.files().get(id).ok_or(FilesError::FileMissing)?;
+        let starts = f.line_starts();
+        let start = *starts.get(line_index).ok_or(FilesError::LineTooLarge {
+            given: line_index,
+            max: starts.len() - 1,
+        })?;
+        let end = starts.get(line_index + 1).copied().unwrap_or(f.text.len());
+        Ok(start..end)
+    }
+}

@@ -1,0 +1,487 @@
+//! The typed scenario: SI quantities, every value with its source span.
+//!
+//! A [`Scenario`] may hold distributions (it is then a *family*); an [`crate::Instance`] is a
+//! scenario whose every parameter is fixed. Both share these types: a [`Num`] is either fixed
+//! or a [`Dist`], and [`Num::value`] gives the fixed value (for a distribution, its nominal
+//! value: the midpoint, or the first choice).
+
+use crate::formula::Formula;
+use crate::source::Span;
+use crate::units::Dim;
+
+/// A distribution over one scalar (SI units).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Dist {
+    /// Uniform on [lo, hi].
+    Uniform {
+        /// Low end.
+        lo: f64,
+        /// High end.
+        hi: f64,
+    },
+    /// Normal with mean and standard deviation, truncated at ±3σ so that every draw lies
+    /// in a range the validator has checked.
+    Normal {
+        /// Mean.
+        mu: f64,
+        /// Standard deviation.
+        sigma: f64,
+    },
+    /// One of these values, equally likely.
+    Choice(Vec<f64>),
+    /// One of `n` evenly spaced points from lo to hi inclusive.
+    Grid {
+        /// First point.
+        lo: f64,
+        /// Last point.
+        hi: f64,
+        /// Number of points (≥ 2).
+        n: u32,
+    },
+}
+
+/// How far a normal distribution reaches (in σ) before it is truncated.
+pub const NORMAL_TRUNCATION: f64 = 3.0;
+
+impl Dist {
+    /// The nominal value: midpoint of a range, mean of a normal, first choice, middle grid
+    /// point (the lower of the two middle points when `n` is even).
+    pub fn nominal(&self) -> f64 {
+        match self {
+            Dist::Uniform { lo, hi } => lo + (hi - lo) / 2.0,
+            Dist::Normal { mu, .. } => *mu,
+            Dist::Choice(v) => v.first().copied().unwrap_or(0.0),
+            Dist::Grid { .. } => self.grid_point((self.discrete_len() - 1) / 2),
+        }
+    }
+
+    /// Smallest and largest value a draw can take.
+    pub fn support(&self) -> (f64, f64) {
+        match self {
+            Dist::Uniform { lo, hi } | Dist::Grid { lo, hi, .. } => (*lo, *hi),
+            Dist::Normal { mu, sigma } => (mu - NORMAL_TRUNCATION * sigma, mu + NORMAL_TRUNCATION * sigma),
+            Dist::Choice(v) => (
+                v.iter().copied().fold(f64::INFINITY, f64::min),
+                v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ),
+        }
+    }
+
+    /// Number of values of a discrete distribution (0 for continuous ones).
+    pub fn discrete_len(&self) -> usize {
+        match self {
+            Dist::Choice(v) => v.len(),
+            Dist::Grid { n, .. } => *n as usize,
+            _ => 0,
+        }
+    }
+
+    /// The `i`-th value of a discrete distribution.
+    pub fn discrete_value(&self, i: usize) -> f64 {
+        match self {
+            Dist::Choice(v) => v.get(i).copied().unwrap_or(f64::NAN),
+            Dist::Grid { .. } => self.grid_point(i),
+            _ => f64::NAN,
+        }
+    }
+
+    fn grid_point(&self, i: usize) -> f64 {
+        match self {
+            Dist::Grid { lo, hi, n } => {
+                if i + 1 >= *n as usize {
+                    *hi
+                } else {
+                    lo + (hi - lo) * (i as f64) / ((*n - 1) as f64)
+                }
+            }
+            _ => f64::NAN,
+        }
+    }
+}
+
+/// A scalar parameter: fixed, or drawn from a distribution.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Param {
+    /// A value.
+    Fixed(f64),
+    /// A family of values.
+    Dist(Dist),
+}
+
+/// A physical scalar: its parameter, its dimension and where it was written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Num {
+    /// Value or distribution, SI.
+    pub param: Param,
+    /// The field's dimension.
+    pub dim: Dim,
+    /// Where it was written (or the field's parent, for a default).
+    pub span: Span,
+}
+
+impl Num {
+    /// A fixed value.
+    pub fn fixed(v: f64, dim: Dim, span: Span) -> Num {
+        Num {
+            param: Param::Fixed(v),
+            dim,
+            span,
+        }
+    }
+
+    /// The value (for a distribution, its nominal value).
+    pub fn value(&self) -> f64 {
+        match &self.param {
+            Param::Fixed(v) => *v,
+            Param::Dist(d) => d.nominal(),
+        }
+    }
+
+    /// Whether this is a distribution.
+    pub fn is_dist(&self) -> bool {
+        matches!(self.param, Param::Dist(_))
+    }
+}
+
+/// Three physical scalars.
+pub type Vec3 = [Num; 3];
+
+/// The values of a [`Vec3`].
+pub fn values(v: &Vec3) -> [f64; 3] {
+    [v[0].value(), v[1].value(), v[2].value()]
+}
+
+/// A name parameter: fixed or `choice(…)`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NameParam {
+    /// One name.
+    Fixed(String),
+    /// One of these names.
+    Choice(Vec<String>),
+}
+
+/// A reference to a target, with its source span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Name {
+    /// Name or choice.
+    pub param: NameParam,
+    /// Where it was written.
+    pub span: Span,
+}
+
+impl Name {
+    /// The name (for a choice, the first one).
+    pub fn value(&self) -> &str {
+        match &self.param {
+            NameParam::Fixed(s) => s,
+            NameParam::Choice(v) => v.first().map(String::as_str).unwrap_or(""),
+        }
+    }
+}
+
+/// A shape; sizes in metres.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// Full edge lengths.
+    Box(Vec3),
+    /// Radius.
+    Sphere(Num),
+    /// Radius and height (axis z).
+    Cylinder {
+        /// Radius.
+        radius: Num,
+        /// Height.
+        height: Num,
+    },
+    /// Radius and height of the straight part (axis z).
+    Capsule {
+        /// Radius.
+        radius: Num,
+        /// Height.
+        height: Num,
+    },
+}
+
+/// A static obstacle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Obstacle {
+    /// Unique name.
+    pub name: String,
+    /// Shape.
+    pub shape: Shape,
+    /// Centre (m).
+    pub at: Vec3,
+    /// Roll, pitch, yaw (rad).
+    pub rotation: Vec3,
+    /// Where it was written.
+    pub span: Span,
+}
+
+/// A named place.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Target {
+    /// Name.
+    pub name: String,
+    /// Position (m).
+    pub at: Vec3,
+}
+
+/// The world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Environment {
+    /// Gravity (m/s²).
+    pub gravity: Vec3,
+    /// Obstacles, in file order.
+    pub obstacles: Vec<Obstacle>,
+    /// Targets, in name order.
+    pub targets: Vec<Target>,
+}
+
+impl Environment {
+    /// The target with this name.
+    pub fn target(&self, name: &str) -> Option<&Target> {
+        self.targets.iter().find(|t| t.name == name)
+    }
+}
+
+/// The manipulated object.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// Shape.
+    pub shape: Shape,
+    /// Mass (kg).
+    pub mass: Num,
+    /// Start position (m).
+    pub at: Vec3,
+    /// Start roll, pitch, yaw (rad).
+    pub rotation: Vec3,
+    /// Named grasp points (object frame, m), in name order.
+    pub grasps: Vec<(String, Vec3)>,
+}
+
+/// Where a partner holds the object.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grasp {
+    /// The grasp's name if it came from `object.grasps`.
+    pub name: Option<String>,
+    /// Point in the object frame (m).
+    pub point: Vec3,
+}
+
+/// When an intent entry fires.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Trigger {
+    /// At this simulation time.
+    At(Num),
+    /// On the first tick the condition holds (robustness > 0).
+    When {
+        /// The condition.
+        formula: Formula,
+        /// As written.
+        source: String,
+    },
+    /// This long after the previous entry fired.
+    After(Num),
+}
+
+/// What an intent entry does.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// Head for a target.
+    Goal(Name),
+    /// Stop the object at a target.
+    Park(Name),
+    /// Let go.
+    Release,
+    /// Hold where it is.
+    Hold,
+}
+
+/// One intent entry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IntentEntry {
+    /// When.
+    pub trigger: Trigger,
+    /// What.
+    pub action: Action,
+    /// Where it was written.
+    pub span: Span,
+}
+
+/// Human partner models.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HumanModel {
+    /// Executes the intent timeline with a minimum-jerk reference, grip impedance, dead time,
+    /// saturation and Ornstein–Uhlenbeck noise.
+    IntentDriven,
+}
+
+/// The human partner.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Human {
+    /// Model.
+    pub model: HumanModel,
+    /// Grasp.
+    pub grasp: Grasp,
+    /// Grip stiffness (N/m).
+    pub stiffness: Num,
+    /// Grip damping (N·s/m).
+    pub damping: Num,
+    /// Reaction dead time (s).
+    pub reaction_delay: Num,
+    /// Force saturation (N).
+    pub max_force: Num,
+    /// Mean speed of the reference (m/s).
+    pub speed: Num,
+    /// Noise standard deviation (N).
+    pub noise_force: Num,
+    /// Noise correlation time (s).
+    pub noise_time: Num,
+    /// Intent timeline, in file order.
+    pub intent: Vec<IntentEntry>,
+}
+
+/// Robot models.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RobotModel {
+    /// A free end-effector body with velocity, acceleration and workspace limits.
+    Cartesian,
+}
+
+impl RobotModel {
+    /// The name as written in a scenario.
+    pub fn name(&self) -> &'static str {
+        match self {
+            RobotModel::Cartesian => "cartesian",
+        }
+    }
+}
+
+/// Robot models this build knows.
+pub const ROBOT_MODELS: &[&str] = &["cartesian"];
+
+/// How the object and robot move.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Plant {
+    /// S3: the end effector tracks V_REF = Y(s) F_T, Y(s) = K_A/(τ_A s + 1).
+    Admittance {
+        /// K_A ((m/s)/N).
+        gain: Num,
+        /// τ_A (s).
+        time_constant: Num,
+    },
+    /// S0: the object follows M ẍ + D ẋ = u_h + u_r; the robot renders it.
+    Virtual {
+        /// M (kg).
+        mass: Num,
+        /// D (N·s/m).
+        damping: Num,
+    },
+}
+
+/// End-effector limits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limits {
+    /// m/s.
+    pub velocity: Num,
+    /// m/s².
+    pub acceleration: Num,
+    /// m, around the base.
+    pub workspace: Num,
+}
+
+/// Robot roles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// Follows the human force only.
+    Follower,
+    /// Adds its own force toward its target.
+    Proactive,
+}
+
+impl Role {
+    /// Index in [`crate::signals::ROLES`].
+    pub fn index(self) -> u32 {
+        match self {
+            Role::Follower => 0,
+            Role::Proactive => 1,
+        }
+    }
+}
+
+/// A scripted role switch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoleEntry {
+    /// When (s).
+    pub at: Num,
+    /// Role from then on.
+    pub role: Role,
+}
+
+/// The robot partner.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    /// Model.
+    pub model: RobotModel,
+    /// Grasp.
+    pub grasp: Grasp,
+    /// Base position (m).
+    pub base: Vec3,
+    /// Plant.
+    pub plant: Plant,
+    /// Limits.
+    pub limits: Limits,
+    /// F/T sensor rate (Hz).
+    pub sensor_rate: Num,
+    /// Controller.
+    pub controller: crate::controllers::Controller,
+    /// Scripted role switches, in file order.
+    pub roles: Vec<RoleEntry>,
+}
+
+/// A named formula.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Property {
+    /// Unique name.
+    pub name: String,
+    /// Typed formula.
+    pub formula: Formula,
+    /// As written.
+    pub source: String,
+    /// Where it was written.
+    pub span: Span,
+}
+
+/// A validated scenario (a family when some parameter is a distribution).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Identifier.
+    pub id: String,
+    /// Description.
+    pub description: Option<String>,
+    /// Simulated time (s).
+    pub duration: Num,
+    /// Control rate (Hz).
+    pub rate: Num,
+    /// Seed of the run's random streams.
+    pub seed: u64,
+    /// The world.
+    pub environment: Environment,
+    /// The object.
+    pub object: Object,
+    /// The human.
+    pub human: Human,
+    /// The robot.
+    pub robot: Robot,
+    /// Assumptions.
+    pub assume: Vec<Property>,
+    /// Properties.
+    pub properties: Vec<Property>,
+}
+
+impl Scenario {
+    /// Names of the targets, in order.
+    pub fn target_names(&self) -> Vec<String> {
+        self.environment.targets.iter().map(|t| t.name.clone()).collect()
+    }
+}

@@ -1,0 +1,143 @@
+//! The signal vocabulary shared by the engine, the properties and the traces.
+//!
+//! This is the single list (DESIGN.md "Signals"): the engine publishes a column for every
+//! entry that applies to the scenario, the formula checker resolves names against it, and the
+//! trace writer takes topics and units from it. Vectors are 3-D even in planar scenarios; a
+//! vector `v` is stored as the columns `v.x`, `v.y`, `v.z`.
+
+use crate::units::Dim;
+
+/// What a signal holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SignalKind {
+    /// One number per tick.
+    Scalar,
+    /// Three numbers per tick (`.x`, `.y`, `.z`).
+    Vector,
+    /// One label per tick, stored as its index.
+    Enum(&'static [&'static str]),
+    /// A label per tick whose labels are the scenario's target names (plus `none`).
+    TargetEnum,
+    /// 1 on the tick something happened, else 0.
+    Event,
+    /// 1 while something holds, else 0.
+    Flag,
+}
+
+/// Which scenarios publish a signal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Availability {
+    /// Every scenario.
+    Always,
+    /// Only when the robot runs this controller kind (or one built on it).
+    Controller(&'static [&'static str]),
+}
+
+/// One signal of the vocabulary.
+#[derive(Clone, Copy, Debug)]
+pub struct SignalSpec {
+    /// Dotted, lower-case name.
+    pub name: &'static str,
+    /// What it holds.
+    pub kind: SignalKind,
+    /// Its unit.
+    pub dim: Dim,
+    /// Who publishes it.
+    pub availability: Availability,
+    /// One line of meaning.
+    pub doc: &'static str,
+}
+
+/// Labels of `robot.role`.
+pub const ROLES: &[&str] = &["follower", "proactive"];
+/// Labels of `robot.prediction` (S3: WH = 1, CD = 2, CP = 3; `none` while no classifier runs).
+pub const PREDICTIONS: &[&str] = &["none", "WH", "CD", "CP"];
+
+const fn s(name: &'static str, kind: SignalKind, dim: Dim, doc: &'static str) -> SignalSpec {
+    SignalSpec {
+        name,
+        kind,
+        dim,
+        availability: Availability::Always,
+        doc,
+    }
+}
+
+const fn c(
+    name: &'static str,
+    kind: SignalKind,
+    dim: Dim,
+    controllers: &'static [&'static str],
+    doc: &'static str,
+) -> SignalSpec {
+    SignalSpec {
+        name,
+        kind,
+        dim,
+        availability: Availability::Controller(controllers),
+        doc,
+    }
+}
+
+use SignalKind::*;
+
+const APF_USERS: &[&str] = &["apf", "conflict-resolver"];
+const SNG_USERS: &[&str] = &["sng", "plan-init", "homotopy", "mcdm"];
+const THMM_USERS: &[&str] = &["thmm", "plan-init", "homotopy", "mcdm"];
+
+/// Every signal, in the order traces store them.
+pub const SIGNALS: &[SignalSpec] = &[
+    s("t", Scalar, Dim::TIME, "simulation time"),
+    s("object.pose", Vector, Dim::LENGTH, "position of the object's origin (world frame)"),
+    s("object.rpy", Vector, Dim::ANGLE, "roll, pitch and yaw of the object"),
+    s("object.vel", Vector, Dim::VELOCITY, "linear velocity of the object"),
+    s("object.angvel", Vector, Dim::ANGULAR_VELOCITY, "angular velocity of the object"),
+    s("human.force", Vector, Dim::FORCE, "force the human applies at the human grasp"),
+    s("human.torque", Vector, Dim::TORQUE, "torque the human applies at the human grasp"),
+    s("human.hand", Vector, Dim::LENGTH, "position of the human grasp"),
+    s("human.goal", TargetEnum, Dim::NONE, "the target the human is heading for"),
+    s("human.intent_changed", Event, Dim::NONE, "the tick the human's intent entry fired"),
+    s("human.grasping", Flag, Dim::NONE, "the human holds the object"),
+    s("robot.wrench.force", Vector, Dim::FORCE, "the robot's wrist F/T force reading"),
+    s("robot.wrench.torque", Vector, Dim::TORQUE, "the robot's wrist F/T torque reading"),
+    s("robot.ee.pose", Vector, Dim::LENGTH, "end-effector position"),
+    s("robot.ee.vel", Vector, Dim::VELOCITY, "end-effector velocity"),
+    s("robot.command", Vector, Dim::FORCE, "the controller's force input to the plant"),
+    s("robot.role", Enum(ROLES), Dim::NONE, "the robot's role"),
+    s("robot.prediction", Enum(PREDICTIONS), Dim::NONE, "the interaction classifier's voted output"),
+    s("robot.has_target", Flag, Dim::NONE, "the controller has a target to pull toward"),
+    s("robot.target_estimate", Vector, Dim::LENGTH, "the target the controller pulls toward"),
+    c("robot.apf.force", Vector, Dim::FORCE, APF_USERS, "the attractive potential-field force F_ATT"),
+    c("robot.apf.scale", Scalar, Dim::NONE, APF_USERS, "role scale s of F_ATT (1 proactive, 0 follower)"),
+    c("robot.resolver.settled", Flag, Dim::NONE, &["conflict-resolver"], "the force direction has settled"),
+    c("robot.sng.ball", Scalar, Dim::NONE, SNG_USERS, "index of the SNG ball in use"),
+    c("robot.sng.cost", Scalar, Dim::LENGTH, SNG_USERS, "cost-to-go of the SNG ball in use"),
+    c("robot.thmm.certainty", Scalar, Dim::NONE, THMM_USERS, "certainty γ of the tHMM state estimate"),
+    c("robot.thmm.state", Scalar, Dim::NONE, THMM_USERS, "Viterbi state of the tHMM"),
+];
+
+/// Looks a signal up by name.
+pub fn signal(name: &str) -> Option<&'static SignalSpec> {
+    SIGNALS.iter().find(|s| s.name == name)
+}
+
+impl SignalSpec {
+    /// Whether a scenario whose robot runs `controller` publishes this signal.
+    pub fn available_for(&self, controller: &str) -> bool {
+        match self.availability {
+            Availability::Always => true,
+            Availability::Controller(list) => list.contains(&controller),
+        }
+    }
+}
+
+/// Bodies that `dist(…)` and `clearance(…)` accept besides targets and obstacles, with the
+/// vector signal that gives their position.
+pub const BODIES: &[(&str, &str)] = &[
+    ("object", "object.pose"),
+    ("robot.ee", "robot.ee.pose"),
+    ("human.hand", "human.hand"),
+];
+
+/// Component suffixes of vector signals.
+pub const COMPONENTS: &[&str] = &["x", "y", "z"];

@@ -1,0 +1,80 @@
+//! Subcommands. Raw clap arguments become checked options, then each subcommand's `run`
+//! calls the crates and returns an [`Outcome`]; `main` turns it into the exit code.
+
+use clap::{Parser, Subcommand};
+
+mod explain;
+mod schema;
+mod validate;
+
+/// How a command ended (DESIGN.md "Results and exit codes").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// Every property holds / the input is valid.
+    Ok,
+    /// A property is violated (a counterexample).
+    Violated,
+    /// The scenario or the command line is invalid.
+    Invalid,
+    /// The simulation itself failed (divergence, NaN, solver fault).
+    SimFault,
+}
+
+impl Outcome {
+    /// The process exit code: 0, 1, 2, 3.
+    pub fn code(self) -> u8 {
+        match self {
+            Outcome::Ok => 0,
+            Outcome::Violated => 1,
+            Outcome::Invalid => 2,
+            Outcome::SimFault => 3,
+        }
+    }
+
+    /// The worse of two outcomes (invalid input outranks a simulation fault, which outranks
+    /// a violation).
+    pub fn worst(self, other: Outcome) -> Outcome {
+        let rank = |o: Outcome| match o {
+            Outcome::Ok => 0,
+            Outcome::Violated => 1,
+            Outcome::SimFault => 2,
+            Outcome::Invalid => 3,
+        };
+        if rank(other) > rank(self) { other } else { self }
+    }
+}
+
+/// Dyad: describe a pHRI scenario in YAML, simulate it, check its safety properties.
+#[derive(Parser, Debug)]
+#[command(name = "dyad", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Check scenario files and report every problem with file:line:column.
+    Validate(validate::Args),
+    /// Print the resolved nominal instance of a scenario, with every default that applied.
+    Explain(explain::Args),
+    /// Print the JSON Schema of the scenario format (for editors).
+    Schema(schema::Args),
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
+    match cli.command {
+        Command::Validate(a) => validate::run(a),
+        Command::Explain(a) => explain::run(a),
+        Command::Schema(a) => schema::run(a),
+    }
+}
+
+/// Prints a load error to stderr (with colour on a terminal) or as JSON.
+pub(crate) fn report_load_error(e: &dyad_dsl::Error) {
+    use std::io::IsTerminal;
+    eprint!("{}", e.render(std::io::stderr().is_terminal()));
+}

@@ -1,0 +1,97 @@
+//! `dyad validate FILE…`: load every file and report every problem.
+
+use super::{Outcome, report_load_error};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `dyad validate`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scenario files or folders (folders are searched for `*.yaml`).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Whether a file is an include fragment (name starts with `_`): checked through the files
+/// that include it, not on its own.
+pub(crate) fn is_fragment(p: &Path) -> bool {
+    p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with('_'))
+}
+
+/// Expands folders into their `*.yaml` files (sorted, fragments skipped).
+pub(crate) fn expand(paths: &[PathBuf]) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found = Vec::new();
+            walk(p, &mut found);
+            found.sort();
+            out.extend(found.into_iter().filter(|f| !is_fragment(f)));
+        } else {
+            out.push(p.clone());
+        }
+    }
+    out
+}
+
+fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(rd) = std::fs::read_dir(dir) else { return };
+    for e in rd.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            walk(&p, out);
+        } else if p.extension().is_some_and(|x| x == "yaml" || x == "yml") {
+            out.push(p);
+        }
+    }
+}
+
+/// Runs `dyad validate`.
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let mut outcome = Outcome::Ok;
+    let mut results = Vec::new();
+    for file in expand(&args.files) {
+        if is_fragment(&file) {
+            if !args.json {
+                println!("skip {} (include fragment: checked through the files that include it)", file.display());
+            }
+            results.push(serde_json::json!({"file": file.display().to_string(), "status": "fragment"}));
+            continue;
+        }
+        match dyad_dsl::load_file(&file) {
+            Ok(loaded) => {
+                let s = &loaded.scenario;
+                let sites = s.sites().len();
+                if !args.json {
+                    let family = if sites > 0 { format!(", a family over {sites} parameter(s)") } else { String::new() };
+                    println!(
+                        "ok   {} ({}: {} properties, {} assumptions{family})",
+                        file.display(),
+                        s.id,
+                        s.properties.len(),
+                        s.assume.len()
+                    );
+                }
+                results.push(serde_json::json!({
+                    "file": file.display().to_string(), "status": "ok", "scenario": s.id,
+                    "properties": s.properties.len(), "assumptions": s.assume.len(), "parameters": sites,
+                }));
+            }
+            Err(e) => {
+                outcome = Outcome::Invalid;
+                if !args.json {
+                    report_load_error(&e);
+                }
+                results.push(serde_json::json!({
+                    "file": file.display().to_string(), "status": "invalid", "diagnostics": e.to_json(),
+                }));
+            }
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&results)?);
+    }
+    Ok(outcome)
+}
