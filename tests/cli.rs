@@ -1,1 +1,7 @@
-//! placeholder
+//! End-to-end tests of the `dyad` binary: one integration binary, a module per subcommand.
+
+mod cli {
+    pub mod tidy;
+    pub mod util;
+    pub mod validate;
+}

@@ -134,7 +134,11 @@ impl Controller {
     pub fn is_s0(&self) -> bool {
         matches!(
             self,
-            Controller::Sng(_) | Controller::Thmm(_) | Controller::PlanInit(_) | Controller::Homotopy(_) | Controller::Mcdm(_)
+            Controller::Sng(_)
+                | Controller::Thmm(_)
+                | Controller::PlanInit(_)
+                | Controller::Homotopy(_)
+                | Controller::Mcdm(_)
         )
     }
 }

@@ -110,7 +110,9 @@ pub fn sample(d: &Dist, rng: &mut impl Rng) -> f64 {
             }
             *mu
         }
-        Dist::Choice(_) | Dist::Grid { .. } => d.discrete_value(rng.random_range(0..d.discrete_len().max(1))),
+        Dist::Choice(_) | Dist::Grid { .. } => {
+            d.discrete_value(rng.random_range(0..d.discrete_len().max(1)))
+        }
     }
 }
 
@@ -128,7 +130,11 @@ impl Scenario {
             vec3(&mut n, &format!("{p}.rotation"), &mut o.rotation);
         }
         for t in &mut self.environment.targets {
-            vec3(&mut n, &format!("environment.targets.{}", t.name), &mut t.at);
+            vec3(
+                &mut n,
+                &format!("environment.targets.{}", t.name),
+                &mut t.at,
+            );
         }
         let o = &mut self.object;
         shape(&mut n, "object", &mut o.shape);
@@ -170,7 +176,10 @@ impl Scenario {
         }
         vec3(&mut n, &format!("{rp}.base"), &mut r.base);
         match &mut r.plant {
-            Plant::Admittance { gain, time_constant } => {
+            Plant::Admittance {
+                gain,
+                time_constant,
+            } => {
                 n(&format!("{rp}.plant.gain"), gain);
                 n(&format!("{rp}.plant.time_constant"), time_constant);
             }
@@ -180,7 +189,10 @@ impl Scenario {
             }
         }
         n(&format!("{rp}.limits.velocity"), &mut r.limits.velocity);
-        n(&format!("{rp}.limits.acceleration"), &mut r.limits.acceleration);
+        n(
+            &format!("{rp}.limits.acceleration"),
+            &mut r.limits.acceleration,
+        );
         n(&format!("{rp}.limits.workspace"), &mut r.limits.workspace);
         n(&format!("{rp}.sensor_rate"), &mut r.sensor_rate);
         let cp = format!("{rp}.controller");
@@ -361,7 +373,12 @@ fn round(radius: &Num, height: &Num) -> raw::RawRound {
         height: sc(height),
     }
 }
-type RawShape = (Option<raw::Vec3>, Option<Scalar>, Option<raw::RawRound>, Option<raw::RawRound>);
+type RawShape = (
+    Option<raw::Vec3>,
+    Option<Scalar>,
+    Option<raw::RawRound>,
+    Option<raw::RawRound>,
+);
 fn raw_shape(s: &Shape) -> RawShape {
     match s {
         Shape::Box(v) => (Some(sv(v)), None, None, None),
@@ -421,7 +438,12 @@ impl Instance {
                 }
             })
             .collect();
-        let targets = s.environment.targets.iter().map(|t| (t.name.clone(), sv(&t.at))).collect();
+        let targets = s
+            .environment
+            .targets
+            .iter()
+            .map(|t| (t.name.clone(), sv(&t.at)))
+            .collect();
         let (box_, sphere, cylinder, capsule) = raw_shape(&s.object.shape);
         let object = raw::RawObject {
             box_,
@@ -431,7 +453,12 @@ impl Instance {
             mass: sc(&s.object.mass),
             at: sv(&s.object.at),
             rotation: Some(sv(&s.object.rotation)),
-            grasps: s.object.grasps.iter().map(|(k, v)| (k.clone(), sv(v))).collect(),
+            grasps: s
+                .object
+                .grasps
+                .iter()
+                .map(|(k, v)| (k.clone(), sv(v)))
+                .collect(),
         };
         let h = &s.human;
         let intent = h
@@ -477,7 +504,10 @@ impl Instance {
         };
         let r = &s.robot;
         let plant = match &r.plant {
-            Plant::Admittance { gain, time_constant } => raw::RawPlant {
+            Plant::Admittance {
+                gain,
+                time_constant,
+            } => raw::RawPlant {
                 mode: "admittance".into(),
                 gain: Some(sc(gain)),
                 time_constant: Some(sc(time_constant)),
@@ -495,24 +525,30 @@ impl Instance {
         let controller = match &r.controller {
             Controller::Passive => raw::RawController::Passive(raw::RawPassive {}),
             Controller::Apf(a) => raw::RawController::Apf(raw::RawApf {
-                target: a.target.as_ref().map(|t| t.value().to_string()).unwrap_or_default(),
+                target: a
+                    .target
+                    .as_ref()
+                    .map(|t| t.value().to_string())
+                    .unwrap_or_default(),
                 gain: Some(sc(&a.gain)),
                 catchment: Some(sc(&a.catchment)),
                 start_ramp: Some(sc(&a.start_ramp)),
             }),
-            Controller::ConflictResolver(c) => raw::RawController::ConflictResolver(raw::RawResolver {
-                gain: Some(sc(&c.apf.gain)),
-                catchment: Some(sc(&c.apf.catchment)),
-                start_ramp: Some(sc(&c.apf.start_ramp)),
-                window: Some(sc(&c.window)),
-                settle_threshold: Some(sc(&c.settle_threshold)),
-                force_gate: Some(sc(&c.force_gate)),
-                workspace_radius: Some(sc(&c.workspace_radius)),
-                fade: Some(sc(&c.fade)),
-                vote_window: Some(sc(&c.vote_window)),
-                vote_hop: Some(sc(&c.vote_hop)),
-                model: c.model.clone(),
-            }),
+            Controller::ConflictResolver(c) => {
+                raw::RawController::ConflictResolver(raw::RawResolver {
+                    gain: Some(sc(&c.apf.gain)),
+                    catchment: Some(sc(&c.apf.catchment)),
+                    start_ramp: Some(sc(&c.apf.start_ramp)),
+                    window: Some(sc(&c.window)),
+                    settle_threshold: Some(sc(&c.settle_threshold)),
+                    force_gate: Some(sc(&c.force_gate)),
+                    workspace_radius: Some(sc(&c.workspace_radius)),
+                    fade: Some(sc(&c.fade)),
+                    vote_window: Some(sc(&c.vote_window)),
+                    vote_hop: Some(sc(&c.vote_hop)),
+                    model: c.model.clone(),
+                })
+            }
             Controller::Sng(x) => raw::RawController::Sng(raw_sng(x)),
             Controller::Thmm(t) => raw::RawController::Thmm(raw_thmm(t)),
             Controller::PlanInit(f) | Controller::Homotopy(f) | Controller::Mcdm(f) => {
@@ -573,7 +609,8 @@ impl Instance {
 
     /// The instance as a scenario file.
     pub fn to_yaml(&self) -> String {
-        serde_yaml::to_string(&self.to_raw()).unwrap_or_else(|e| format!("# internal error writing the instance: {e}\n"))
+        serde_yaml::to_string(&self.to_raw())
+            .unwrap_or_else(|e| format!("# internal error writing the instance: {e}\n"))
     }
 
     /// SHA-256 of [`Instance::to_yaml`], hex.

@@ -42,7 +42,10 @@ pub fn load_file(path: &Path) -> Result<Loaded, Error> {
             return Err(Error::single(sources, d));
         }
     };
-    let dir = path.canonicalize().ok().and_then(|p| p.parent().map(Path::to_path_buf));
+    let dir = path
+        .canonicalize()
+        .ok()
+        .and_then(|p| p.parent().map(Path::to_path_buf));
     let file = sources.add(name, Some(path), text);
     finish(sources, file, dir)
 }
@@ -66,12 +69,19 @@ fn too_large(n: u64) -> Diagnostic {
 
 fn read_text(path: &Path) -> Result<String, Diagnostic> {
     let io = |e: std::io::Error| {
-        Diagnostic::whole_file(ErrorKind::Io, format!("cannot read {}: {e}", path.display())).help("check the path")
+        Diagnostic::whole_file(
+            ErrorKind::Io,
+            format!("cannot read {}: {e}", path.display()),
+        )
+        .help("check the path")
     };
     let meta = std::fs::metadata(path).map_err(io)?;
     if meta.is_dir() {
-        return Err(Diagnostic::whole_file(ErrorKind::Io, format!("{} is a folder, not a scenario file", path.display()))
-            .help("name a .yaml file, e.g. scenarios/conflict/es1-c1.yaml"));
+        return Err(Diagnostic::whole_file(
+            ErrorKind::Io,
+            format!("{} is a folder, not a scenario file", path.display()),
+        )
+        .help("name a .yaml file, e.g. scenarios/conflict/es1-c1.yaml"));
     }
     if meta.len() > MAX_FILE_BYTES {
         return Err(too_large(meta.len()));
@@ -80,7 +90,10 @@ fn read_text(path: &Path) -> Result<String, Diagnostic> {
     String::from_utf8(bytes).map_err(|e| {
         Diagnostic::whole_file(
             ErrorKind::NotText,
-            format!("the file is not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+            format!(
+                "the file is not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
         )
         .help("scenario files are YAML text")
     })
@@ -89,9 +102,21 @@ fn read_text(path: &Path) -> Result<String, Diagnostic> {
 fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>) -> Result<Loaded, Error> {
     let mut spans = SpanIndex::default();
     let mut chain = Vec::new();
-    let value = match read_tree(&mut sources, file, dir.as_deref(), &mut spans, &mut chain, 0) {
+    let value = match read_tree(
+        &mut sources,
+        file,
+        dir.as_deref(),
+        &mut spans,
+        &mut chain,
+        0,
+    ) {
         Ok(v) => v,
-        Err(d) => return Err(Error { sources, diagnostics: d }),
+        Err(d) => {
+            return Err(Error {
+                sources,
+                diagnostics: d,
+            });
+        }
     };
     let raw: RawScenario = match serde_path_to_error::deserialize(value) {
         Ok(r) => r,
@@ -101,8 +126,15 @@ fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>) -> Result<
         }
     };
     match crate::validate::validate(&raw, &spans, &sources) {
-        Ok(scenario) => Ok(Loaded { scenario, sources, dir }),
-        Err(diagnostics) => Err(Error { sources, diagnostics }),
+        Ok(scenario) => Ok(Loaded {
+            scenario,
+            sources,
+            dir,
+        }),
+        Err(diagnostics) => Err(Error {
+            sources,
+            diagnostics,
+        }),
     }
 }
 
@@ -115,16 +147,31 @@ fn read_tree(
     chain: &mut Vec<PathBuf>,
     depth: usize,
 ) -> Result<Value, Vec<Diagnostic>> {
-    let text = sources.get(file).map(|f| f.text.clone()).unwrap_or_default();
+    let text = sources
+        .get(file)
+        .map(|f| f.text.clone())
+        .unwrap_or_default();
     let whole = Span::new(file, 0, text.len().min(1));
-    if text.trim().is_empty() || text.lines().all(|l| l.trim().is_empty() || l.trim_start().starts_with('#')) {
+    if text.trim().is_empty()
+        || text
+            .lines()
+            .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
+    {
         return Err(vec![Diagnostic::new(ErrorKind::Empty, whole, "the file holds no scenario").help(
             "start from an example: `dyad explain` with no file prints the embedded default scenario",
         )]);
     }
-    let mut value: Value = serde_yaml::from_str(&text).map_err(|e| vec![yaml_error(&e, file, &text)])?;
+    let mut value: Value =
+        serde_yaml::from_str(&text).map_err(|e| vec![yaml_error(&e, file, &text)])?;
     let Value::Mapping(map) = &mut value else {
-        return Err(vec![Diagnostic::new(ErrorKind::WrongType, whole, "the file is not a mapping of keys").expected("`scenario: NAME` and the other top-level keys")]);
+        return Err(vec![
+            Diagnostic::new(
+                ErrorKind::WrongType,
+                whole,
+                "the file is not a mapping of keys",
+            )
+            .expected("`scenario: NAME` and the other top-level keys"),
+        ]);
     };
     let own = SpanIndex::build(file, &text);
     let include = map.remove("include");
@@ -136,34 +183,83 @@ fn read_tree(
             Value::Sequence(v) => v
                 .into_iter()
                 .enumerate()
-                .filter_map(|(i, x)| x.as_str().map(|s| (s.to_string(), own.get(&format!("include[{i}]")))))
+                .filter_map(|(i, x)| {
+                    x.as_str()
+                        .map(|s| (s.to_string(), own.get(&format!("include[{i}]"))))
+                })
                 .collect(),
-            _ => return Err(vec![Diagnostic::new(ErrorKind::WrongType, own.get("include"), "`include` must be a path or a list of paths")]),
+            _ => {
+                return Err(vec![Diagnostic::new(
+                    ErrorKind::WrongType,
+                    own.get("include"),
+                    "`include` must be a path or a list of paths",
+                )]);
+            }
         };
         for (p, span) in list {
             let Some(dir) = dir else {
-                return Err(vec![Diagnostic::new(ErrorKind::Include, span, "`include:` needs a scenario file on disk").help("save the scenario to a file first")]);
+                return Err(vec![
+                    Diagnostic::new(
+                        ErrorKind::Include,
+                        span,
+                        "`include:` needs a scenario file on disk",
+                    )
+                    .help("save the scenario to a file first"),
+                ]);
             };
             if depth >= MAX_INCLUDE_DEPTH {
-                return Err(vec![Diagnostic::new(ErrorKind::Include, span, format!("includes nest deeper than {MAX_INCLUDE_DEPTH} files"))]);
+                return Err(vec![Diagnostic::new(
+                    ErrorKind::Include,
+                    span,
+                    format!("includes nest deeper than {MAX_INCLUDE_DEPTH} files"),
+                )]);
             }
             let target = dir.join(&p);
             let canon = target.canonicalize().map_err(|e| {
-                vec![Diagnostic::new(ErrorKind::Include, span, format!("cannot include `{p}`: {e}")).help("paths are relative to the including file")]
+                vec![
+                    Diagnostic::new(
+                        ErrorKind::Include,
+                        span,
+                        format!("cannot include `{p}`: {e}"),
+                    )
+                    .help("paths are relative to the including file"),
+                ]
             })?;
             if !canon.starts_with(dir) {
-                return Err(vec![Diagnostic::new(ErrorKind::Include, span, format!("`{p}` leaves the scenario's folder"))
+                return Err(vec![
+                    Diagnostic::new(
+                        ErrorKind::Include,
+                        span,
+                        format!("`{p}` leaves the scenario's folder"),
+                    )
                     .expected(format!("a file below {}", dir.display()))
-                    .help("copy the shared file next to the scenario or into a subfolder")]);
+                    .help("copy the shared file next to the scenario or into a subfolder"),
+                ]);
             }
             if chain.contains(&canon) {
-                return Err(vec![Diagnostic::new(ErrorKind::Include, span, format!("`{p}` includes itself (a cycle)"))]);
+                return Err(vec![Diagnostic::new(
+                    ErrorKind::Include,
+                    span,
+                    format!("`{p}` includes itself (a cycle)"),
+                )]);
             }
-            let text = read_text(&canon).map_err(|d| vec![Diagnostic { span: Some(span), ..d }])?;
+            let text = read_text(&canon).map_err(|d| {
+                vec![Diagnostic {
+                    span: Some(span),
+                    ..d
+                }]
+            })?;
             let inc_file = sources.add(p.clone(), Some(&canon), text);
             chain.push(canon.clone());
             let inc_dir = canon.parent().map(Path::to_path_buf);
-            let inc_value = read_tree(sources, inc_file, inc_dir.as_deref(), &mut merged_spans, chain, depth + 1)?;
+            let inc_value = read_tree(
+                sources,
+                inc_file,
+                inc_dir.as_deref(),
+                &mut merged_spans,
+                chain,
+                depth + 1,
+            )?;
             chain.pop();
             merge(&mut base, inc_value);
         }
@@ -199,15 +295,31 @@ fn merge(base: &mut Value, over: Value) {
 
 fn yaml_error(e: &serde_yaml::Error, file: FileId, text: &str) -> Diagnostic {
     let msg = e.to_string();
-    let span = match e.location() {
+    let mut span = match e.location() {
         Some(loc) => Span::new(file, loc.index(), loc.index() + 1),
         None => Span::new(file, 0, text.len().min(1)),
     };
+    // serde_yaml gives no position for these two; find it ourselves.
+    if msg.contains("duplicate entry") {
+        if let Some((_, s)) = SpanIndex::build(file, text).duplicates.first() {
+            span = *s;
+        }
+    } else if msg.contains("more than one document")
+        && let Some(i) = text.match_indices("\n---").next().map(|(i, _)| i + 1)
+    {
+        span = Span::new(file, i, i + 3);
+    }
     let head = msg.split(" at line ").next().unwrap_or(&msg).to_string();
     let mut d = Diagnostic::new(ErrorKind::Yaml, span, format!("malformed YAML: {head}"));
     let at = text.as_bytes().get(span.start as usize).copied();
-    let line_has_tab = text[..(span.start as usize).min(text.len())].rsplit('\n').next().is_some_and(|l| l.contains('\t'));
-    if at == Some(b'\t') || (line_has_tab && head.contains("cannot start any token")) || (text.contains('\t') && head.contains("tab")) {
+    let line_has_tab = text[..(span.start as usize).min(text.len())]
+        .rsplit('\n')
+        .next()
+        .is_some_and(|l| l.contains('\t'));
+    if at == Some(b'\t')
+        || (line_has_tab && head.contains("cannot start any token"))
+        || (text.contains('\t') && head.contains("tab"))
+    {
         d = d.help("YAML does not allow tabs for indentation: indent with spaces");
     } else if head.contains("recursion limit") {
         d = d.help("the file nests too deeply; a scenario needs only a few levels");
@@ -222,47 +334,112 @@ fn yaml_error(e: &serde_yaml::Error, file: FileId, text: &str) -> Diagnostic {
 }
 
 /// Turns a deserialization error into a diagnostic at the failing key or value.
-fn structure_error(e: &serde_path_to_error::Error<serde_yaml::Error>, spans: &SpanIndex) -> Diagnostic {
+fn structure_error(
+    e: &serde_path_to_error::Error<serde_yaml::Error>,
+    spans: &SpanIndex,
+) -> Diagnostic {
     let mut path = e.path().to_string();
     if path == "." {
         path.clear();
     }
     let msg = e.inner().to_string();
     let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
-    let join = |p: &str, k: &str| if p.is_empty() { k.to_string() } else { format!("{p}.{k}") };
+    let join = |p: &str, k: &str| {
+        if p.is_empty() {
+            k.to_string()
+        } else {
+            format!("{p}.{k}")
+        }
+    };
     if let Some(rest) = msg.strip_prefix("unknown field `") {
         let found = rest.split('`').next().unwrap_or("");
         let expected = expected_list(&msg);
-        let key_path = if path.ends_with(found) { path.clone() } else { join(&path, found) };
+        let key_path = if path.ends_with(found) {
+            path.clone()
+        } else {
+            join(&path, found)
+        };
         let parent = key_path.rsplit_once('.').map(|(p, _)| p).unwrap_or("");
-        let where_ = if parent.is_empty() { "at the top level".to_string() } else { format!("in `{parent}`") };
-        let d = Diagnostic::new(ErrorKind::UnknownKey, spans.key(&key_path), format!("unknown key `{found}` {where_}"));
-        let d = if expected.is_empty() { d } else { d.expected(format!("one of {}", expected.join(", "))) };
+        let where_ = if parent.is_empty() {
+            "at the top level".to_string()
+        } else {
+            format!("in `{parent}`")
+        };
+        let d = Diagnostic::new(
+            ErrorKind::UnknownKey,
+            spans.key(&key_path),
+            format!("unknown key `{found}` {where_}"),
+        );
+        let d = if expected.is_empty() {
+            d
+        } else {
+            d.expected(format!("one of {}", expected.join(", ")))
+        };
+        if found.ends_with(')') {
+            // `{ a: uniform(1, 2) }`: the comma ended the flow mapping's entry.
+            return d.help("inside `{ … }` a comma separates entries: quote the value, e.g. `\"uniform(10, 30)\"`, or use block style");
+        }
         return d.suggest(found, expected.iter().map(String::as_str));
     }
     if let Some(rest) = msg.strip_prefix("missing field `") {
         let field = rest.split('`').next().unwrap_or("");
-        let where_ = if path.is_empty() { "at the top level".to_string() } else { format!("in `{path}`") };
-        return Diagnostic::new(ErrorKind::MissingKey, spans.get(&path), format!("`{field}` is missing {where_}"))
-            .help(format!("add `{field}:`{}", missing_hint(field)));
+        let where_ = if path.is_empty() {
+            "at the top level".to_string()
+        } else {
+            format!("in `{path}`")
+        };
+        return Diagnostic::new(
+            ErrorKind::MissingKey,
+            spans.get(&path),
+            format!("`{field}` is missing {where_}"),
+        )
+        .help(format!("add `{field}:`{}", missing_hint(field)));
     }
     if let Some(rest) = msg.strip_prefix("unknown variant `") {
         let found = rest.split('`').next().unwrap_or("");
         let expected = expected_list(&msg);
         let kind_path = join(&path, "kind");
-        let span = if spans.contains(&kind_path) { spans.get(&kind_path) } else { spans.get(&path) };
-        return Diagnostic::new(ErrorKind::UnknownVariant, span, format!("unknown controller kind `{found}`"))
-            .expected(format!("one of {}", expected.join(", ")))
-            .suggest(found, expected.iter().map(String::as_str));
+        let span = if spans.contains(&kind_path) {
+            spans.get(&kind_path)
+        } else {
+            spans.get(&path)
+        };
+        return Diagnostic::new(
+            ErrorKind::UnknownVariant,
+            span,
+            format!("unknown controller kind `{found}`"),
+        )
+        .expected(format!("one of {}", expected.join(", ")))
+        .suggest(found, expected.iter().map(String::as_str));
     }
     let friendly = msg
-        .replace("data did not match any variant of untagged enum Scalar", "expected a number or a quantity such as `40 N` or `uniform(1 s, 2 s)`")
-        .replace("data did not match any variant of untagged enum RawGrasp", "expected a point [x, y, z] or a grasp name")
-        .replace("data did not match any variant of untagged enum RawRobotModel", "expected a robot model name or { urdf: PATH, ee_link: NAME }")
-        .replace("internally tagged enum RawController", "a controller mapping with `kind:`");
+        .replace(
+            "data did not match any variant of untagged enum Scalar",
+            "expected a number or a quantity such as `40 N` or `uniform(1 s, 2 s)`",
+        )
+        .replace(
+            "data did not match any variant of untagged enum RawGrasp",
+            "expected a point [x, y, z] or a grasp name",
+        )
+        .replace(
+            "data did not match any variant of untagged enum RawRobotModel",
+            "expected a robot model name or { urdf: PATH, ee_link: NAME }",
+        )
+        .replace(
+            "internally tagged enum RawController",
+            "a controller mapping with `kind:`",
+        );
     let friendly = replace_struct_names(&friendly);
-    let where_ = if path.is_empty() { String::new() } else { format!("`{path}`: ") };
-    Diagnostic::new(ErrorKind::WrongType, spans.get(&path), format!("{where_}{friendly}"))
+    let where_ = if path.is_empty() {
+        String::new()
+    } else {
+        format!("`{path}`: ")
+    };
+    Diagnostic::new(
+        ErrorKind::WrongType,
+        spans.get(&path),
+        format!("{where_}{friendly}"),
+    )
 }
 
 fn missing_hint(field: &str) -> &'static str {
@@ -272,7 +449,9 @@ fn missing_hint(field: &str) -> &'static str {
         "mass" => " such as `2.5 kg`",
         "at" => " with a position [x, y, z] in m",
         "intent" => " with a timeline such as `- { at: 0 s, goal: B }`",
-        "kind" => " with one of passive, apf, conflict-resolver, sng, thmm, plan-init, homotopy, mcdm",
+        "kind" => {
+            " with one of passive, apf, conflict-resolver, sng, thmm, plan-init, homotopy, mcdm"
+        }
         _ => "",
     }
 }
@@ -283,15 +462,24 @@ fn replace_struct_names(s: &str) -> String {
     while let Some(i) = rest.find("struct Raw") {
         out.push_str(&rest[..i]);
         let after = &rest[i + "struct Raw".len()..];
-        let end = after.find(|c: char| !c.is_ascii_alphanumeric()).unwrap_or(after.len());
+        let end = after
+            .find(|c: char| !c.is_ascii_alphanumeric())
+            .unwrap_or(after.len());
         out.push_str("a mapping");
         rest = &after[end..];
     }
     out.push_str(rest);
-    out.replace("unit value", "nothing").replace("a sequence", "a list")
+    out.replace("unit value", "nothing")
+        .replace("a sequence", "a list")
 }
 
 fn expected_list(msg: &str) -> Vec<String> {
-    let Some((_, tail)) = msg.split_once("expected ") else { return Vec::new() };
-    tail.split('`').skip(1).step_by(2).map(|s| s.to_string()).collect()
+    let Some((_, tail)) = msg.split_once("expected ") else {
+        return Vec::new();
+    };
+    tail.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(|s| s.to_string())
+        .collect()
 }

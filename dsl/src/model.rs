@@ -59,7 +59,10 @@ impl Dist {
     pub fn support(&self) -> (f64, f64) {
         match self {
             Dist::Uniform { lo, hi } | Dist::Grid { lo, hi, .. } => (*lo, *hi),
-            Dist::Normal { mu, sigma } => (mu - NORMAL_TRUNCATION * sigma, mu + NORMAL_TRUNCATION * sigma),
+            Dist::Normal { mu, sigma } => (
+                mu - NORMAL_TRUNCATION * sigma,
+                mu + NORMAL_TRUNCATION * sigma,
+            ),
             Dist::Choice(v) => (
                 v.iter().copied().fold(f64::INFINITY, f64::min),
                 v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
@@ -482,6 +485,10 @@ pub struct Scenario {
 impl Scenario {
     /// Names of the targets, in order.
     pub fn target_names(&self) -> Vec<String> {
-        self.environment.targets.iter().map(|t| t.name.clone()).collect()
+        self.environment
+            .targets
+            .iter()
+            .map(|t| t.name.clone())
+            .collect()
     }
 }

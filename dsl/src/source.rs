@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 /// Index of a file in a [`SourceMap`].
-#[derive(Clone, Copy, Debug, Default, Eq, Hash, Ord, PartialOrd)]
+#[derive(Clone, Copy, Debug, Default, Eq)]
 pub struct FileId(pub u32);
 
 /// Spans are provenance, not content: two values read from different places are still equal.
@@ -18,7 +18,7 @@ impl PartialEq for FileId {
 }
 
 /// A byte range in one source file.
-#[derive(Clone, Copy, Debug, Default, Eq, Hash, Ord, PartialOrd)]
+#[derive(Clone, Copy, Debug, Default, Eq)]
 pub struct Span {
     /// The file the bytes are in.
     pub file: FileId,
@@ -126,8 +126,11 @@ impl SourceMap {
 
     /// Adds a file and returns its id.
     pub fn add(&mut self, name: impl Into<String>, path: Option<&Path>, text: String) -> FileId {
-        self.files
-            .push(SourceFile::new(name.into(), path.map(Path::to_path_buf), text));
+        self.files.push(SourceFile::new(
+            name.into(),
+            path.map(Path::to_path_buf),
+            text,
+        ));
         FileId(self.files.len() as u32 - 1)
     }
 

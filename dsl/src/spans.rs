@@ -19,6 +19,8 @@ pub struct SpanIndex {
     map: BTreeMap<String, Span>,
     /// Span of the whole document (fallback).
     pub root: Span,
+    /// Keys that appear twice in one mapping: (path, span of the second occurrence).
+    pub duplicates: Vec<(String, Span)>,
 }
 
 impl SpanIndex {
@@ -34,6 +36,7 @@ impl SpanIndex {
             index: SpanIndex {
                 map: BTreeMap::new(),
                 root: Span::new(file, 0, text.len().min(1)),
+                duplicates: Vec::new(),
             },
         };
         let mut parser = Parser::new_from_str(text);
@@ -50,14 +53,17 @@ impl SpanIndex {
             }
             match p.rfind(['.', '[']) {
                 Some(i) => p.truncate(i),
-                None => return self.map.get("").copied().unwrap_or(self.root),
+                None => return self.root,
             }
         }
     }
 
     /// Span of the key at `path` (falls back to the value's span).
     pub fn key(&self, path: &str) -> Span {
-        self.map.get(&format!("{path}#key")).copied().unwrap_or_else(|| self.get(path))
+        self.map
+            .get(&format!("{path}#key"))
+            .copied()
+            .unwrap_or_else(|| self.get(path))
     }
 
     /// Whether a value is recorded at exactly `path`.
@@ -88,7 +94,10 @@ impl CharOffsets {
         } else {
             let mut bytes: Vec<usize> = text.char_indices().map(|(i, _)| i).collect();
             bytes.push(text.len());
-            CharOffsets { ascii: false, bytes }
+            CharOffsets {
+                ascii: false,
+                bytes,
+            }
         }
     }
     fn byte(&self, char_index: usize, len: usize) -> usize {
@@ -128,12 +137,14 @@ impl Builder<'_> {
     }
 
     fn record(&mut self, path: &str, start: usize, len: usize) {
-        if self.stack.len() > MAX_DEPTH {
+        if self.stack.len() > MAX_DEPTH || path.is_empty() {
             return;
         }
         let s = self.offsets.byte(start, self.text.len());
         let e = self.offsets.byte(start + len.max(1), self.text.len());
-        self.index.map.insert(path.to_string(), Span::new(self.file, s, e));
+        self.index
+            .map
+            .insert(path.to_string(), Span::new(self.file, s, e));
     }
 }
 
@@ -161,6 +172,15 @@ impl MarkedEventReceiver for Builder<'_> {
                         _ => String::new(),
                     };
                     let key_path = format!("{}#key", join(&parent, &value));
+                    if self.index.map.contains_key(&key_path) && self.stack.len() <= MAX_DEPTH {
+                        let s = self.offsets.byte(mark.index(), self.text.len());
+                        let e = self
+                            .offsets
+                            .byte(mark.index() + len.max(1), self.text.len());
+                        self.index
+                            .duplicates
+                            .push((join(&parent, &value), Span::new(self.file, s, e)));
+                    }
                     self.record(&key_path, mark.index(), len);
                     if let Some(Frame::Map { key, .. }) = self.stack.last_mut() {
                         *key = Some(value);

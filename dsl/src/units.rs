@@ -61,7 +61,7 @@ impl Dim {
     pub const ANGULAR_VELOCITY: Dim = Dim::new(0, 0, -1, 1);
 
     /// Product of two dimensions.
-    pub fn mul(self, o: Dim) -> Dim {
+    pub fn times(self, o: Dim) -> Dim {
         Dim::new(
             self.mass.saturating_add(o.mass),
             self.length.saturating_add(o.length),
@@ -71,8 +71,8 @@ impl Dim {
     }
 
     /// Quotient of two dimensions.
-    pub fn div(self, o: Dim) -> Dim {
-        self.mul(o.powi(-1))
+    pub fn per(self, o: Dim) -> Dim {
+        self.times(o.powi(-1))
     }
 
     /// Integer power.
@@ -94,7 +94,12 @@ impl Dim {
         }
         let mut num = Vec::new();
         let mut den = Vec::new();
-        for (e, u) in [(self.mass, "kg"), (self.length, "m"), (self.time, "s"), (self.angle, "rad")] {
+        for (e, u) in [
+            (self.mass, "kg"),
+            (self.length, "m"),
+            (self.time, "s"),
+            (self.angle, "rad"),
+        ] {
             match e {
                 0 => {}
                 1 => num.push(u.to_string()),
@@ -103,7 +108,11 @@ impl Dim {
                 e => den.push(format!("{u}^{}", -e)),
             }
         }
-        let n = if num.is_empty() { "1".to_string() } else { num.join("*") };
+        let n = if num.is_empty() {
+            "1".to_string()
+        } else {
+            num.join("*")
+        };
         if den.is_empty() {
             n
         } else {

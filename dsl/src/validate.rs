@@ -24,7 +24,9 @@
 //! 9. Formulas parse, every signal exists for this robot and controller, units agree.
 //! 10. Models, plant modes, controller kinds and roles are known words.
 
-use crate::controllers::{ApfParams, Controller, FusionParams, ResolverParams, SngParams, ThmmParams};
+use crate::controllers::{
+    ApfParams, Controller, FusionParams, ResolverParams, SngParams, ThmmParams,
+};
 use crate::diag::{Diagnostic, ErrorKind};
 use crate::formula::{Formula, ScenarioVocabulary, parse_formula};
 use crate::model::*;
@@ -208,18 +210,30 @@ impl Cx<'_> {
                 }
             };
         };
-        let placeholder = Num::fixed(field.default.unwrap_or(field.hi.min(1.0).max(field.lo)), field.dim, span);
+        let placeholder = Num::fixed(
+            field.default.unwrap_or(field.hi.min(1.0).max(field.lo)),
+            field.dim,
+            span,
+        );
         let (text, offset) = match raw {
             Scalar::Number(v) => {
                 if !v.is_finite() {
                     self.push(
-                        Diagnostic::new(ErrorKind::NotFinite, span, format!("{what} is {v}, not a finite number"))
-                            .help("every value must be finite"),
+                        Diagnostic::new(
+                            ErrorKind::NotFinite,
+                            span,
+                            format!("{what} is {v}, not a finite number"),
+                        )
+                        .help("every value must be finite"),
                     );
                     return placeholder;
                 }
                 let n = Num::fixed(*v, field.dim, span);
-                return if self.check_range(&n, field, what, span) { n } else { placeholder };
+                return if self.check_range(&n, field, what, span) {
+                    n
+                } else {
+                    placeholder
+                };
             }
             Scalar::Text(t) => (t.as_str(), quote_offset(self, path)),
         };
@@ -232,14 +246,24 @@ impl Cx<'_> {
         };
         let num = match syn {
             ScalarSyntax::Quantity(q) => {
-                if !self.check_dim(q.dim, field, what, span.sub(offset + q.start, q.end - q.start)) {
+                if !self.check_dim(
+                    q.dim,
+                    field,
+                    what,
+                    span.sub(offset + q.start, q.end - q.start),
+                ) {
                     return placeholder;
                 }
                 Num::fixed(q.si, field.dim, span)
             }
             ScalarSyntax::Distribution { name, args } => {
                 for q in &args {
-                    if !self.check_dim(q.dim, field, what, span.sub(offset + q.start, q.end - q.start)) {
+                    if !self.check_dim(
+                        q.dim,
+                        field,
+                        what,
+                        span.sub(offset + q.start, q.end - q.start),
+                    ) {
                         return placeholder;
                     }
                 }
@@ -253,7 +277,11 @@ impl Cx<'_> {
                 }
             }
         };
-        if self.check_range(&num, field, what, span) { num } else { placeholder }
+        if self.check_range(&num, field, what, span) {
+            num
+        } else {
+            placeholder
+        }
     }
 
     fn check_dim(&mut self, found: Option<Dim>, field: &Field, what: &str, span: Span) -> bool {
@@ -263,7 +291,11 @@ impl Cx<'_> {
                     Diagnostic::new(
                         ErrorKind::WrongDimension,
                         span,
-                        format!("{what} must be {}, found {}", field.dim.describe(), d.describe()),
+                        format!(
+                            "{what} must be {}, found {}",
+                            field.dim.describe(),
+                            d.describe()
+                        ),
                     )
                     .expected(format!("a value in {}", display_unit(field.dim)))
                     .help(format!("write the value in {}", display_unit(field.dim))),
@@ -274,51 +306,112 @@ impl Cx<'_> {
         }
     }
 
-    fn distribution(&mut self, name: &str, args: &[crate::parse::Quantity], field: &Field, what: &str, span: Span) -> Option<Dist> {
+    fn distribution(
+        &mut self,
+        name: &str,
+        args: &[crate::parse::Quantity],
+        field: &Field,
+        what: &str,
+        span: Span,
+    ) -> Option<Dist> {
         let bad = |cx: &mut Self, msg: String, help: &str| {
             cx.push(Diagnostic::new(ErrorKind::BadDistribution, span, msg).help(help.to_string()));
             None
         };
         let v: Vec<f64> = args.iter().map(|q| q.si).collect();
+        let q = |x: f64| fmt_quantity(x, field.dim);
         let d = match (name, v.len()) {
             ("uniform", 2) => {
-                if !(v[0] <= v[1]) {
-                    return bad(self, format!("uniform({}, {}) has low > high", v[0], v[1]), "write the smaller bound first");
+                if v[0] > v[1] {
+                    return bad(
+                        self,
+                        format!("uniform({}, {}) has low > high", q(v[0]), q(v[1])),
+                        "write the smaller bound first",
+                    );
                 }
                 Dist::Uniform { lo: v[0], hi: v[1] }
             }
             ("normal", 2) => {
-                if !(v[1] > 0.0) {
-                    return bad(self, format!("normal({}, {}) needs sigma > 0", v[0], v[1]), "give a positive standard deviation");
+                if v[1] <= 0.0 {
+                    return bad(
+                        self,
+                        format!("normal({}, {}) needs sigma > 0", q(v[0]), q(v[1])),
+                        "give a positive standard deviation",
+                    );
                 }
-                Dist::Normal { mu: v[0], sigma: v[1] }
+                Dist::Normal {
+                    mu: v[0],
+                    sigma: v[1],
+                }
             }
             ("choice", n) if (1..=MAX_LIST).contains(&n) => Dist::Choice(v.clone()),
-            ("choice", _) => return bad(self, "choice(…) needs between 1 and 1000 values".into(), "list the values"),
+            ("choice", _) => {
+                return bad(
+                    self,
+                    "choice(…) needs between 1 and 1000 values".into(),
+                    "list the values",
+                );
+            }
             ("grid", 3) => {
                 let n = v[2];
                 if args[2].dim.is_some() || !(2.0..=10_000.0).contains(&n) || n.fract() != 0.0 {
-                    return bad(self, format!("grid(lo, hi, n) needs a plain integer 2 ≤ n ≤ 10000, found {n}"), "e.g. grid(10 N, 40 N, 4)");
+                    return bad(
+                        self,
+                        format!("grid(lo, hi, n) needs a plain integer 2 ≤ n ≤ 10000, found {n}"),
+                        "e.g. grid(10 N, 40 N, 4)",
+                    );
                 }
-                if !(v[0] <= v[1]) {
-                    return bad(self, format!("grid({}, {}, n) has low > high", v[0], v[1]), "write the smaller bound first");
+                if v[0] > v[1] {
+                    return bad(
+                        self,
+                        format!("grid({}, {}, n) has low > high", q(v[0]), q(v[1])),
+                        "write the smaller bound first",
+                    );
                 }
-                Dist::Grid { lo: v[0], hi: v[1], n: n as u32 }
+                Dist::Grid {
+                    lo: v[0],
+                    hi: v[1],
+                    n: n as u32,
+                }
             }
-            ("uniform" | "normal", _) => return bad(self, format!("{name} takes two arguments"), "e.g. uniform(100 ms, 300 ms)"),
-            ("grid", _) => return bad(self, "grid takes three arguments (lo, hi, n)".into(), "e.g. grid(10 N, 40 N, 4)"),
-            _ => return bad(self, format!("unknown distribution `{name}`"), "use uniform, normal, choice or grid"),
+            ("uniform" | "normal", _) => {
+                return bad(
+                    self,
+                    format!("{name} takes two arguments"),
+                    "e.g. uniform(100 ms, 300 ms)",
+                );
+            }
+            ("grid", _) => {
+                return bad(
+                    self,
+                    "grid takes three arguments (lo, hi, n)".into(),
+                    "e.g. grid(10 N, 40 N, 4)",
+                );
+            }
+            _ => {
+                return bad(
+                    self,
+                    format!("unknown distribution `{name}`"),
+                    "use uniform, normal, choice or grid",
+                );
+            }
         };
         if field.integer {
             let ok = match &d {
                 Dist::Choice(v) => v.iter().all(|x| x.fract() == 0.0),
-                Dist::Grid { .. } => (0..d.discrete_len()).all(|i| d.discrete_value(i).fract() == 0.0),
+                Dist::Grid { .. } => {
+                    (0..d.discrete_len()).all(|i| d.discrete_value(i).fract() == 0.0)
+                }
                 _ => false,
             };
             if !ok {
                 self.push(
-                    Diagnostic::new(ErrorKind::BadDistribution, span, format!("{what} is a whole number"))
-                        .help("use choice(…) or grid(…) with integer points"),
+                    Diagnostic::new(
+                        ErrorKind::BadDistribution,
+                        span,
+                        format!("{what} is a whole number"),
+                    )
+                    .help("use choice(…) or grid(…) with integer points"),
                 );
                 return None;
             }
@@ -331,35 +424,67 @@ impl Cx<'_> {
             Param::Fixed(v) => (*v, *v),
             Param::Dist(d) => d.support(),
         };
-        let lo_ok = if field.lo_open { lo > field.lo } else { lo >= field.lo };
+        let lo_ok = if field.lo_open {
+            lo > field.lo
+        } else {
+            lo >= field.lo
+        };
         let ok = lo_ok && hi <= field.hi;
         if !ok {
             let unit = display_unit(field.dim);
             let open = if field.lo_open { "(" } else { "[" };
-            let range = format!("{open}{}, {}] {unit}", field.lo, field.hi);
-            let found = if lo == hi { format!("{lo} {unit}") } else { format!("values from {lo} to {hi} {unit}") };
+            let range = format!("{open}{}, {}] {unit}", fmt_num(field.lo), fmt_num(field.hi));
+            let found = if lo == hi {
+                fmt_quantity(lo, field.dim)
+            } else {
+                format!(
+                    "values from {} to {}",
+                    fmt_num(lo),
+                    fmt_quantity(hi, field.dim)
+                )
+            };
             let limit_kind = if field.lo <= 0.0 && field.lo_open && lo <= 0.0 {
                 "must be positive"
             } else {
                 "is out of range"
             };
             self.push(
-                Diagnostic::new(ErrorKind::OutOfRange, span, format!("{what} {limit_kind}: {found}"))
-                    .expected(format!("a value in {range}")),
+                Diagnostic::new(
+                    ErrorKind::OutOfRange,
+                    span,
+                    format!("{what} {limit_kind}: {found}"),
+                )
+                .expected(format!("a value in {range}")),
             );
             return false;
         }
-        if field.integer && let Param::Fixed(v) = n.param && v.fract() != 0.0 {
-            self.push(Diagnostic::new(ErrorKind::OutOfRange, span, format!("{what} must be a whole number, found {v}")));
+        if field.integer
+            && let Param::Fixed(v) = n.param
+            && v.fract() != 0.0
+        {
+            self.push(Diagnostic::new(
+                ErrorKind::OutOfRange,
+                span,
+                format!("{what} must be a whole number, found {}", fmt_num(v)),
+            ));
             return false;
         }
         true
     }
 
-    fn vec3(&mut self, path: &str, raw: Option<&raw::Vec3>, field: &Field, what: &str, default: [f64; 3]) -> Vec3 {
+    fn vec3(
+        &mut self,
+        path: &str,
+        raw: Option<&raw::Vec3>,
+        field: &Field,
+        what: &str,
+        default: [f64; 3],
+    ) -> Vec3 {
         let span = self.span(path);
         match raw {
-            Some(v) => [0, 1, 2].map(|i| self.num(&format!("{path}[{i}]"), Some(&v[i]), field, what)),
+            Some(v) => {
+                [0, 1, 2].map(|i| self.num(&format!("{path}[{i}]"), Some(&v[i]), field, what))
+            }
             None => default.map(|d| Num::fixed(d, field.dim, span)),
         }
     }
@@ -379,14 +504,22 @@ impl Cx<'_> {
         };
         let check = |cx: &mut Self, n: &str, r: &std::ops::Range<usize>| {
             if !defined.iter().any(|d| d == n) {
-                let d = Diagnostic::new(ErrorKind::UndefinedName, span.sub(offset + r.start, r.len()), format!("{what} `{n}` is not defined"))
-                    .expected(if defined.is_empty() {
-                        "a name defined under environment.targets (there are none)".to_string()
-                    } else {
-                        format!("one of {}", defined.join(", "))
-                    });
+                let d = Diagnostic::new(
+                    ErrorKind::UndefinedName,
+                    span.sub(offset + r.start, r.len()),
+                    format!("{what} `{n}` is not defined"),
+                )
+                .expected(if defined.is_empty() {
+                    "a name defined under environment.targets (there are none)".to_string()
+                } else {
+                    format!("one of {}", defined.join(", "))
+                });
                 let d = d.suggest(n, defined.iter().map(String::as_str));
-                cx.push(if d.help.is_none() { d.help("define it under environment.targets") } else { d });
+                cx.push(if d.help.is_none() {
+                    d.help("define it under environment.targets")
+                } else {
+                    d
+                });
             }
         };
         match syn {
@@ -423,12 +556,21 @@ impl Cx<'_> {
     fn ident(&mut self, path: &str, name: &str, what: &str) {
         let ok = !name.is_empty()
             && name.len() <= 64
-            && name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+            && name
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
         if !ok {
             self.push(
-                Diagnostic::new(ErrorKind::Syntax, self.span(path), format!("{what} `{name}` is not a valid name"))
-                    .expected("1–64 letters, digits, `_` or `-`, starting with a letter"),
+                Diagnostic::new(
+                    ErrorKind::Syntax,
+                    self.span(path),
+                    format!("{what} `{name}` is not a valid name"),
+                )
+                .expected("1–64 letters, digits, `_` or `-`, starting with a letter"),
             );
         }
     }
@@ -436,16 +578,42 @@ impl Cx<'_> {
     fn list_limit(&mut self, path: &str, len: usize, what: &str) {
         if len > MAX_LIST {
             self.push(
-                Diagnostic::new(ErrorKind::Limit, self.span(path), format!("{len} {what} is more than the limit of {MAX_LIST}"))
-                    .help("split the scenario"),
+                Diagnostic::new(
+                    ErrorKind::Limit,
+                    self.span(path),
+                    format!("{len} {what} is more than the limit of {MAX_LIST}"),
+                )
+                .help("split the scenario"),
             );
         }
     }
 }
 
+/// A number for a message: plain for ordinary magnitudes, scientific for huge or tiny ones.
+pub fn fmt_num(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-4) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// A quantity for a message, in the SI unit of its dimension.
+pub fn fmt_quantity(v: f64, d: Dim) -> String {
+    if d == Dim::NONE {
+        fmt_num(v)
+    } else {
+        format!("{} {}", fmt_num(v), d.si_unit())
+    }
+}
+
 /// The SI unit written for a dimension, or "a plain number".
 fn display_unit(d: Dim) -> String {
-    if d == Dim::NONE { "plain numbers".into() } else { d.si_unit() }
+    if d == Dim::NONE {
+        "plain numbers".into()
+    } else {
+        d.si_unit()
+    }
 }
 
 /// 1 when the scalar at `path` is written quoted (its text starts one byte into the span).
@@ -454,14 +622,29 @@ fn quote_offset(cx: &Cx, path: &str) -> usize {
         return 0;
     }
     let s = cx.spans.get(path);
-    match cx.sources.get(s.file).and_then(|f| f.text.as_bytes().get(s.start as usize)) {
+    match cx
+        .sources
+        .get(s.file)
+        .and_then(|f| f.text.as_bytes().get(s.start as usize))
+    {
         Some(b'"') | Some(b'\'') => 1,
         _ => 0,
     }
 }
 
-fn shape(cx: &mut Cx, path: &str, box_: &Option<raw::Vec3>, sphere: &Option<Scalar>, cyl: &Option<raw::RawRound>, cap: &Option<raw::RawRound>, what: &str) -> Shape {
-    let count = box_.is_some() as usize + sphere.is_some() as usize + cyl.is_some() as usize + cap.is_some() as usize;
+fn shape(
+    cx: &mut Cx,
+    path: &str,
+    box_: &Option<raw::Vec3>,
+    sphere: &Option<Scalar>,
+    cyl: &Option<raw::RawRound>,
+    cap: &Option<raw::RawRound>,
+    what: &str,
+) -> Shape {
+    let count = box_.is_some() as usize
+        + sphere.is_some() as usize
+        + cyl.is_some() as usize
+        + cap.is_some() as usize;
     if count != 1 {
         cx.push(
             Diagnostic::new(
@@ -473,15 +656,36 @@ fn shape(cx: &mut Cx, path: &str, box_: &Option<raw::Vec3>, sphere: &Option<Scal
         );
     }
     if let Some(b) = box_ {
-        return Shape::Box(cx.vec3(&format!("{path}.box"), Some(b), &SIZE, &format!("{what}'s box size"), [0.0; 3]));
+        return Shape::Box(cx.vec3(
+            &format!("{path}.box"),
+            Some(b),
+            &SIZE,
+            &format!("{what}'s box size"),
+            [0.0; 3],
+        ));
     }
     if let Some(r) = sphere {
-        return Shape::Sphere(cx.num(&format!("{path}.sphere"), Some(r), &SIZE, &format!("{what}'s sphere radius")));
+        return Shape::Sphere(cx.num(
+            &format!("{path}.sphere"),
+            Some(r),
+            &SIZE,
+            &format!("{what}'s sphere radius"),
+        ));
     }
     let round = |cx: &mut Cx, key: &str, r: &raw::RawRound| {
         (
-            cx.num(&format!("{path}.{key}.radius"), Some(&r.radius), &SIZE, &format!("{what}'s {key} radius")),
-            cx.num(&format!("{path}.{key}.height"), Some(&r.height), &SIZE, &format!("{what}'s {key} height")),
+            cx.num(
+                &format!("{path}.{key}.radius"),
+                Some(&r.radius),
+                &SIZE,
+                &format!("{what}'s {key} radius"),
+            ),
+            cx.num(
+                &format!("{path}.{key}.height"),
+                Some(&r.height),
+                &SIZE,
+                &format!("{what}'s {key} height"),
+            ),
         )
     };
     if let Some(c) = cyl {
@@ -508,9 +712,13 @@ fn grasp(cx: &mut Cx, path: &str, g: &raw::RawGrasp, object: &Object, what: &str
             },
             None => {
                 let names: Vec<&str> = object.grasps.iter().map(|(k, _)| k.as_str()).collect();
-                let d = Diagnostic::new(ErrorKind::UndefinedName, cx.span(path), format!("grasp `{n}` is not defined"))
-                    .expected("a point [x, y, z] in the object frame or a name from object.grasps")
-                    .suggest(n, names);
+                let d = Diagnostic::new(
+                    ErrorKind::UndefinedName,
+                    cx.span(path),
+                    format!("grasp `{n}` is not defined"),
+                )
+                .expected("a point [x, y, z] in the object frame or a name from object.grasps")
+                .suggest(n, names);
                 cx.push(d);
                 Grasp {
                     name: Some(n.clone()),
@@ -522,19 +730,36 @@ fn grasp(cx: &mut Cx, path: &str, g: &raw::RawGrasp, object: &Object, what: &str
 }
 
 /// Validates a raw scenario (rules 1–10 of this module).
-pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::source::SourceMap) -> Result<Scenario, Vec<Diagnostic>> {
-    let mut cx = Cx { spans, sources, diags: Vec::new() };
+pub(crate) fn validate(
+    raw: &RawScenario,
+    spans: &SpanIndex,
+    sources: &crate::source::SourceMap,
+) -> Result<Scenario, Vec<Diagnostic>> {
+    let mut cx = Cx {
+        spans,
+        sources,
+        diags: Vec::new(),
+    };
 
     // 1. id
     let id = raw.scenario.clone();
     let id_ok = !id.is_empty()
         && id.len() <= 64
-        && id.chars().next().is_some_and(|c| c.is_ascii_lowercase() || c.is_ascii_digit())
-        && id.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-' || c == '_');
+        && id
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_lowercase() || c.is_ascii_digit())
+        && id
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-' || c == '_');
     if !id_ok {
         cx.push(
-            Diagnostic::new(ErrorKind::Syntax, cx.span("scenario"), format!("scenario id `{id}` is not valid"))
-                .expected("1–64 characters of a-z, 0-9, `-` or `_`"),
+            Diagnostic::new(
+                ErrorKind::Syntax,
+                cx.span("scenario"),
+                format!("scenario id `{id}` is not valid"),
+            )
+            .expected("1–64 characters of a-z, 0-9, `-` or `_`"),
         );
     }
 
@@ -545,16 +770,26 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
         Param::Dist(d) => d.support().1,
     };
     let ticks = max(&duration) * max(&rate);
-    if !(ticks <= MAX_TICKS) {
+    if ticks.is_nan() || ticks > MAX_TICKS {
         cx.push(
-            Diagnostic::new(ErrorKind::Limit, cx.span("duration"), format!("duration × rate is {ticks:.3e} ticks, above the limit of {MAX_TICKS:.0e}"))
-                .help("shorten the duration or lower the rate"),
+            Diagnostic::new(
+                ErrorKind::Limit,
+                cx.span("duration"),
+                format!("duration × rate is {ticks:.3e} ticks, above the limit of {MAX_TICKS:.0e}"),
+            )
+            .help("shorten the duration or lower the rate"),
         );
     }
 
     // Environment.
     let env = &raw.environment;
-    let gravity = cx.vec3("environment.gravity", env.gravity.as_ref(), &GRAVITY, "gravity", [0.0, 0.0, -9.81]);
+    let gravity = cx.vec3(
+        "environment.gravity",
+        env.gravity.as_ref(),
+        &GRAVITY,
+        "gravity",
+        [0.0, 0.0, -9.81],
+    );
     cx.list_limit("environment.obstacles", env.obstacles.len(), "obstacles");
     cx.list_limit("environment.targets", env.targets.len(), "targets");
     let mut obstacles = Vec::new();
@@ -563,11 +798,35 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
         let p = format!("environment.obstacles[{i}]");
         cx.ident(&format!("{p}.name"), &o.name, "obstacle name");
         if !names.insert(o.name.clone()) {
-            cx.push(Diagnostic::new(ErrorKind::Duplicate, cx.span(&format!("{p}.name")), format!("obstacle `{}` is defined twice", o.name)));
+            cx.push(Diagnostic::new(
+                ErrorKind::Duplicate,
+                cx.span(&format!("{p}.name")),
+                format!("obstacle `{}` is defined twice", o.name),
+            ));
         }
-        let shape = shape(&mut cx, &p, &o.box_, &o.sphere, &o.cylinder, &o.capsule, &format!("obstacle `{}`", o.name));
-        let at = cx.vec3(&format!("{p}.at"), Some(&o.at), &POSITION, "obstacle position", [0.0; 3]);
-        let rotation = cx.vec3(&format!("{p}.rotation"), o.rotation.as_ref(), &ANGLE, "obstacle rotation", [0.0; 3]);
+        let shape = shape(
+            &mut cx,
+            &p,
+            &o.box_,
+            &o.sphere,
+            &o.cylinder,
+            &o.capsule,
+            &format!("obstacle `{}`", o.name),
+        );
+        let at = cx.vec3(
+            &format!("{p}.at"),
+            Some(&o.at),
+            &POSITION,
+            "obstacle position",
+            [0.0; 3],
+        );
+        let rotation = cx.vec3(
+            &format!("{p}.rotation"),
+            o.rotation.as_ref(),
+            &ANGLE,
+            "obstacle rotation",
+            [0.0; 3],
+        );
         obstacles.push(Obstacle {
             name: o.name.clone(),
             shape,
@@ -579,16 +838,28 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
     let mut targets = Vec::new();
     for (name, at) in env.targets.iter().take(MAX_LIST) {
         let p = format!("environment.targets.{name}");
-        if !(name.chars().next().is_some_and(|c| c.is_ascii_alphabetic()) && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && name.len() <= 64)
+        if !(name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            && name.len() <= 64)
             || crate::signals::BODIES.iter().any(|(b, _)| b == name)
         {
             cx.push(
-                Diagnostic::new(ErrorKind::Syntax, cx.spans.key(&p), format!("target name `{name}` is not valid"))
-                    .expected("letters, digits and `_`, starting with a letter, and not a body name (object)"),
+                Diagnostic::new(
+                    ErrorKind::Syntax,
+                    cx.spans.key(&p),
+                    format!("target name `{name}` is not valid"),
+                )
+                .expected(
+                    "letters, digits and `_`, starting with a letter, and not a body name (object)",
+                ),
             );
         }
         if names.contains(name) {
-            cx.push(Diagnostic::new(ErrorKind::Duplicate, cx.spans.key(&p), format!("`{name}` names both an obstacle and a target")));
+            cx.push(Diagnostic::new(
+                ErrorKind::Duplicate,
+                cx.spans.key(&p),
+                format!("`{name}` names both an obstacle and a target"),
+            ));
         }
         targets.push(Target {
             name: name.clone(),
@@ -599,16 +870,39 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
 
     // Object.
     let o = &raw.object;
-    let oshape = shape(&mut cx, "object", &o.box_, &o.sphere, &o.cylinder, &o.capsule, "the object");
+    let oshape = shape(
+        &mut cx,
+        "object",
+        &o.box_,
+        &o.sphere,
+        &o.cylinder,
+        &o.capsule,
+        "the object",
+    );
     let mass = cx.num("object.mass", Some(&o.mass), &MASS, "the object's mass");
-    let oat = cx.vec3("object.at", Some(&o.at), &POSITION, "object position", [0.0; 3]);
-    let orot = cx.vec3("object.rotation", o.rotation.as_ref(), &ANGLE, "object rotation", [0.0; 3]);
+    let oat = cx.vec3(
+        "object.at",
+        Some(&o.at),
+        &POSITION,
+        "object position",
+        [0.0; 3],
+    );
+    let orot = cx.vec3(
+        "object.rotation",
+        o.rotation.as_ref(),
+        &ANGLE,
+        "object rotation",
+        [0.0; 3],
+    );
     cx.list_limit("object.grasps", o.grasps.len(), "grasps");
     let mut grasps = Vec::new();
     for (name, p) in o.grasps.iter().take(MAX_LIST) {
         let path = format!("object.grasps.{name}");
         cx.ident(&path, name, "grasp name");
-        grasps.push((name.clone(), cx.vec3(&path, Some(p), &POSITION, "grasp point", [0.0; 3])));
+        grasps.push((
+            name.clone(),
+            cx.vec3(&path, Some(p), &POSITION, "grasp point", [0.0; 3]),
+        ));
     }
     let object = Object {
         shape: oshape,
@@ -629,27 +923,80 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
     // Human.
     let h = &raw.partners.human;
     if h.model != "intent-driven" {
-        let d = Diagnostic::new(ErrorKind::UnknownVariant, cx.span("partners.human.model"), format!("unknown human model `{}`", h.model))
-            .expected("intent-driven")
-            .suggest(&h.model, ["intent-driven"]);
-        cx.push(d);
+        let d = Diagnostic::new(
+            ErrorKind::UnknownVariant,
+            cx.span("partners.human.model"),
+            format!("unknown human model `{}`", h.model),
+        )
+        .expected("intent-driven")
+        .suggest(&h.model, ["intent-driven"]);
+        cx.push(if d.help.is_none() {
+            d.help("this build has one human model: intent-driven")
+        } else {
+            d
+        });
     }
-    let hgrasp = grasp(&mut cx, "partners.human.grasp", &h.grasp, &object, "human grasp");
+    let hgrasp = grasp(
+        &mut cx,
+        "partners.human.grasp",
+        &h.grasp,
+        &object,
+        "human grasp",
+    );
     let hp = "partners.human";
     let noise = h.noise.as_ref();
     let human_fields = (
-        cx.num(&format!("{hp}.stiffness"), h.stiffness.as_ref(), &HUMAN_STIFFNESS, "the human's grip stiffness"),
-        cx.num(&format!("{hp}.damping"), h.damping.as_ref(), &HUMAN_DAMPING, "the human's grip damping"),
-        cx.num(&format!("{hp}.reaction_delay"), h.reaction_delay.as_ref(), &REACTION_DELAY, "the reaction delay"),
-        cx.num(&format!("{hp}.max_force"), h.max_force.as_ref(), &HUMAN_MAX_FORCE, "the human's force limit"),
-        cx.num(&format!("{hp}.speed"), h.speed.as_ref(), &HUMAN_SPEED, "the human's speed"),
-        cx.num(&format!("{hp}.noise.force"), noise.and_then(|n| n.force.as_ref()), &NOISE_FORCE, "the noise level"),
-        cx.num(&format!("{hp}.noise.time_constant"), noise.and_then(|n| n.time_constant.as_ref()), &NOISE_TIME, "the noise time constant"),
+        cx.num(
+            &format!("{hp}.stiffness"),
+            h.stiffness.as_ref(),
+            &HUMAN_STIFFNESS,
+            "the human's grip stiffness",
+        ),
+        cx.num(
+            &format!("{hp}.damping"),
+            h.damping.as_ref(),
+            &HUMAN_DAMPING,
+            "the human's grip damping",
+        ),
+        cx.num(
+            &format!("{hp}.reaction_delay"),
+            h.reaction_delay.as_ref(),
+            &REACTION_DELAY,
+            "the reaction delay",
+        ),
+        cx.num(
+            &format!("{hp}.max_force"),
+            h.max_force.as_ref(),
+            &HUMAN_MAX_FORCE,
+            "the human's force limit",
+        ),
+        cx.num(
+            &format!("{hp}.speed"),
+            h.speed.as_ref(),
+            &HUMAN_SPEED,
+            "the human's speed",
+        ),
+        cx.num(
+            &format!("{hp}.noise.force"),
+            noise.and_then(|n| n.force.as_ref()),
+            &NOISE_FORCE,
+            "the noise level",
+        ),
+        cx.num(
+            &format!("{hp}.noise.time_constant"),
+            noise.and_then(|n| n.time_constant.as_ref()),
+            &NOISE_TIME,
+            "the noise time constant",
+        ),
     );
     if h.intent.is_empty() {
         cx.push(
-            Diagnostic::new(ErrorKind::EmptyTimeline, cx.span("partners.human.intent"), "the human's intent timeline is empty")
-                .help("add an entry such as `- { at: 0 s, goal: B }`"),
+            Diagnostic::new(
+                ErrorKind::EmptyTimeline,
+                cx.span("partners.human.intent"),
+                "the human's intent timeline is empty",
+            )
+            .help("add an entry such as `- { at: 0 s, goal: B }`"),
         );
     }
     cx.list_limit("partners.human.intent", h.intent.len(), "intent entries");
@@ -660,7 +1007,8 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
             intent.push(entry);
         }
     }
-    let (stiffness, damping, reaction_delay, max_force, speed, noise_force, noise_time) = human_fields;
+    let (stiffness, damping, reaction_delay, max_force, speed, noise_force, noise_time) =
+        human_fields;
     let human = Human {
         model: HumanModel::IntentDriven,
         grasp: hgrasp,
@@ -679,43 +1027,96 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
     let model = match &r.model {
         raw::RawRobotModel::Named(n) if n == "cartesian" => RobotModel::Cartesian,
         raw::RawRobotModel::Named(n) => {
-            let d = Diagnostic::new(ErrorKind::UnknownVariant, cx.span(&format!("{rp}.model")), format!("unknown robot model `{n}`"))
-                .expected(format!("one of {}", ROBOT_MODELS.join(", ")))
-                .suggest(n, ROBOT_MODELS.iter().copied());
-            let d = if d.help.is_none() { d.help("articulated models (ur5, panda, wam, …) are not in this build yet") } else { d };
+            let d = Diagnostic::new(
+                ErrorKind::UnknownVariant,
+                cx.span(&format!("{rp}.model")),
+                format!("unknown robot model `{n}`"),
+            )
+            .expected(format!("one of {}", ROBOT_MODELS.join(", ")))
+            .suggest(n, ROBOT_MODELS.iter().copied());
+            let d = if d.help.is_none() {
+                d.help("articulated models (ur5, panda, wam, …) are not in this build yet")
+            } else {
+                d
+            };
             cx.push(d);
             RobotModel::Cartesian
         }
         raw::RawRobotModel::Urdf(u) => {
             cx.push(
-                Diagnostic::new(ErrorKind::UnknownVariant, cx.span(&format!("{rp}.model")), format!("URDF robots (`{}`) are not supported by this build", u.urdf))
-                    .expected(format!("one of {}", ROBOT_MODELS.join(", "))),
+                Diagnostic::new(
+                    ErrorKind::UnknownVariant,
+                    cx.span(&format!("{rp}.model")),
+                    format!("URDF robots (`{}`) are not supported by this build", u.urdf),
+                )
+                .expected(format!("one of {}", ROBOT_MODELS.join(", "))),
             );
             RobotModel::Cartesian
         }
     };
-    let rgrasp = grasp(&mut cx, &format!("{rp}.grasp"), &r.grasp, &object, "robot grasp");
-    let base = cx.vec3(&format!("{rp}.base"), r.base.as_ref(), &POSITION, "robot base", [0.0; 3]);
+    let rgrasp = grasp(
+        &mut cx,
+        &format!("{rp}.grasp"),
+        &r.grasp,
+        &object,
+        "robot grasp",
+    );
+    let base = cx.vec3(
+        &format!("{rp}.base"),
+        r.base.as_ref(),
+        &POSITION,
+        "robot base",
+        [0.0; 3],
+    );
     let plant = plant(&mut cx, r.plant.as_ref(), controller.is_s0());
     let lim = r.limits.clone().unwrap_or_default();
     let limits = Limits {
-        velocity: cx.num(&format!("{rp}.limits.velocity"), lim.velocity.as_ref(), &EE_VELOCITY, "the velocity limit"),
-        acceleration: cx.num(&format!("{rp}.limits.acceleration"), lim.acceleration.as_ref(), &EE_ACCELERATION, "the acceleration limit"),
-        workspace: cx.num(&format!("{rp}.limits.workspace"), lim.workspace.as_ref(), &WORKSPACE, "the workspace radius"),
+        velocity: cx.num(
+            &format!("{rp}.limits.velocity"),
+            lim.velocity.as_ref(),
+            &EE_VELOCITY,
+            "the velocity limit",
+        ),
+        acceleration: cx.num(
+            &format!("{rp}.limits.acceleration"),
+            lim.acceleration.as_ref(),
+            &EE_ACCELERATION,
+            "the acceleration limit",
+        ),
+        workspace: cx.num(
+            &format!("{rp}.limits.workspace"),
+            lim.workspace.as_ref(),
+            &WORKSPACE,
+            "the workspace radius",
+        ),
     };
-    let sensor_rate = cx.num(&format!("{rp}.sensor_rate"), r.sensor_rate.as_ref(), &SENSOR_RATE, "the sensor rate");
+    let sensor_rate = cx.num(
+        &format!("{rp}.sensor_rate"),
+        r.sensor_rate.as_ref(),
+        &SENSOR_RATE,
+        "the sensor rate",
+    );
     cx.list_limit(&format!("{rp}.roles"), r.roles.len(), "roles");
     let mut roles = Vec::new();
     for (i, e) in r.roles.iter().enumerate().take(MAX_LIST) {
         let p = format!("{rp}.roles[{i}]");
-        let at = cx.num(&format!("{p}.at"), Some(&e.at), &TIME_POINT, "the role switch time");
+        let at = cx.num(
+            &format!("{p}.at"),
+            Some(&e.at),
+            &TIME_POINT,
+            "the role switch time",
+        );
         let role = match e.role.as_str() {
             "follower" => Role::Follower,
             "proactive" => Role::Proactive,
             other => {
-                let d = Diagnostic::new(ErrorKind::UnknownVariant, cx.span(&format!("{p}.role")), format!("unknown role `{other}`"))
-                    .expected("follower or proactive")
-                    .suggest(other, crate::signals::ROLES.iter().copied());
+                let d = Diagnostic::new(
+                    ErrorKind::UnknownVariant,
+                    cx.span(&format!("{p}.role")),
+                    format!("unknown role `{other}`"),
+                )
+                .expected("follower or proactive")
+                .suggest(other, crate::signals::ROLES.iter().copied());
                 cx.push(d);
                 Role::Follower
             }
@@ -741,7 +1142,11 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
             let path = format!("{key}[{i}]");
             cx.ident(&format!("{path}.name"), &p.name, "property name");
             if !seen.insert(p.name.clone()) {
-                cx.push(Diagnostic::new(ErrorKind::Duplicate, cx.span(&format!("{path}.name")), format!("`{}` is defined twice", p.name)));
+                cx.push(Diagnostic::new(
+                    ErrorKind::Duplicate,
+                    cx.span(&format!("{path}.name")),
+                    format!("`{}` is defined twice", p.name),
+                ));
             }
             if let Some(f) = cx.formula(&format!("{path}.formula"), &p.formula, &vocab) {
                 out.push(Property {
@@ -769,7 +1174,11 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
         duration,
         rate,
         seed: raw.seed.unwrap_or(0),
-        environment: Environment { gravity, obstacles, targets },
+        environment: Environment {
+            gravity,
+            obstacles,
+            targets,
+        },
         object,
         human,
         robot,
@@ -778,20 +1187,37 @@ pub(crate) fn validate(raw: &RawScenario, spans: &SpanIndex, sources: &crate::so
     })
 }
 
-fn intent_entry(cx: &mut Cx, p: &str, e: &raw::RawIntent, targets: &[String], vocab: &ScenarioVocabulary) -> Option<IntentEntry> {
+fn intent_entry(
+    cx: &mut Cx,
+    p: &str,
+    e: &raw::RawIntent,
+    targets: &[String],
+    vocab: &ScenarioVocabulary,
+) -> Option<IntentEntry> {
     let span = cx.span(p);
     let triggers = e.at.is_some() as usize + e.when.is_some() as usize + e.after.is_some() as usize;
-    let actions = e.goal.is_some() as usize + e.park.is_some() as usize + e.release.is_some() as usize + e.hold.is_some() as usize;
+    let actions = e.goal.is_some() as usize
+        + e.park.is_some() as usize
+        + e.release.is_some() as usize
+        + e.hold.is_some() as usize;
     if triggers != 1 {
         cx.push(
-            Diagnostic::new(ErrorKind::WrongType, span, format!("an intent entry needs exactly one trigger, found {triggers}"))
-                .expected("one of at: TIME, when: \"CONDITION\", after: DELAY"),
+            Diagnostic::new(
+                ErrorKind::WrongType,
+                span,
+                format!("an intent entry needs exactly one trigger, found {triggers}"),
+            )
+            .expected("one of at: TIME, when: \"CONDITION\", after: DELAY"),
         );
     }
     if actions != 1 {
         cx.push(
-            Diagnostic::new(ErrorKind::WrongType, span, format!("an intent entry needs exactly one action, found {actions}"))
-                .expected("one of goal: TARGET, park: TARGET, release: true, hold: true"),
+            Diagnostic::new(
+                ErrorKind::WrongType,
+                span,
+                format!("an intent entry needs exactly one action, found {actions}"),
+            )
+            .expected("one of goal: TARGET, park: TARGET, release: true, hold: true"),
         );
     }
     if triggers != 1 || actions != 1 {
@@ -800,22 +1226,41 @@ fn intent_entry(cx: &mut Cx, p: &str, e: &raw::RawIntent, targets: &[String], vo
     let trigger = if let Some(at) = &e.at {
         Trigger::At(cx.num(&format!("{p}.at"), Some(at), &TIME_POINT, "the intent time"))
     } else if let Some(after) = &e.after {
-        Trigger::After(cx.num(&format!("{p}.after"), Some(after), &TIME_POINT, "the intent delay"))
+        Trigger::After(cx.num(
+            &format!("{p}.after"),
+            Some(after),
+            &TIME_POINT,
+            "the intent delay",
+        ))
     } else {
         let text = e.when.clone().unwrap_or_default();
         let f = cx.formula(&format!("{p}.when"), &text, vocab)?;
         if f.is_temporal() {
             cx.push(
-                Diagnostic::new(ErrorKind::WrongType, cx.span(&format!("{p}.when")), "a `when` condition is checked tick by tick and cannot use temporal operators")
-                    .help("write a state condition such as `dist(object, B) < 15 cm`"),
+                Diagnostic::new(
+                    ErrorKind::WrongType,
+                    cx.span(&format!("{p}.when")),
+                    "a `when` condition is checked tick by tick and cannot use temporal operators",
+                )
+                .help("write a state condition such as `dist(object, B) < 15 cm`"),
             );
             return None;
         }
-        Trigger::When { formula: f, source: text }
+        Trigger::When {
+            formula: f,
+            source: text,
+        }
     };
     let flag = |cx: &mut Cx, key: &str, v: bool| {
         if !v {
-            cx.push(Diagnostic::new(ErrorKind::WrongType, cx.span(&format!("{p}.{key}")), format!("`{key}: false` does nothing")).help(format!("write `{key}: true` or remove the entry")));
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::WrongType,
+                    cx.span(&format!("{p}.{key}")),
+                    format!("`{key}: false` does nothing"),
+                )
+                .help(format!("write `{key}: true` or remove the entry")),
+            );
         }
     };
     let action = if let Some(g) = &e.goal {
@@ -829,16 +1274,29 @@ fn intent_entry(cx: &mut Cx, p: &str, e: &raw::RawIntent, targets: &[String], vo
         flag(cx, "hold", e.hold.unwrap_or(true));
         Action::Hold
     };
-    Some(IntentEntry { trigger, action, span })
+    Some(IntentEntry {
+        trigger,
+        action,
+        span,
+    })
 }
 
 fn plant(cx: &mut Cx, raw: Option<&raw::RawPlant>, s0: bool) -> Plant {
     let p = "partners.robot.plant";
-    let mode = raw.map(|r| r.mode.as_str()).unwrap_or(if s0 { "virtual" } else { "admittance" });
+    let mode = raw
+        .map(|r| r.mode.as_str())
+        .unwrap_or(if s0 { "virtual" } else { "admittance" });
     let get = |f: fn(&raw::RawPlant) -> &Option<Scalar>| raw.and_then(|r| f(r).as_ref());
     let unused = |cx: &mut Cx, key: &str, present: bool, mode: &str| {
         if present {
-            cx.push(Diagnostic::new(ErrorKind::UnknownKey, cx.spans.key(&format!("{p}.{key}")), format!("`{key}` has no meaning for the {mode} plant")).help("remove it or change `mode`"));
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::UnknownKey,
+                    cx.spans.key(&format!("{p}.{key}")),
+                    format!("`{key}` has no meaning for the {mode} plant"),
+                )
+                .help("remove it or change `mode`"),
+            );
         }
     };
     match mode {
@@ -846,22 +1304,51 @@ fn plant(cx: &mut Cx, raw: Option<&raw::RawPlant>, s0: bool) -> Plant {
             unused(cx, "mass", get(|r| &r.mass).is_some(), mode);
             unused(cx, "damping", get(|r| &r.damping).is_some(), mode);
             Plant::Admittance {
-                gain: cx.num(&format!("{p}.gain"), get(|r| &r.gain), &ADMITTANCE_GAIN, "the admittance gain K_A"),
-                time_constant: cx.num(&format!("{p}.time_constant"), get(|r| &r.time_constant), &ADMITTANCE_TAU, "the admittance time constant τ_A"),
+                gain: cx.num(
+                    &format!("{p}.gain"),
+                    get(|r| &r.gain),
+                    &ADMITTANCE_GAIN,
+                    "the admittance gain K_A",
+                ),
+                time_constant: cx.num(
+                    &format!("{p}.time_constant"),
+                    get(|r| &r.time_constant),
+                    &ADMITTANCE_TAU,
+                    "the admittance time constant τ_A",
+                ),
             }
         }
         "virtual" => {
             unused(cx, "gain", get(|r| &r.gain).is_some(), mode);
-            unused(cx, "time_constant", get(|r| &r.time_constant).is_some(), mode);
+            unused(
+                cx,
+                "time_constant",
+                get(|r| &r.time_constant).is_some(),
+                mode,
+            );
             Plant::Virtual {
-                mass: cx.num(&format!("{p}.mass"), get(|r| &r.mass), &VIRTUAL_MASS, "the virtual mass M"),
-                damping: cx.num(&format!("{p}.damping"), get(|r| &r.damping), &VIRTUAL_DAMPING, "the virtual damping D"),
+                mass: cx.num(
+                    &format!("{p}.mass"),
+                    get(|r| &r.mass),
+                    &VIRTUAL_MASS,
+                    "the virtual mass M",
+                ),
+                damping: cx.num(
+                    &format!("{p}.damping"),
+                    get(|r| &r.damping),
+                    &VIRTUAL_DAMPING,
+                    "the virtual damping D",
+                ),
             }
         }
         other => {
-            let d = Diagnostic::new(ErrorKind::UnknownVariant, cx.span(&format!("{p}.mode")), format!("unknown plant mode `{other}`"))
-                .expected("admittance or virtual")
-                .suggest(other, ["admittance", "virtual"]);
+            let d = Diagnostic::new(
+                ErrorKind::UnknownVariant,
+                cx.span(&format!("{p}.mode")),
+                format!("unknown plant mode `{other}`"),
+            )
+            .expected("admittance or virtual")
+            .suggest(other, ["admittance", "virtual"]);
             cx.push(d);
             Plant::Admittance {
                 gain: Num::fixed(0.0167, Dim::ADMITTANCE, cx.span(p)),
@@ -871,23 +1358,69 @@ fn plant(cx: &mut Cx, raw: Option<&raw::RawPlant>, s0: bool) -> Plant {
     }
 }
 
-fn apf(cx: &mut Cx, p: &str, gain: &Option<Scalar>, catchment: &Option<Scalar>, start_ramp: &Option<Scalar>) -> ApfParams {
+fn apf(
+    cx: &mut Cx,
+    p: &str,
+    gain: &Option<Scalar>,
+    catchment: &Option<Scalar>,
+    start_ramp: &Option<Scalar>,
+) -> ApfParams {
     ApfParams {
         target: None,
-        gain: cx.num(&format!("{p}.gain"), gain.as_ref(), &APF_GAIN, "the APF gain ξ"),
-        catchment: cx.num(&format!("{p}.catchment"), catchment.as_ref(), &APF_CATCHMENT, "the catchment radius d_t"),
-        start_ramp: cx.num(&format!("{p}.start_ramp"), start_ramp.as_ref(), &APF_START_RAMP, "the start ramp radius d_s"),
+        gain: cx.num(
+            &format!("{p}.gain"),
+            gain.as_ref(),
+            &APF_GAIN,
+            "the APF gain ξ",
+        ),
+        catchment: cx.num(
+            &format!("{p}.catchment"),
+            catchment.as_ref(),
+            &APF_CATCHMENT,
+            "the catchment radius d_t",
+        ),
+        start_ramp: cx.num(
+            &format!("{p}.start_ramp"),
+            start_ramp.as_ref(),
+            &APF_START_RAMP,
+            "the start ramp radius d_s",
+        ),
     }
 }
 
 fn sng(cx: &mut Cx, p: &str, s: &raw::RawSng, targets: &[String]) -> SngParams {
     SngParams {
         goal: cx.name(&format!("{p}.goal"), &s.goal, targets, "goal"),
-        alpha: cx.num(&format!("{p}.alpha"), s.alpha.as_ref(), &SNG_ALPHA, "the coverage α"),
-        confidence: cx.num(&format!("{p}.confidence"), s.confidence.as_ref(), &SNG_CONFIDENCE, "the confidence Pc"),
-        speed: cx.num(&format!("{p}.speed"), s.speed.as_ref(), &SNG_SPEED, "the desired speed"),
-        gain: cx.num(&format!("{p}.gain"), s.gain.as_ref(), &SNG_GAIN, "the gain K_v"),
-        max_force: cx.num(&format!("{p}.max_force"), s.max_force.as_ref(), &SNG_MAX_FORCE, "the force limit u_max"),
+        alpha: cx.num(
+            &format!("{p}.alpha"),
+            s.alpha.as_ref(),
+            &SNG_ALPHA,
+            "the coverage α",
+        ),
+        confidence: cx.num(
+            &format!("{p}.confidence"),
+            s.confidence.as_ref(),
+            &SNG_CONFIDENCE,
+            "the confidence Pc",
+        ),
+        speed: cx.num(
+            &format!("{p}.speed"),
+            s.speed.as_ref(),
+            &SNG_SPEED,
+            "the desired speed",
+        ),
+        gain: cx.num(
+            &format!("{p}.gain"),
+            s.gain.as_ref(),
+            &SNG_GAIN,
+            "the gain K_v",
+        ),
+        max_force: cx.num(
+            &format!("{p}.max_force"),
+            s.max_force.as_ref(),
+            &SNG_MAX_FORCE,
+            "the force limit u_max",
+        ),
     }
 }
 
@@ -895,10 +1428,30 @@ fn thmm(cx: &mut Cx, p: &str, t: Option<&raw::RawThmm>) -> ThmmParams {
     let d = raw::RawThmm::default();
     let t = t.unwrap_or(&d);
     ThmmParams {
-        states: cx.num(&format!("{p}.states"), t.states.as_ref(), &THMM_STATES, "the number of states"),
-        lookahead: cx.num(&format!("{p}.lookahead"), t.lookahead.as_ref(), &THMM_LOOKAHEAD, "the look-ahead Δ"),
-        stiffness: cx.num(&format!("{p}.stiffness"), t.stiffness.as_ref(), &THMM_STIFFNESS, "the stiffness K_p"),
-        damping: cx.num(&format!("{p}.damping"), t.damping.as_ref(), &THMM_DAMPING, "the damping K_d"),
+        states: cx.num(
+            &format!("{p}.states"),
+            t.states.as_ref(),
+            &THMM_STATES,
+            "the number of states",
+        ),
+        lookahead: cx.num(
+            &format!("{p}.lookahead"),
+            t.lookahead.as_ref(),
+            &THMM_LOOKAHEAD,
+            "the look-ahead Δ",
+        ),
+        stiffness: cx.num(
+            &format!("{p}.stiffness"),
+            t.stiffness.as_ref(),
+            &THMM_STIFFNESS,
+            "the stiffness K_p",
+        ),
+        damping: cx.num(
+            &format!("{p}.damping"),
+            t.damping.as_ref(),
+            &THMM_DAMPING,
+            "the damping K_d",
+        ),
     }
 }
 
@@ -913,18 +1466,55 @@ fn controller(cx: &mut Cx, raw: &raw::RawController, targets: &[String]) -> Cont
         }
         raw::RawController::ConflictResolver(r) => Controller::ConflictResolver(ResolverParams {
             apf: apf(cx, p, &r.gain, &r.catchment, &r.start_ramp),
-            window: cx.num(&format!("{p}.window"), r.window.as_ref(), &SETTLE_WINDOW, "the settling window n"),
-            settle_threshold: cx.num(&format!("{p}.settle_threshold"), r.settle_threshold.as_ref(), &SETTLE_THRESHOLD, "the settling threshold θ_THR"),
-            force_gate: cx.num(&format!("{p}.force_gate"), r.force_gate.as_ref(), &FORCE_GATE, "the force gate"),
-            workspace_radius: cx.num(&format!("{p}.workspace_radius"), r.workspace_radius.as_ref(), &WORKSPACE_RADIUS, "the workspace radius R_ws"),
-            fade: cx.num(&format!("{p}.fade"), r.fade.as_ref(), &FADE, "the fade time"),
-            vote_window: cx.num(&format!("{p}.vote_window"), r.vote_window.as_ref(), &VOTE_WINDOW, "the voting window"),
-            vote_hop: cx.num(&format!("{p}.vote_hop"), r.vote_hop.as_ref(), &VOTE_HOP, "the voting hop"),
+            window: cx.num(
+                &format!("{p}.window"),
+                r.window.as_ref(),
+                &SETTLE_WINDOW,
+                "the settling window n",
+            ),
+            settle_threshold: cx.num(
+                &format!("{p}.settle_threshold"),
+                r.settle_threshold.as_ref(),
+                &SETTLE_THRESHOLD,
+                "the settling threshold θ_THR",
+            ),
+            force_gate: cx.num(
+                &format!("{p}.force_gate"),
+                r.force_gate.as_ref(),
+                &FORCE_GATE,
+                "the force gate",
+            ),
+            workspace_radius: cx.num(
+                &format!("{p}.workspace_radius"),
+                r.workspace_radius.as_ref(),
+                &WORKSPACE_RADIUS,
+                "the workspace radius R_ws",
+            ),
+            fade: cx.num(
+                &format!("{p}.fade"),
+                r.fade.as_ref(),
+                &FADE,
+                "the fade time",
+            ),
+            vote_window: cx.num(
+                &format!("{p}.vote_window"),
+                r.vote_window.as_ref(),
+                &VOTE_WINDOW,
+                "the voting window",
+            ),
+            vote_hop: cx.num(
+                &format!("{p}.vote_hop"),
+                r.vote_hop.as_ref(),
+                &VOTE_HOP,
+                "the voting hop",
+            ),
             model: r.model.clone(),
         }),
         raw::RawController::Sng(s) => Controller::Sng(sng(cx, p, s, targets)),
         raw::RawController::Thmm(t) => Controller::Thmm(thmm(cx, p, Some(t))),
-        raw::RawController::PlanInit(f) | raw::RawController::Homotopy(f) | raw::RawController::Mcdm(f) => {
+        raw::RawController::PlanInit(f)
+        | raw::RawController::Homotopy(f)
+        | raw::RawController::Mcdm(f) => {
             let params = FusionParams {
                 sng: sng(cx, &format!("{p}.sng"), &f.sng, targets),
                 thmm: thmm(cx, &format!("{p}.thmm"), f.thmm.as_ref()),

@@ -17,13 +17,25 @@ fn describe(site: &Site) -> String {
             let u = dim.si_unit();
             let d = match dist {
                 Dist::Uniform { lo, hi } => format!("uniform({lo} {u}, {hi} {u})"),
-                Dist::Normal { mu, sigma } => format!("normal({mu} {u}, {sigma} {u}), truncated at ±3σ"),
-                Dist::Choice(v) => format!("choice({})", v.iter().map(|x| format!("{x} {u}")).collect::<Vec<_>>().join(", ")),
+                Dist::Normal { mu, sigma } => {
+                    format!("normal({mu} {u}, {sigma} {u}), truncated at ±3σ")
+                }
+                Dist::Choice(v) => format!(
+                    "choice({})",
+                    v.iter()
+                        .map(|x| format!("{x} {u}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
                 Dist::Grid { lo, hi, n } => format!("grid({lo} {u}, {hi} {u}, {n})"),
             };
             format!("{path}: {d}; nominal {} {u}", dist.nominal())
         }
-        Site::Name { path, choices } => format!("{path}: choice({}); nominal {}", choices.join(", "), choices[0]),
+        Site::Name { path, choices } => format!(
+            "{path}: choice({}); nominal {}",
+            choices.join(", "),
+            choices[0]
+        ),
     }
 }
 
@@ -42,13 +54,24 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     let s = &loaded.scenario;
     let inst = s.nominal();
-    println!("# dyad explain: the nominal instance of `{}`, every default resolved, SI units.", s.id);
-    println!("# {} ticks at {} Hz ({} s).", inst.ticks(), inst.rate.value(), inst.duration.value());
+    println!(
+        "# dyad explain: the nominal instance of `{}`, every default resolved, SI units.",
+        s.id
+    );
+    println!(
+        "# {} ticks at {} Hz ({} s).",
+        inst.ticks(),
+        inst.rate.value(),
+        inst.duration.value()
+    );
     let sites = s.sites();
     if sites.is_empty() {
         println!("# The scenario is concrete (no distributions).");
     } else {
-        println!("# Family parameters ({}), shown at their nominal values below:", sites.len());
+        println!(
+            "# Family parameters ({}), shown at their nominal values below:",
+            sites.len()
+        );
         for site in &sites {
             println!("#   {}", describe(site));
         }

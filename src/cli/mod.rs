@@ -40,7 +40,11 @@ impl Outcome {
             Outcome::SimFault => 2,
             Outcome::Invalid => 3,
         };
-        if rank(other) > rank(self) { other } else { self }
+        if rank(other) > rank(self) {
+            other
+        } else {
+            self
+        }
     }
 }
 

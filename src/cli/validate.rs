@@ -17,7 +17,9 @@ pub struct Args {
 /// Whether a file is an include fragment (name starts with `_`): checked through the files
 /// that include it, not on its own.
 pub(crate) fn is_fragment(p: &Path) -> bool {
-    p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with('_'))
+    p.file_name()
+        .and_then(|n| n.to_str())
+        .is_some_and(|n| n.starts_with('_'))
 }
 
 /// Expands folders into their `*.yaml` files (sorted, fragments skipped).
@@ -37,7 +39,9 @@ pub(crate) fn expand(paths: &[PathBuf]) -> Vec<PathBuf> {
 }
 
 fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(rd) = std::fs::read_dir(dir) else { return };
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
     for e in rd.flatten() {
         let p = e.path();
         if p.is_dir() {
@@ -55,9 +59,14 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     for file in expand(&args.files) {
         if is_fragment(&file) {
             if !args.json {
-                println!("skip {} (include fragment: checked through the files that include it)", file.display());
+                println!(
+                    "skip {} (include fragment: checked through the files that include it)",
+                    file.display()
+                );
             }
-            results.push(serde_json::json!({"file": file.display().to_string(), "status": "fragment"}));
+            results.push(
+                serde_json::json!({"file": file.display().to_string(), "status": "fragment"}),
+            );
             continue;
         }
         match dyad_dsl::load_file(&file) {
@@ -65,7 +74,11 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 let s = &loaded.scenario;
                 let sites = s.sites().len();
                 if !args.json {
-                    let family = if sites > 0 { format!(", a family over {sites} parameter(s)") } else { String::new() };
+                    let family = if sites > 0 {
+                        format!(", a family over {sites} parameter(s)")
+                    } else {
+                        String::new()
+                    };
                     println!(
                         "ok   {} ({}: {} properties, {} assumptions{family})",
                         file.display(),

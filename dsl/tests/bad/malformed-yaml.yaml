@@ -1,0 +1,2 @@
+scenario: [unclosed
+duration: 1 s

@@ -1,0 +1,4 @@
+scenario: x
+duration: 1 s
+object:
+	mass: 1 kg

@@ -1,0 +1,97 @@
+//! Nothing in the crate panics on any input: random bytes and random mutations of the
+//! shipped scenarios only ever give values or diagnostics.
+
+use super::util::shipped;
+use dyad_dsl::load_str;
+use proptest::prelude::*;
+
+fn corpus() -> Vec<String> {
+    let mut v: Vec<String> = shipped()
+        .iter()
+        .map(|p| std::fs::read_to_string(p).unwrap())
+        .collect();
+    v.push(dyad_dsl::DEFAULT_SCENARIO.to_string());
+    v
+}
+
+/// A mutation: replace, insert or delete one byte-sized piece with YAML- and grammar-
+/// significant characters.
+fn mutate(text: &str, ops: &[(usize, u8, u8)]) -> String {
+    const PIECES: &[&str] = &[
+        ":", "-", " ", "\n", "\t", "[", "]", "{", "}", ",", "\"", "'", "&a", "*a", "#", "!", "|",
+        ">", "(", ")", "N", "m", "s", "1e999", "nan", "-1", "0", "uniform(", "choice(", "always",
+        "->", "<=", "..", "\u{0}", "é", "~", "?", "%", "@", "`",
+    ];
+    let mut s = text.as_bytes().to_vec();
+    for &(pos, op, piece) in ops {
+        if s.is_empty() {
+            break;
+        }
+        let p = pos % s.len();
+        let piece = PIECES[piece as usize % PIECES.len()].as_bytes();
+        match op % 3 {
+            0 => {
+                s.splice(p..(p + 1).min(s.len()), piece.iter().copied());
+            }
+            1 => {
+                s.splice(p..p, piece.iter().copied());
+            }
+            _ => {
+                let end = (p + 1 + piece.len()).min(s.len());
+                s.drain(p..end);
+            }
+        }
+    }
+    String::from_utf8_lossy(&s).into_owned()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+    #[test]
+    fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
+        let text = String::from_utf8_lossy(&bytes);
+        let _ = load_str("fuzz.yaml", &text);
+    }
+
+    #[test]
+    fn mutated_scenarios_never_panic(
+        which in 0usize..32,
+        ops in proptest::collection::vec((any::<usize>(), any::<u8>(), any::<u8>()), 1..6),
+    ) {
+        let c = corpus();
+        let text = mutate(&c[which % c.len()], &ops);
+        match load_str("mutant.yaml", &text) {
+            Ok(l) => {
+                // A mutant that still validates must still round-trip.
+                let inst = l.scenario.nominal();
+                let back = load_str("back.yaml", &inst.to_yaml()).map(|b| b.scenario.nominal());
+                prop_assert_eq!(back.ok(), Some(inst));
+            }
+            Err(e) => {
+                prop_assert!(!e.diagnostics.is_empty());
+                let _ = e.render(false);
+                let _ = e.to_json();
+            }
+        }
+    }
+
+    #[test]
+    fn random_formula_text_never_panics(text in "[a-z().<>=!&|\\[\\], 0-9-]{0,60}") {
+        let v = dyad_dsl::formula::ScenarioVocabulary::for_controller("apf", &["B"], &[]);
+        let _ = dyad_dsl::formula::parse_formula(&text, &v);
+        let _ = dyad_dsl::parse::parse_scalar(&text);
+    }
+}
+
+#[test]
+fn deeply_nested_formulas_are_refused_not_overflowed() {
+    let v = dyad_dsl::formula::ScenarioVocabulary::for_controller("apf", &["B"], &[]);
+    let text = format!("{}t > 1{}", "(".repeat(2000), ")".repeat(2000));
+    let r = std::thread::Builder::new()
+        .stack_size(8 << 20)
+        .spawn(move || dyad_dsl::formula::parse_formula(&text, &v).is_err())
+        .unwrap()
+        .join()
+        .unwrap();
+    assert!(r);
+}

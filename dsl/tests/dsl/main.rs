@@ -1,0 +1,11 @@
+//! Integration tests of the scenario language: one binary, one module per feature.
+
+mod bad_inputs;
+mod families;
+mod formulas;
+mod fuzz;
+mod includes;
+mod quantities;
+mod roundtrip;
+mod schema;
+mod util;

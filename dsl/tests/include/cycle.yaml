@@ -1,0 +1,2 @@
+include: sub/_cycle-a.yaml
+scenario: cycle

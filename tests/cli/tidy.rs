@@ -1,0 +1,78 @@
+//! Rules that are tests: every Rust file opens with `//!`, every path the architecture map
+//! names exists, and the README's first commands are the two the project promises.
+
+use super::util::repo;
+use std::path::{Path, PathBuf};
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if p.is_dir() {
+            if name != "target" && !name.starts_with('.') {
+                rust_files(&p, out);
+            }
+        } else if name.ends_with(".rs") {
+            out.push(p);
+        }
+    }
+}
+
+#[test]
+fn every_rust_file_opens_with_a_module_doc() {
+    let mut files = Vec::new();
+    rust_files(&repo(), &mut files);
+    assert!(files.len() > 10);
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        assert!(
+            text.starts_with("//!"),
+            "{} does not open with a `//!` doc comment",
+            f.display()
+        );
+    }
+}
+
+#[test]
+fn every_path_in_the_architecture_map_exists() {
+    let text = std::fs::read_to_string(repo().join("ARCHITECTURE.md")).unwrap();
+    let mut checked = 0;
+    for part in text.split('`').skip(1).step_by(2) {
+        let looks_like_path = (part.contains('/')
+            || part.ends_with(".rs")
+            || part.ends_with(".md")
+            || part.ends_with(".pest"))
+            && !part.contains(' ')
+            && !part.contains('*')
+            && !part.starts_with("robot.")
+            && !part.contains("::");
+        if looks_like_path {
+            assert!(
+                repo().join(part.trim_end_matches('/')).exists(),
+                "ARCHITECTURE.md names `{part}`, which does not exist"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 10, "the map names {checked} paths");
+}
+
+#[test]
+fn the_readme_starts_with_the_two_commands_and_ci_runs_the_test_one() {
+    let readme = std::fs::read_to_string(repo().join("README.md")).unwrap();
+    let head: String = readme.lines().take(30).collect::<Vec<_>>().join("\n");
+    assert!(
+        head.contains("cargo run --release -- check") || head.contains("cargo run --release --"),
+        "{head}"
+    );
+    let test_cmd = head
+        .lines()
+        .find(|l| l.trim_start().starts_with("cargo test"))
+        .expect("a test command");
+    let ci = std::fs::read_to_string(repo().join(".ci/run")).unwrap();
+    assert!(
+        ci.contains(test_cmd.trim()),
+        ".ci/run must run `{}` verbatim",
+        test_cmd.trim()
+    );
+}

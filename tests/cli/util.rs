@@ -1,0 +1,62 @@
+//! Running the binary.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+/// The repository root.
+pub fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Output of one run of `dyad`.
+pub struct Run {
+    /// Exit code.
+    pub code: i32,
+    /// Standard output.
+    pub stdout: String,
+    /// Standard error.
+    pub stderr: String,
+}
+
+/// Runs `dyad ARGS…` in the repository root.
+pub fn dyad(args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_dyad"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .unwrap();
+    Run {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// Every shipped scenario, as paths relative to the repository root.
+pub fn shipped() -> Vec<String> {
+    fn walk(d: &std::path::Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, out)
+            } else if p.extension().is_some_and(|x| x == "yaml") {
+                out.push(p)
+            }
+        }
+    }
+    let mut v = Vec::new();
+    walk(&repo().join("scenarios"), &mut v);
+    v.sort();
+    v.into_iter()
+        .filter(|p| !p.file_name().unwrap().to_str().unwrap().starts_with('_'))
+        .map(|p| p.strip_prefix(repo()).unwrap().display().to_string())
+        .collect()
+}
+
+/// A fresh temporary folder named after the test.
+pub fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("dyad-cli-{name}"));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
