@@ -144,11 +144,7 @@ impl Diagnostic {
     }
 
     /// Adds a "did you mean" hint when one of `candidates` is close to `found`.
-    pub fn suggest<'a>(
-        self,
-        found: &str,
-        candidates: impl IntoIterator<Item = &'a str>,
-    ) -> Diagnostic {
+    pub fn suggest<'a>(self, found: &str, candidates: impl IntoIterator<Item = &'a str>) -> Diagnostic {
         match did_you_mean(found, candidates) {
             Some(s) => self.help(format!("did you mean `{s}`?")),
             None => self,
@@ -161,10 +157,7 @@ impl Diagnostic {
 pub const SUGGEST_THRESHOLD: f64 = 0.8;
 
 /// The candidate most similar to `found`, if it is similar enough.
-pub fn did_you_mean<'a>(
-    found: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
+pub fn did_you_mean<'a>(found: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let lower = found.to_ascii_lowercase();
     candidates
         .into_iter()
@@ -204,23 +197,17 @@ impl Error {
             let cs = self.to_codespan(d);
             if term::emit(&mut buf, &config, &FilesView(&self.sources), &cs).is_err() {
                 // A span outside its file is a bug of ours; still say what was wrong.
-                buf_write(
-                    &mut buf,
-                    &format!("error[{}]: {}\n", d.kind.code(), d.message),
-                );
+                buf_write(&mut buf, &format!("error[{}]: {}\n", d.kind.code(), d.message));
             }
         }
         String::from_utf8_lossy(buf.as_slice()).into_owned()
     }
 
     fn to_codespan(&self, d: &Diagnostic) -> CsDiagnostic<usize> {
-        let mut cs = CsDiagnostic::error()
-            .with_code(d.kind.code())
-            .with_message(&d.message);
+        let mut cs = CsDiagnostic::error().with_code(d.kind.code()).with_message(&d.message);
         match d.span {
             Some(span) => {
-                let label =
-                    Label::primary(span.file.0 as usize, span.start as usize..span.end as usize);
+                let label = Label::primary(span.file.0 as usize, span.start as usize..span.end as usize);
                 cs = cs.with_labels(vec![match &d.expected {
                     Some(e) => label.with_message(format!("expected {e}")),
                     None => label,
@@ -251,20 +238,13 @@ impl Error {
             .diagnostics
             .iter()
             .map(|d| {
-                let (file, line, col) = match d
-                    .span
-                    .and_then(|s| self.sources.get(s.file).map(|f| (s, f)))
-                {
+                let (file, line, col) = match d.span.and_then(|s| self.sources.get(s.file).map(|f| (s, f))) {
                     Some((s, f)) => {
                         let (l, c) = f.line_col(s.start as usize);
                         (f.name.clone(), l, c)
                     }
                     None => (
-                        self.sources
-                            .files()
-                            .first()
-                            .map(|f| f.name.clone())
-                            .unwrap_or_default(),
+                        self.sources.files().first().map(|f| f.name.clone()).unwrap_or_default(),
                         0,
                         0,
                     ),
@@ -289,12 +269,7 @@ impl Error {
             .iter()
             .map(|d| match d.span {
                 Some(s) => self.sources.location(s),
-                None => self
-                    .sources
-                    .files()
-                    .first()
-                    .map(|f| f.name.clone())
-                    .unwrap_or_default(),
+                None => self.sources.files().first().map(|f| f.name.clone()).unwrap_or_default(),
             })
             .collect()
     }

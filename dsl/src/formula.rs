@@ -175,11 +175,7 @@ pub struct ScenarioVocabulary {
 impl ScenarioVocabulary {
     /// Vocabulary for a scenario whose robot runs `controller`, with these targets and
     /// obstacles.
-    pub fn for_controller(
-        controller: &str,
-        targets: &[&str],
-        obstacles: &[&str],
-    ) -> ScenarioVocabulary {
+    pub fn for_controller(controller: &str, targets: &[&str], obstacles: &[&str]) -> ScenarioVocabulary {
         ScenarioVocabulary {
             controller: controller.to_string(),
             targets: targets.iter().map(|s| s.to_string()).collect(),
@@ -194,9 +190,7 @@ impl Vocabulary for ScenarioVocabulary {
         Some(match spec.kind {
             SignalKind::Scalar => NameInfo::Scalar(Some(spec.dim)),
             SignalKind::Vector => NameInfo::Vector(spec.dim),
-            SignalKind::Enum(labels) => {
-                NameInfo::Enum(labels.iter().map(|s| s.to_string()).collect())
-            }
+            SignalKind::Enum(labels) => NameInfo::Enum(labels.iter().map(|s| s.to_string()).collect()),
             SignalKind::TargetEnum => NameInfo::Enum(target_labels(&self.targets)),
             SignalKind::Event | SignalKind::Flag => NameInfo::Indicator,
         })
@@ -231,14 +225,11 @@ pub fn target_labels(targets: &[String]) -> Vec<String> {
 
 /// Parses and checks a formula.
 pub fn parse_formula(text: &str, vocab: &dyn Vocabulary) -> Result<Formula, TextError> {
-    let mut pairs =
-        Grammar::parse(Rule::formula_text, text).map_err(|e| pest_error(e, "formula"))?;
+    let mut pairs = Grammar::parse(Rule::formula_text, text).map_err(|e| pest_error(e, "formula"))?;
     let top = pairs.next().and_then(|p| p.into_inner().next());
     let Some(f) = top else {
-        return Err(
-            TextError::new(0..text.len().max(1), ErrorKind::Syntax, "empty formula")
-                .expected("a formula such as `always norm(robot.wrench.force) <= 40 N`"),
-        );
+        return Err(TextError::new(0..text.len().max(1), ErrorKind::Syntax, "empty formula")
+            .expected("a formula such as `always norm(robot.wrench.force) <= 40 N`"));
     };
     let mut cx = Lower { vocab, depth: 0 };
     let lowered = cx.lower(f)?;
@@ -294,14 +285,11 @@ impl Lower<'_> {
     fn lower(&mut self, p: Pair<Rule>) -> Result<Lowered, TextError> {
         self.depth += 1;
         if self.depth > MAX_NESTING * 16 {
-            return Err(TextError::new(
-                range(&p),
-                ErrorKind::Limit,
-                "the formula is nested too deeply",
-            )
-            .help(format!(
-                "split it; at most {MAX_NESTING} levels of parentheses are allowed"
-            )));
+            return Err(
+                TextError::new(range(&p), ErrorKind::Limit, "the formula is nested too deeply").help(format!(
+                    "split it; at most {MAX_NESTING} levels of parentheses are allowed"
+                )),
+            );
         }
         let r = self.lower_inner(p);
         self.depth -= 1;
@@ -382,9 +370,7 @@ impl Lower<'_> {
                         let x = it.next().ok_or_else(|| internal(&rg))?;
                         let xr = range(&x);
                         let f = self.lower(x)?;
-                        Ok(Lowered::Formula(Formula::Not(Box::new(
-                            self.to_formula(f, xr)?,
-                        ))))
+                        Ok(Lowered::Formula(Formula::Not(Box::new(self.to_formula(f, xr)?))))
                     }
                     Rule::temporal_op => {
                         let word = first.as_str().to_string();
@@ -431,8 +417,7 @@ impl Lower<'_> {
                 let b = self.lower(b_p)?;
                 let a = self.to_expr(a, a_rg.clone())?;
                 let b = self.to_expr(b, b_rg.clone())?;
-                self.compare(a, op.as_str(), b, a_rg, b_rg, rg)
-                    .map(Lowered::Formula)
+                self.compare(a, op.as_str(), b, a_rg, b_rg, rg).map(Lowered::Formula)
             }
             Rule::arith | Rule::term => {
                 let mut it = p.into_inner();
@@ -519,21 +504,13 @@ impl Lower<'_> {
                     d.map(DimInfo::Known).unwrap_or(DimInfo::Unknown),
                     Kind::Number,
                 ),
-                NameInfo::Vector(d) => typed(
-                    Expr::Norm(name.into()),
-                    DimInfo::Known(d),
-                    Kind::Vector(name.into()),
-                ),
+                NameInfo::Vector(d) => typed(Expr::Norm(name.into()), DimInfo::Known(d), Kind::Vector(name.into())),
                 NameInfo::Enum(labels) => typed(
                     Expr::Column(name.into()),
                     DimInfo::Known(Dim::NONE),
                     Kind::EnumSig(name.into(), labels),
                 ),
-                NameInfo::Indicator => typed(
-                    Expr::Column(name.into()),
-                    DimInfo::Known(Dim::NONE),
-                    Kind::Indicator,
-                ),
+                NameInfo::Indicator => typed(Expr::Column(name.into()), DimInfo::Known(Dim::NONE), Kind::Indicator),
             };
         }
         if let Some((base, comp)) = name.rsplit_once('.')
@@ -543,11 +520,7 @@ impl Lower<'_> {
             return typed(Expr::Column(name.into()), DimInfo::Known(d), Kind::Number);
         }
         if self.vocab.is_point(name) {
-            return typed(
-                Expr::Const(0.0),
-                DimInfo::Known(Dim::LENGTH),
-                Kind::Point(name.into()),
-            );
+            return typed(Expr::Const(0.0), DimInfo::Known(Dim::LENGTH), Kind::Point(name.into()));
         }
         // Possibly an enum label; resolved by the comparison, or reported there.
         if !name.contains('.') {
@@ -558,12 +531,8 @@ impl Lower<'_> {
 
     fn unknown_signal(&self, name: &str, rg: std::ops::Range<usize>) -> TextError {
         let names = self.vocab.signal_names();
-        let err = TextError::new(
-            rg,
-            ErrorKind::UnknownSignal,
-            format!("unknown signal `{name}`"),
-        )
-        .expected("a signal such as object.pose, human.force, robot.wrench.force, robot.role");
+        let err = TextError::new(rg, ErrorKind::UnknownSignal, format!("unknown signal `{name}`"))
+            .expected("a signal such as object.pose, human.force, robot.wrench.force, robot.role");
         let mut all: Vec<String> = names.clone();
         for n in &names {
             if let Some(NameInfo::Vector(_)) = self.vocab.signal(n) {
@@ -623,12 +592,8 @@ impl Lower<'_> {
                 match a.kind {
                     Kind::Vector(v) => out(Expr::Norm(v), a.dim),
                     Kind::Number => out(Expr::Abs(Box::new(a.expr)), a.dim),
-                    _ => Err(TextError::new(
-                        ar,
-                        ErrorKind::WrongType,
-                        "`norm` takes a vector signal",
-                    )
-                    .expected("a vector signal such as human.force")),
+                    _ => Err(TextError::new(ar, ErrorKind::WrongType, "`norm` takes a vector signal")
+                        .expected("a vector signal such as human.force")),
                 }
             }
             "min" | "max" => {
@@ -646,14 +611,7 @@ impl Lower<'_> {
                     dim = self.same_dim(dim, a.dim, &rg, "combine")?;
                     es.push(a.expr);
                 }
-                out(
-                    if name == "min" {
-                        Expr::Min(es)
-                    } else {
-                        Expr::Max(es)
-                    },
-                    dim,
-                )
+                out(if name == "min" { Expr::Min(es) } else { Expr::Max(es) }, dim)
             }
             "dist" => {
                 arity(2)?;
@@ -662,9 +620,7 @@ impl Lower<'_> {
                     match &a.kind {
                         Kind::Point(n) => names.push(n.clone()),
                         // A body whose position is itself a signal (human.hand).
-                        Kind::Vector(v) if BODIES.iter().any(|(b, _)| b == v) => {
-                            names.push(v.clone())
-                        }
+                        Kind::Vector(v) if BODIES.iter().any(|(b, _)| b == v) => names.push(v.clone()),
                         _ => {
                             return Err(self.not_point(a, ar.clone()));
                         }
@@ -679,16 +635,13 @@ impl Lower<'_> {
                 arity(1)?;
                 let (a, ar) = &args[0];
                 match &a.kind {
-                    Kind::Point(n) if self.vocab.is_body(n) => out(
-                        Expr::Column(format!("clearance({n})")),
-                        DimInfo::Known(Dim::LENGTH),
+                    Kind::Point(n) if self.vocab.is_body(n) => {
+                        out(Expr::Column(format!("clearance({n})")), DimInfo::Known(Dim::LENGTH))
+                    }
+                    _ => Err(
+                        TextError::new(ar.clone(), ErrorKind::UndefinedName, "`clearance` takes a body")
+                            .expected("`object`"),
                     ),
-                    _ => Err(TextError::new(
-                        ar.clone(),
-                        ErrorKind::UndefinedName,
-                        "`clearance` takes a body",
-                    )
-                    .expected("`object`")),
                 }
             }
             _ => Err(internal(&rg)),
@@ -725,21 +678,17 @@ impl Lower<'_> {
             if let Some(d) = q.dim
                 && d != Dim::TIME
             {
-                return Err(TextError::new(
-                    q.start..q.end,
-                    ErrorKind::WrongDimension,
-                    "interval bounds are times",
-                )
-                .expected("a time such as 1.5 s or 150 ms"));
+                return Err(
+                    TextError::new(q.start..q.end, ErrorKind::WrongDimension, "interval bounds are times")
+                        .expected("a time such as 1.5 s or 150 ms"),
+                );
             }
         }
         if a.si < 0.0 {
-            return Err(TextError::new(
-                rg,
-                ErrorKind::BadInterval,
-                "interval bounds must not be negative",
-            )
-            .help("write [0 s, b] to start now"));
+            return Err(
+                TextError::new(rg, ErrorKind::BadInterval, "interval bounds must not be negative")
+                    .help("write [0 s, b] to start now"),
+            );
         }
         if a.si > b.si {
             return Err(TextError::new(
@@ -755,30 +704,28 @@ impl Lower<'_> {
     fn to_expr(&self, l: Lowered, rg: std::ops::Range<usize>) -> Result<Typed, TextError> {
         match l {
             Lowered::Expr(t) => Ok(t),
-            Lowered::Formula(_) => Err(TextError::new(
-                rg,
-                ErrorKind::WrongType,
-                "a formula cannot be used as a number",
-            )
-            .help("compare numbers, combine formulas with and/or")),
+            Lowered::Formula(_) => {
+                Err(
+                    TextError::new(rg, ErrorKind::WrongType, "a formula cannot be used as a number")
+                        .help("compare numbers, combine formulas with and/or"),
+                )
+            }
         }
     }
 
     fn number(&self, t: Typed, rg: &std::ops::Range<usize>) -> Result<Typed, TextError> {
         match &t.kind {
             Kind::Number => Ok(t),
-            Kind::Vector(v) => Err(TextError::new(
-                rg.clone(),
-                ErrorKind::WrongType,
-                format!("`{v}` is a vector"),
-            )
-            .help(format!("use norm({v}) or a component such as {v}.x"))),
-            Kind::EnumSig(n, _) => Err(TextError::new(
-                rg.clone(),
-                ErrorKind::WrongType,
-                format!("`{n}` is not a number"),
-            )
-            .help(format!("compare it with a label: `{n} == …`"))),
+            Kind::Vector(v) => Err(
+                TextError::new(rg.clone(), ErrorKind::WrongType, format!("`{v}` is a vector"))
+                    .help(format!("use norm({v}) or a component such as {v}.x")),
+            ),
+            Kind::EnumSig(n, _) => {
+                Err(
+                    TextError::new(rg.clone(), ErrorKind::WrongType, format!("`{n}` is not a number"))
+                        .help(format!("compare it with a label: `{n} == …`")),
+                )
+            }
             Kind::Indicator => Ok(t),
             Kind::Point(n) => Err(TextError::new(
                 rg.clone(),
@@ -796,21 +743,13 @@ impl Lower<'_> {
             Lowered::Expr(t) => match t.kind {
                 Kind::Indicator => Ok(Formula::Indicator(t.expr)),
                 Kind::Label(n) => Err(self.unknown_signal(&n, rg)),
-                _ => Err(
-                    TextError::new(rg, ErrorKind::WrongType, "a number is not a formula")
-                        .help("compare it, e.g. `norm(human.force) <= 60 N`"),
-                ),
+                _ => Err(TextError::new(rg, ErrorKind::WrongType, "a number is not a formula")
+                    .help("compare it, e.g. `norm(human.force) <= 60 N`")),
             },
         }
     }
 
-    fn same_dim(
-        &self,
-        a: DimInfo,
-        b: DimInfo,
-        rg: &std::ops::Range<usize>,
-        verb: &str,
-    ) -> Result<DimInfo, TextError> {
+    fn same_dim(&self, a: DimInfo, b: DimInfo, rg: &std::ops::Range<usize>, verb: &str) -> Result<DimInfo, TextError> {
         match (a, b) {
             (DimInfo::Known(x), DimInfo::Known(y)) if x != y => Err(TextError::new(
                 rg.clone(),
@@ -854,12 +793,10 @@ impl Lower<'_> {
             let label = match &l.kind {
                 Kind::Label(n) | Kind::Point(n) => n.clone(),
                 _ => {
-                    return Err(TextError::new(
-                        l_rg,
-                        ErrorKind::WrongType,
-                        format!("compare `{column}` with a label"),
-                    )
-                    .expected(labels.join(", ")));
+                    return Err(
+                        TextError::new(l_rg, ErrorKind::WrongType, format!("compare `{column}` with a label"))
+                            .expected(labels.join(", ")),
+                    );
                 }
             };
             let Some(index) = labels.iter().position(|x| *x == label) else {
@@ -869,23 +806,17 @@ impl Lower<'_> {
                     format!("`{label}` is not a label of `{column}`"),
                 )
                 .expected(labels.join(", "));
-                return Err(
-                    match did_you_mean(&label, labels.iter().map(String::as_str)) {
-                        Some(s) => err.help(format!("did you mean `{s}`?")),
-                        None => err,
-                    },
-                );
+                return Err(match did_you_mean(&label, labels.iter().map(String::as_str)) {
+                    Some(s) => err.help(format!("did you mean `{s}`?")),
+                    None => err,
+                });
             };
             let ind = Formula::Indicator(Expr::EnumIs {
                 column: column.clone(),
                 index: index as u32,
                 label,
             });
-            return Ok(if op == "==" {
-                ind
-            } else {
-                Formula::Not(Box::new(ind))
-            });
+            return Ok(if op == "==" { ind } else { Formula::Not(Box::new(ind)) });
         }
         let a = self.number(a, &a_rg)?;
         let b = self.number(b, &b_rg)?;
@@ -915,11 +846,7 @@ fn mul_dim(a: DimInfo, b: DimInfo, div: bool) -> DimInfo {
                 DimInfo::Known(d) => d,
                 _ => Dim::NONE,
             };
-            DimInfo::Known(if div {
-                k(x).per(k(y))
-            } else {
-                k(x).times(k(y))
-            })
+            DimInfo::Known(if div { k(x).per(k(y)) } else { k(x).times(k(y)) })
         }
     }
 }
@@ -1054,10 +981,7 @@ impl Expr {
                 (x * x + y * y + z * z).sqrt()
             }
             Expr::Min(v) => v.iter().map(|e| e.eval(get)).fold(f64::INFINITY, f64::min),
-            Expr::Max(v) => v
-                .iter()
-                .map(|e| e.eval(get))
-                .fold(f64::NEG_INFINITY, f64::max),
+            Expr::Max(v) => v.iter().map(|e| e.eval(get)).fold(f64::NEG_INFINITY, f64::max),
         }
     }
 }
@@ -1083,11 +1007,7 @@ impl fmt::Display for Expr {
             Expr::Abs(a) => write!(f, "abs({a})"),
             Expr::Norm(v) => write!(f, "norm({v})"),
             Expr::Min(v) | Expr::Max(v) => {
-                let name = if matches!(self, Expr::Min(_)) {
-                    "min"
-                } else {
-                    "max"
-                };
+                let name = if matches!(self, Expr::Min(_)) { "min" } else { "max" };
                 let parts: Vec<String> = v.iter().map(|e| e.to_string()).collect();
                 write!(f, "{name}({})", parts.join(", "))
             }

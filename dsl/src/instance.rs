@@ -110,9 +110,7 @@ pub fn sample(d: &Dist, rng: &mut impl Rng) -> f64 {
             }
             *mu
         }
-        Dist::Choice(_) | Dist::Grid { .. } => {
-            d.discrete_value(rng.random_range(0..d.discrete_len().max(1)))
-        }
+        Dist::Choice(_) | Dist::Grid { .. } => d.discrete_value(rng.random_range(0..d.discrete_len().max(1))),
     }
 }
 
@@ -130,11 +128,7 @@ impl Scenario {
             vec3(&mut n, &format!("{p}.rotation"), &mut o.rotation);
         }
         for t in &mut self.environment.targets {
-            vec3(
-                &mut n,
-                &format!("environment.targets.{}", t.name),
-                &mut t.at,
-            );
+            vec3(&mut n, &format!("environment.targets.{}", t.name), &mut t.at);
         }
         let o = &mut self.object;
         shape(&mut n, "object", &mut o.shape);
@@ -176,10 +170,7 @@ impl Scenario {
         }
         vec3(&mut n, &format!("{rp}.base"), &mut r.base);
         match &mut r.plant {
-            Plant::Admittance {
-                gain,
-                time_constant,
-            } => {
+            Plant::Admittance { gain, time_constant } => {
                 n(&format!("{rp}.plant.gain"), gain);
                 n(&format!("{rp}.plant.time_constant"), time_constant);
             }
@@ -189,11 +180,9 @@ impl Scenario {
             }
         }
         n(&format!("{rp}.limits.velocity"), &mut r.limits.velocity);
-        n(
-            &format!("{rp}.limits.acceleration"),
-            &mut r.limits.acceleration,
-        );
+        n(&format!("{rp}.limits.acceleration"), &mut r.limits.acceleration);
         n(&format!("{rp}.limits.workspace"), &mut r.limits.workspace);
+        n(&format!("{rp}.limits.force"), &mut r.limits.force);
         n(&format!("{rp}.sensor_rate"), &mut r.sensor_rate);
         let cp = format!("{rp}.controller");
         let apf = |n: &mut dyn FnMut(&str, &mut Num), a: &mut ApfParams| {
@@ -453,12 +442,7 @@ impl Instance {
             mass: sc(&s.object.mass),
             at: sv(&s.object.at),
             rotation: Some(sv(&s.object.rotation)),
-            grasps: s
-                .object
-                .grasps
-                .iter()
-                .map(|(k, v)| (k.clone(), sv(v)))
-                .collect(),
+            grasps: s.object.grasps.iter().map(|(k, v)| (k.clone(), sv(v))).collect(),
         };
         let h = &s.human;
         let intent = h
@@ -504,10 +488,7 @@ impl Instance {
         };
         let r = &s.robot;
         let plant = match &r.plant {
-            Plant::Admittance {
-                gain,
-                time_constant,
-            } => raw::RawPlant {
+            Plant::Admittance { gain, time_constant } => raw::RawPlant {
                 mode: "admittance".into(),
                 gain: Some(sc(gain)),
                 time_constant: Some(sc(time_constant)),
@@ -525,30 +506,24 @@ impl Instance {
         let controller = match &r.controller {
             Controller::Passive => raw::RawController::Passive(raw::RawPassive {}),
             Controller::Apf(a) => raw::RawController::Apf(raw::RawApf {
-                target: a
-                    .target
-                    .as_ref()
-                    .map(|t| t.value().to_string())
-                    .unwrap_or_default(),
+                target: a.target.as_ref().map(|t| t.value().to_string()).unwrap_or_default(),
                 gain: Some(sc(&a.gain)),
                 catchment: Some(sc(&a.catchment)),
                 start_ramp: Some(sc(&a.start_ramp)),
             }),
-            Controller::ConflictResolver(c) => {
-                raw::RawController::ConflictResolver(raw::RawResolver {
-                    gain: Some(sc(&c.apf.gain)),
-                    catchment: Some(sc(&c.apf.catchment)),
-                    start_ramp: Some(sc(&c.apf.start_ramp)),
-                    window: Some(sc(&c.window)),
-                    settle_threshold: Some(sc(&c.settle_threshold)),
-                    force_gate: Some(sc(&c.force_gate)),
-                    workspace_radius: Some(sc(&c.workspace_radius)),
-                    fade: Some(sc(&c.fade)),
-                    vote_window: Some(sc(&c.vote_window)),
-                    vote_hop: Some(sc(&c.vote_hop)),
-                    model: c.model.clone(),
-                })
-            }
+            Controller::ConflictResolver(c) => raw::RawController::ConflictResolver(raw::RawResolver {
+                gain: Some(sc(&c.apf.gain)),
+                catchment: Some(sc(&c.apf.catchment)),
+                start_ramp: Some(sc(&c.apf.start_ramp)),
+                window: Some(sc(&c.window)),
+                settle_threshold: Some(sc(&c.settle_threshold)),
+                force_gate: Some(sc(&c.force_gate)),
+                workspace_radius: Some(sc(&c.workspace_radius)),
+                fade: Some(sc(&c.fade)),
+                vote_window: Some(sc(&c.vote_window)),
+                vote_hop: Some(sc(&c.vote_hop)),
+                model: c.model.clone(),
+            }),
             Controller::Sng(x) => raw::RawController::Sng(raw_sng(x)),
             Controller::Thmm(t) => raw::RawController::Thmm(raw_thmm(t)),
             Controller::PlanInit(f) | Controller::Homotopy(f) | Controller::Mcdm(f) => {
@@ -572,6 +547,7 @@ impl Instance {
                 velocity: Some(sc(&r.limits.velocity)),
                 acceleration: Some(sc(&r.limits.acceleration)),
                 workspace: Some(sc(&r.limits.workspace)),
+                force: Some(sc(&r.limits.force)),
             }),
             sensor_rate: Some(sc(&r.sensor_rate)),
             controller,

@@ -42,10 +42,7 @@ pub fn load_file(path: &Path) -> Result<Loaded, Error> {
             return Err(Error::single(sources, d));
         }
     };
-    let dir = path
-        .canonicalize()
-        .ok()
-        .and_then(|p| p.parent().map(Path::to_path_buf));
+    let dir = path.canonicalize().ok().and_then(|p| p.parent().map(Path::to_path_buf));
     let file = sources.add(name, Some(path), text);
     finish(sources, file, dir)
 }
@@ -63,17 +60,16 @@ pub fn load_str(name: &str, text: &str) -> Result<Loaded, Error> {
 }
 
 fn too_large(n: u64) -> Diagnostic {
-    Diagnostic::whole_file(ErrorKind::Limit, format!("the file is {n} bytes, more than the limit of {MAX_FILE_BYTES}"))
-        .help("a scenario file is a few kilobytes; split generated content into a family with distributions")
+    Diagnostic::whole_file(
+        ErrorKind::Limit,
+        format!("the file is {n} bytes, more than the limit of {MAX_FILE_BYTES}"),
+    )
+    .help("a scenario file is a few kilobytes; split generated content into a family with distributions")
 }
 
 fn read_text(path: &Path) -> Result<String, Diagnostic> {
     let io = |e: std::io::Error| {
-        Diagnostic::whole_file(
-            ErrorKind::Io,
-            format!("cannot read {}: {e}", path.display()),
-        )
-        .help("check the path")
+        Diagnostic::whole_file(ErrorKind::Io, format!("cannot read {}: {e}", path.display())).help("check the path")
     };
     let meta = std::fs::metadata(path).map_err(io)?;
     if meta.is_dir() {
@@ -102,14 +98,7 @@ fn read_text(path: &Path) -> Result<String, Diagnostic> {
 fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>) -> Result<Loaded, Error> {
     let mut spans = SpanIndex::default();
     let mut chain = Vec::new();
-    let value = match read_tree(
-        &mut sources,
-        file,
-        dir.as_deref(),
-        &mut spans,
-        &mut chain,
-        0,
-    ) {
+    let value = match read_tree(&mut sources, file, dir.as_deref(), &mut spans, &mut chain, 0) {
         Ok(v) => v,
         Err(d) => {
             return Err(Error {
@@ -126,15 +115,8 @@ fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>) -> Result<
         }
     };
     match crate::validate::validate(&raw, &spans, &sources) {
-        Ok(scenario) => Ok(Loaded {
-            scenario,
-            sources,
-            dir,
-        }),
-        Err(diagnostics) => Err(Error {
-            sources,
-            diagnostics,
-        }),
+        Ok(scenario) => Ok(Loaded { scenario, sources, dir }),
+        Err(diagnostics) => Err(Error { sources, diagnostics }),
     }
 }
 
@@ -147,30 +129,23 @@ fn read_tree(
     chain: &mut Vec<PathBuf>,
     depth: usize,
 ) -> Result<Value, Vec<Diagnostic>> {
-    let text = sources
-        .get(file)
-        .map(|f| f.text.clone())
-        .unwrap_or_default();
+    let text = sources.get(file).map(|f| f.text.clone()).unwrap_or_default();
     let whole = Span::new(file, 0, text.len().min(1));
     if text.trim().is_empty()
         || text
             .lines()
             .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
     {
-        return Err(vec![Diagnostic::new(ErrorKind::Empty, whole, "the file holds no scenario").help(
-            "start from an example: `dyad explain` with no file prints the embedded default scenario",
-        )]);
+        return Err(vec![
+            Diagnostic::new(ErrorKind::Empty, whole, "the file holds no scenario")
+                .help("start from an example: `dyad explain` with no file prints the embedded default scenario"),
+        ]);
     }
-    let mut value: Value =
-        serde_yaml::from_str(&text).map_err(|e| vec![yaml_error(&e, file, &text)])?;
+    let mut value: Value = serde_yaml::from_str(&text).map_err(|e| vec![yaml_error(&e, file, &text)])?;
     let Value::Mapping(map) = &mut value else {
         return Err(vec![
-            Diagnostic::new(
-                ErrorKind::WrongType,
-                whole,
-                "the file is not a mapping of keys",
-            )
-            .expected("`scenario: NAME` and the other top-level keys"),
+            Diagnostic::new(ErrorKind::WrongType, whole, "the file is not a mapping of keys")
+                .expected("`scenario: NAME` and the other top-level keys"),
         ]);
     };
     let own = SpanIndex::build(file, &text);
@@ -183,10 +158,7 @@ fn read_tree(
             Value::Sequence(v) => v
                 .into_iter()
                 .enumerate()
-                .filter_map(|(i, x)| {
-                    x.as_str()
-                        .map(|s| (s.to_string(), own.get(&format!("include[{i}]"))))
-                })
+                .filter_map(|(i, x)| x.as_str().map(|s| (s.to_string(), own.get(&format!("include[{i}]")))))
                 .collect(),
             _ => {
                 return Err(vec![Diagnostic::new(
@@ -199,12 +171,8 @@ fn read_tree(
         for (p, span) in list {
             let Some(dir) = dir else {
                 return Err(vec![
-                    Diagnostic::new(
-                        ErrorKind::Include,
-                        span,
-                        "`include:` needs a scenario file on disk",
-                    )
-                    .help("save the scenario to a file first"),
+                    Diagnostic::new(ErrorKind::Include, span, "`include:` needs a scenario file on disk")
+                        .help("save the scenario to a file first"),
                 ]);
             };
             if depth >= MAX_INCLUDE_DEPTH {
@@ -217,23 +185,15 @@ fn read_tree(
             let target = dir.join(&p);
             let canon = target.canonicalize().map_err(|e| {
                 vec![
-                    Diagnostic::new(
-                        ErrorKind::Include,
-                        span,
-                        format!("cannot include `{p}`: {e}"),
-                    )
-                    .help("paths are relative to the including file"),
+                    Diagnostic::new(ErrorKind::Include, span, format!("cannot include `{p}`: {e}"))
+                        .help("paths are relative to the including file"),
                 ]
             })?;
             if !canon.starts_with(dir) {
                 return Err(vec![
-                    Diagnostic::new(
-                        ErrorKind::Include,
-                        span,
-                        format!("`{p}` leaves the scenario's folder"),
-                    )
-                    .expected(format!("a file below {}", dir.display()))
-                    .help("copy the shared file next to the scenario or into a subfolder"),
+                    Diagnostic::new(ErrorKind::Include, span, format!("`{p}` leaves the scenario's folder"))
+                        .expected(format!("a file below {}", dir.display()))
+                        .help("copy the shared file next to the scenario or into a subfolder"),
                 ]);
             }
             if chain.contains(&canon) {
@@ -243,12 +203,7 @@ fn read_tree(
                     format!("`{p}` includes itself (a cycle)"),
                 )]);
             }
-            let text = read_text(&canon).map_err(|d| {
-                vec![Diagnostic {
-                    span: Some(span),
-                    ..d
-                }]
-            })?;
+            let text = read_text(&canon).map_err(|d| vec![Diagnostic { span: Some(span), ..d }])?;
             let inc_file = sources.add(p.clone(), Some(&canon), text);
             chain.push(canon.clone());
             let inc_dir = canon.parent().map(Path::to_path_buf);
@@ -334,10 +289,7 @@ fn yaml_error(e: &serde_yaml::Error, file: FileId, text: &str) -> Diagnostic {
 }
 
 /// Turns a deserialization error into a diagnostic at the failing key or value.
-fn structure_error(
-    e: &serde_path_to_error::Error<serde_yaml::Error>,
-    spans: &SpanIndex,
-) -> Diagnostic {
+fn structure_error(e: &serde_path_to_error::Error<serde_yaml::Error>, spans: &SpanIndex) -> Diagnostic {
     let mut path = e.path().to_string();
     if path == "." {
         path.clear();
@@ -435,11 +387,7 @@ fn structure_error(
     } else {
         format!("`{path}`: ")
     };
-    Diagnostic::new(
-        ErrorKind::WrongType,
-        spans.get(&path),
-        format!("{where_}{friendly}"),
-    )
+    Diagnostic::new(ErrorKind::WrongType, spans.get(&path), format!("{where_}{friendly}"))
 }
 
 fn missing_hint(field: &str) -> &'static str {
@@ -449,9 +397,7 @@ fn missing_hint(field: &str) -> &'static str {
         "mass" => " such as `2.5 kg`",
         "at" => " with a position [x, y, z] in m",
         "intent" => " with a timeline such as `- { at: 0 s, goal: B }`",
-        "kind" => {
-            " with one of passive, apf, conflict-resolver, sng, thmm, plan-init, homotopy, mcdm"
-        }
+        "kind" => " with one of passive, apf, conflict-resolver, sng, thmm, plan-init, homotopy, mcdm",
         _ => "",
     }
 }
@@ -462,24 +408,17 @@ fn replace_struct_names(s: &str) -> String {
     while let Some(i) = rest.find("struct Raw") {
         out.push_str(&rest[..i]);
         let after = &rest[i + "struct Raw".len()..];
-        let end = after
-            .find(|c: char| !c.is_ascii_alphanumeric())
-            .unwrap_or(after.len());
+        let end = after.find(|c: char| !c.is_ascii_alphanumeric()).unwrap_or(after.len());
         out.push_str("a mapping");
         rest = &after[end..];
     }
     out.push_str(rest);
-    out.replace("unit value", "nothing")
-        .replace("a sequence", "a list")
+    out.replace("unit value", "nothing").replace("a sequence", "a list")
 }
 
 fn expected_list(msg: &str) -> Vec<String> {
     let Some((_, tail)) = msg.split_once("expected ") else {
         return Vec::new();
     };
-    tail.split('`')
-        .skip(1)
-        .step_by(2)
-        .map(|s| s.to_string())
-        .collect()
+    tail.split('`').skip(1).step_by(2).map(|s| s.to_string()).collect()
 }

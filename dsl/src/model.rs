@@ -59,10 +59,7 @@ impl Dist {
     pub fn support(&self) -> (f64, f64) {
         match self {
             Dist::Uniform { lo, hi } | Dist::Grid { lo, hi, .. } => (*lo, *hi),
-            Dist::Normal { mu, sigma } => (
-                mu - NORMAL_TRUNCATION * sigma,
-                mu + NORMAL_TRUNCATION * sigma,
-            ),
+            Dist::Normal { mu, sigma } => (mu - NORMAL_TRUNCATION * sigma, mu + NORMAL_TRUNCATION * sigma),
             Dist::Choice(v) => (
                 v.iter().copied().fold(f64::INFINITY, f64::min),
                 v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
@@ -391,6 +388,8 @@ pub struct Limits {
     pub acceleration: Num,
     /// m, around the base.
     pub workspace: Num,
+    /// N, at the gripper.
+    pub force: Num,
 }
 
 /// Robot roles.
@@ -438,6 +437,8 @@ pub struct Robot {
     pub sensor_rate: Num,
     /// Controller.
     pub controller: crate::controllers::Controller,
+    /// Where the controller was written.
+    pub controller_span: Span,
     /// Scripted role switches, in file order.
     pub roles: Vec<RoleEntry>,
 }
@@ -485,10 +486,6 @@ pub struct Scenario {
 impl Scenario {
     /// Names of the targets, in order.
     pub fn target_names(&self) -> Vec<String> {
-        self.environment
-            .targets
-            .iter()
-            .map(|t| t.name.clone())
-            .collect()
+        self.environment.targets.iter().map(|t| t.name.clone()).collect()
     }
 }

@@ -39,11 +39,7 @@ pub struct TextError {
 }
 
 impl TextError {
-    pub(crate) fn new(
-        range: Range<usize>,
-        kind: ErrorKind,
-        message: impl Into<String>,
-    ) -> TextError {
+    pub(crate) fn new(range: Range<usize>, kind: ErrorKind, message: impl Into<String>) -> TextError {
         TextError {
             range,
             kind,
@@ -117,11 +113,7 @@ pub(crate) fn pest_error(e: pest::error::Error<Rule>, what: &str) -> TextError {
         }
         ErrorVariant::CustomError { message } => Some(message.clone()),
     };
-    let mut err = TextError::new(
-        range,
-        ErrorKind::Syntax,
-        format!("this is not a valid {what}"),
-    );
+    let mut err = TextError::new(range, ErrorKind::Syntax, format!("this is not a valid {what}"));
     if let Some(x) = expected {
         err = err.expected(x);
     }
@@ -132,30 +124,22 @@ pub(crate) fn pest_error(e: pest::error::Error<Rule>, what: &str) -> TextError {
 fn rule_word(r: Rule) -> Option<&'static str> {
     Some(match r {
         Rule::number | Rule::quantity => "a number such as 40 or 0.5",
-        Rule::unit | Rule::unit_word | Rule::unit_group | Rule::unit_pow => {
-            "a unit such as N or m/s"
-        }
+        Rule::unit | Rule::unit_word | Rule::unit_group | Rule::unit_pow => "a unit such as N or m/s",
         Rule::unit_int => "an integer exponent",
         Rule::dist_name | Rule::distribution => "a distribution such as uniform(a, b)",
         Rule::ident | Rule::signal => "a name such as object.pose",
         Rule::name_choice => "choice(A, B)",
         Rule::cmp_op => "a comparison (<=, <, >=, >, ==, !=)",
         Rule::add_op | Rule::mul_op => "an operator (+ - * /)",
-        Rule::kw_and | Rule::kw_or | Rule::kw_iff | Rule::implies_op => {
-            "a connective (and, or, ->, iff)"
-        }
+        Rule::kw_and | Rule::kw_or | Rule::kw_iff | Rule::implies_op => "a connective (and, or, ->, iff)",
         Rule::kw_until | Rule::kw_since => "until or since",
         Rule::temporal_op | Rule::step_op | Rule::kw_not => "a formula",
         Rule::interval => "an interval [a, b]",
         Rule::call | Rule::func_name => "a function such as norm(…)",
         Rule::atom | Rule::factor | Rule::term | Rule::arith | Rule::comparison => "an expression",
-        Rule::formula
-        | Rule::iff_f
-        | Rule::implies_f
-        | Rule::or_f
-        | Rule::and_f
-        | Rule::binary_f
-        | Rule::unary_f => "a formula",
+        Rule::formula | Rule::iff_f | Rule::implies_f | Rule::or_f | Rule::and_f | Rule::binary_f | Rule::unary_f => {
+            "a formula"
+        }
         Rule::EOI => "the end of the text",
         _ => return None,
     })
@@ -163,15 +147,10 @@ fn rule_word(r: Rule) -> Option<&'static str> {
 
 /// Parses the text of a scalar field.
 pub fn parse_scalar(text: &str) -> Result<ScalarSyntax, TextError> {
-    let mut pairs = Grammar::parse(Rule::scalar_text, text)
-        .map_err(|e| pest_error(e, "quantity or distribution"))?;
+    let mut pairs = Grammar::parse(Rule::scalar_text, text).map_err(|e| pest_error(e, "quantity or distribution"))?;
     let top = pairs.next().and_then(|p| p.into_inner().next());
     let Some(p) = top else {
-        return Err(TextError::new(
-            0..text.len().max(1),
-            ErrorKind::Syntax,
-            "empty value",
-        ));
+        return Err(TextError::new(0..text.len().max(1), ErrorKind::Syntax, "empty value"));
     };
     match p.as_rule() {
         Rule::quantity => Ok(ScalarSyntax::Quantity(quantity(p)?)),
@@ -183,10 +162,7 @@ pub fn parse_scalar(text: &str) -> Result<ScalarSyntax, TextError> {
         .help("every value must be finite; remove the NaN or infinity")),
         Rule::distribution => {
             let mut inner = p.into_inner();
-            let name = inner
-                .next()
-                .map(|n| n.as_str().to_string())
-                .unwrap_or_default();
+            let name = inner.next().map(|n| n.as_str().to_string()).unwrap_or_default();
             let args = inner.map(quantity).collect::<Result<Vec<_>, _>>()?;
             Ok(ScalarSyntax::Distribution { name, args })
         }
@@ -202,19 +178,13 @@ pub fn parse_scalar(text: &str) -> Result<ScalarSyntax, TextError> {
 pub fn parse_name(text: &str) -> Result<NameSyntax, TextError> {
     let mut pairs = Grammar::parse(Rule::name_text, text).map_err(|e| pest_error(e, "name"))?;
     let Some(p) = pairs.next().and_then(|p| p.into_inner().next()) else {
-        return Err(TextError::new(
-            0..text.len().max(1),
-            ErrorKind::Syntax,
-            "empty name",
-        ));
+        return Err(TextError::new(0..text.len().max(1), ErrorKind::Syntax, "empty name"));
     };
     let r = |p: &Pair<Rule>| p.as_span().start()..p.as_span().end();
     match p.as_rule() {
         Rule::ident => Ok(NameSyntax::Name(p.as_str().to_string(), r(&p))),
         Rule::name_choice => Ok(NameSyntax::Choice(
-            p.into_inner()
-                .map(|i| (i.as_str().to_string(), r(&i)))
-                .collect(),
+            p.into_inner().map(|i| (i.as_str().to_string(), r(&i))).collect(),
         )),
         _ => Err(TextError::new(
             0..text.len(),
@@ -228,9 +198,9 @@ pub fn parse_name(text: &str) -> Result<NameSyntax, TextError> {
 pub(crate) fn quantity(p: Pair<Rule>) -> Result<Quantity, TextError> {
     let span = p.as_span();
     let mut inner = p.into_inner();
-    let num = inner.next().ok_or_else(|| {
-        TextError::new(span.start()..span.end(), ErrorKind::Internal, "no number")
-    })?;
+    let num = inner
+        .next()
+        .ok_or_else(|| TextError::new(span.start()..span.end(), ErrorKind::Internal, "no number"))?;
     let value: f64 = num.as_str().parse().map_err(|_| {
         TextError::new(
             span.start()..span.end(),
@@ -310,26 +280,19 @@ fn unit_value(p: Pair<Rule>) -> Result<UnitValue, TextError> {
                     format!("unknown unit `{word}`"),
                 )
                 .expected("a unit such as N, m, cm, s, ms, Hz, kHz, rad, deg, kg");
-                return Err(
-                    match crate::diag::did_you_mean(word, units::unit_symbols()) {
-                        Some(s) => err.help(format!("did you mean `{s}`?")),
-                        None => err,
-                    },
-                );
+                return Err(match crate::diag::did_you_mean(word, units::unit_symbols()) {
+                    Some(s) => err.help(format!("did you mean `{s}`?")),
+                    None => err,
+                });
             };
             let pow: i8 = match inner.next() {
-                Some(e) => e
-                    .as_str()
-                    .parse()
-                    .ok()
-                    .filter(|p: &i8| p.abs() <= 4)
-                    .ok_or_else(|| {
-                        TextError::new(
-                            span.start()..span.end(),
-                            ErrorKind::Syntax,
-                            "unit exponents must lie in -4..=4",
-                        )
-                    })?,
+                Some(e) => e.as_str().parse().ok().filter(|p: &i8| p.abs() <= 4).ok_or_else(|| {
+                    TextError::new(
+                        span.start()..span.end(),
+                        ErrorKind::Syntax,
+                        "unit exponents must lie in -4..=4",
+                    )
+                })?,
                 None => 1,
             };
             Ok(UnitValue {

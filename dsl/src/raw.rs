@@ -279,6 +279,9 @@ pub struct RawLimits {
     /// Radius of the reachable sphere around the base.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub workspace: Option<Scalar>,
+    /// Largest force the robot can apply at the gripper.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<Scalar>,
 }
 
 /// The robot partner.

@@ -94,18 +94,8 @@ pub const SIGNALS: &[SignalSpec] = &[
         Dim::LENGTH,
         "position of the object's origin (world frame)",
     ),
-    s(
-        "object.rpy",
-        Vector,
-        Dim::ANGLE,
-        "roll, pitch and yaw of the object",
-    ),
-    s(
-        "object.vel",
-        Vector,
-        Dim::VELOCITY,
-        "linear velocity of the object",
-    ),
+    s("object.rpy", Vector, Dim::ANGLE, "roll, pitch and yaw of the object"),
+    s("object.vel", Vector, Dim::VELOCITY, "linear velocity of the object"),
     s(
         "object.angvel",
         Vector,
@@ -124,12 +114,7 @@ pub const SIGNALS: &[SignalSpec] = &[
         Dim::TORQUE,
         "torque the human applies at the human grasp",
     ),
-    s(
-        "human.hand",
-        Vector,
-        Dim::LENGTH,
-        "position of the human grasp",
-    ),
+    s("human.hand", Vector, Dim::LENGTH, "position of the human grasp"),
     s(
         "human.goal",
         TargetEnum,
@@ -142,12 +127,7 @@ pub const SIGNALS: &[SignalSpec] = &[
         Dim::NONE,
         "the tick the human's intent entry fired",
     ),
-    s(
-        "human.grasping",
-        Flag,
-        Dim::NONE,
-        "the human holds the object",
-    ),
+    s("human.grasping", Flag, Dim::NONE, "the human holds the object"),
     s(
         "robot.wrench.force",
         Vector,
@@ -160,18 +140,8 @@ pub const SIGNALS: &[SignalSpec] = &[
         Dim::TORQUE,
         "the robot's wrist F/T torque reading",
     ),
-    s(
-        "robot.ee.pose",
-        Vector,
-        Dim::LENGTH,
-        "end-effector position",
-    ),
-    s(
-        "robot.ee.vel",
-        Vector,
-        Dim::VELOCITY,
-        "end-effector velocity",
-    ),
+    s("robot.ee.pose", Vector, Dim::LENGTH, "end-effector position"),
+    s("robot.ee.vel", Vector, Dim::VELOCITY, "end-effector velocity"),
     s(
         "robot.command",
         Vector,

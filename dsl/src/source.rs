@@ -126,11 +126,8 @@ impl SourceMap {
 
     /// Adds a file and returns its id.
     pub fn add(&mut self, name: impl Into<String>, path: Option<&Path>, text: String) -> FileId {
-        self.files.push(SourceFile::new(
-            name.into(),
-            path.map(Path::to_path_buf),
-            text,
-        ));
+        self.files
+            .push(SourceFile::new(name.into(), path.map(Path::to_path_buf), text));
         FileId(self.files.len() as u32 - 1)
     }
 

@@ -94,10 +94,7 @@ impl CharOffsets {
         } else {
             let mut bytes: Vec<usize> = text.char_indices().map(|(i, _)| i).collect();
             bytes.push(text.len());
-            CharOffsets {
-                ascii: false,
-                bytes,
-            }
+            CharOffsets { ascii: false, bytes }
         }
     }
     fn byte(&self, char_index: usize, len: usize) -> usize {
@@ -142,9 +139,7 @@ impl Builder<'_> {
         }
         let s = self.offsets.byte(start, self.text.len());
         let e = self.offsets.byte(start + len.max(1), self.text.len());
-        self.index
-            .map
-            .insert(path.to_string(), Span::new(self.file, s, e));
+        self.index.map.insert(path.to_string(), Span::new(self.file, s, e));
     }
 }
 
@@ -174,9 +169,7 @@ impl MarkedEventReceiver for Builder<'_> {
                     let key_path = format!("{}#key", join(&parent, &value));
                     if self.index.map.contains_key(&key_path) && self.stack.len() <= MAX_DEPTH {
                         let s = self.offsets.byte(mark.index(), self.text.len());
-                        let e = self
-                            .offsets
-                            .byte(mark.index() + len.max(1), self.text.len());
+                        let e = self.offsets.byte(mark.index() + len.max(1), self.text.len());
                         self.index
                             .duplicates
                             .push((join(&parent, &value), Span::new(self.file, s, e)));

@@ -108,11 +108,7 @@ impl Dim {
                 e => den.push(format!("{u}^{}", -e)),
             }
         }
-        let n = if num.is_empty() {
-            "1".to_string()
-        } else {
-            num.join("*")
-        };
+        let n = if num.is_empty() { "1".to_string() } else { num.join("*") };
         if den.is_empty() {
             n
         } else {

@@ -24,9 +24,7 @@
 //! 9. Formulas parse, every signal exists for this robot and controller, units agree.
 //! 10. Models, plant modes, controller kinds and roles are known words.
 
-use crate::controllers::{
-    ApfParams, Controller, FusionParams, ResolverParams, SngParams, ThmmParams,
-};
+use crate::controllers::{ApfParams, Controller, FusionParams, ResolverParams, SngParams, ThmmParams};
 use crate::diag::{Diagnostic, ErrorKind};
 use crate::formula::{Formula, ScenarioVocabulary, parse_formula};
 use crate::model::*;
@@ -120,6 +118,9 @@ pub const SENSOR_RATE: Field = f(Dim::FREQUENCY, Some(125.0), 1.0, false, 10_000
 pub const EE_VELOCITY: Field = f(Dim::VELOCITY, Some(1.0), 0.0, true, 10.0);
 /// End-effector acceleration limit; default 5 m/s² [DECISION].
 pub const EE_ACCELERATION: Field = f(Dim::ACCELERATION, Some(5.0), 0.0, true, 100.0);
+/// Force limit at the gripper; default 150 N (ISO/TS 15066's default transient limit for
+/// collaborative operation, and within a UR5's capacity).
+pub const EE_FORCE: Field = f(Dim::FORCE, Some(150.0), 0.0, true, 10_000.0);
 /// Workspace radius; default 0.85 m (UR5 reach).
 pub const WORKSPACE: Field = f(Dim::LENGTH, Some(0.85), 0.0, true, 10.0);
 /// K_A; default 0.0167 (m/s)/N (S3).
@@ -246,24 +247,14 @@ impl Cx<'_> {
         };
         let num = match syn {
             ScalarSyntax::Quantity(q) => {
-                if !self.check_dim(
-                    q.dim,
-                    field,
-                    what,
-                    span.sub(offset + q.start, q.end - q.start),
-                ) {
+                if !self.check_dim(q.dim, field, what, span.sub(offset + q.start, q.end - q.start)) {
                     return placeholder;
                 }
                 Num::fixed(q.si, field.dim, span)
             }
             ScalarSyntax::Distribution { name, args } => {
                 for q in &args {
-                    if !self.check_dim(
-                        q.dim,
-                        field,
-                        what,
-                        span.sub(offset + q.start, q.end - q.start),
-                    ) {
+                    if !self.check_dim(q.dim, field, what, span.sub(offset + q.start, q.end - q.start)) {
                         return placeholder;
                     }
                 }
@@ -291,11 +282,7 @@ impl Cx<'_> {
                     Diagnostic::new(
                         ErrorKind::WrongDimension,
                         span,
-                        format!(
-                            "{what} must be {}, found {}",
-                            field.dim.describe(),
-                            d.describe()
-                        ),
+                        format!("{what} must be {}, found {}", field.dim.describe(), d.describe()),
                     )
                     .expected(format!("a value in {}", display_unit(field.dim)))
                     .help(format!("write the value in {}", display_unit(field.dim))),
@@ -339,10 +326,7 @@ impl Cx<'_> {
                         "give a positive standard deviation",
                     );
                 }
-                Dist::Normal {
-                    mu: v[0],
-                    sigma: v[1],
-                }
+                Dist::Normal { mu: v[0], sigma: v[1] }
             }
             ("choice", n) if (1..=MAX_LIST).contains(&n) => Dist::Choice(v.clone()),
             ("choice", _) => {
@@ -399,19 +383,13 @@ impl Cx<'_> {
         if field.integer {
             let ok = match &d {
                 Dist::Choice(v) => v.iter().all(|x| x.fract() == 0.0),
-                Dist::Grid { .. } => {
-                    (0..d.discrete_len()).all(|i| d.discrete_value(i).fract() == 0.0)
-                }
+                Dist::Grid { .. } => (0..d.discrete_len()).all(|i| d.discrete_value(i).fract() == 0.0),
                 _ => false,
             };
             if !ok {
                 self.push(
-                    Diagnostic::new(
-                        ErrorKind::BadDistribution,
-                        span,
-                        format!("{what} is a whole number"),
-                    )
-                    .help("use choice(…) or grid(…) with integer points"),
+                    Diagnostic::new(ErrorKind::BadDistribution, span, format!("{what} is a whole number"))
+                        .help("use choice(…) or grid(…) with integer points"),
                 );
                 return None;
             }
@@ -424,11 +402,7 @@ impl Cx<'_> {
             Param::Fixed(v) => (*v, *v),
             Param::Dist(d) => d.support(),
         };
-        let lo_ok = if field.lo_open {
-            lo > field.lo
-        } else {
-            lo >= field.lo
-        };
+        let lo_ok = if field.lo_open { lo > field.lo } else { lo >= field.lo };
         let ok = lo_ok && hi <= field.hi;
         if !ok {
             let unit = display_unit(field.dim);
@@ -437,11 +411,7 @@ impl Cx<'_> {
             let found = if lo == hi {
                 fmt_quantity(lo, field.dim)
             } else {
-                format!(
-                    "values from {} to {}",
-                    fmt_num(lo),
-                    fmt_quantity(hi, field.dim)
-                )
+                format!("values from {} to {}", fmt_num(lo), fmt_quantity(hi, field.dim))
             };
             let limit_kind = if field.lo <= 0.0 && field.lo_open && lo <= 0.0 {
                 "must be positive"
@@ -449,12 +419,8 @@ impl Cx<'_> {
                 "is out of range"
             };
             self.push(
-                Diagnostic::new(
-                    ErrorKind::OutOfRange,
-                    span,
-                    format!("{what} {limit_kind}: {found}"),
-                )
-                .expected(format!("a value in {range}")),
+                Diagnostic::new(ErrorKind::OutOfRange, span, format!("{what} {limit_kind}: {found}"))
+                    .expected(format!("a value in {range}")),
             );
             return false;
         }
@@ -472,19 +438,10 @@ impl Cx<'_> {
         true
     }
 
-    fn vec3(
-        &mut self,
-        path: &str,
-        raw: Option<&raw::Vec3>,
-        field: &Field,
-        what: &str,
-        default: [f64; 3],
-    ) -> Vec3 {
+    fn vec3(&mut self, path: &str, raw: Option<&raw::Vec3>, field: &Field, what: &str, default: [f64; 3]) -> Vec3 {
         let span = self.span(path);
         match raw {
-            Some(v) => {
-                [0, 1, 2].map(|i| self.num(&format!("{path}[{i}]"), Some(&v[i]), field, what))
-            }
+            Some(v) => [0, 1, 2].map(|i| self.num(&format!("{path}[{i}]"), Some(&v[i]), field, what)),
             None => default.map(|d| Num::fixed(d, field.dim, span)),
         }
     }
@@ -556,13 +513,8 @@ impl Cx<'_> {
     fn ident(&mut self, path: &str, name: &str, what: &str) {
         let ok = !name.is_empty()
             && name.len() <= 64
-            && name
-                .chars()
-                .next()
-                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+            && name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
         if !ok {
             self.push(
                 Diagnostic::new(
@@ -641,18 +593,21 @@ fn shape(
     cap: &Option<raw::RawRound>,
     what: &str,
 ) -> Shape {
-    let count = box_.is_some() as usize
-        + sphere.is_some() as usize
-        + cyl.is_some() as usize
-        + cap.is_some() as usize;
+    let count = box_.is_some() as usize + sphere.is_some() as usize + cyl.is_some() as usize + cap.is_some() as usize;
     if count != 1 {
         cx.push(
             Diagnostic::new(
                 ErrorKind::WrongType,
                 cx.span(path),
-                if count == 0 { format!("{what} has no shape") } else { format!("{what} has {count} shapes") },
+                if count == 0 {
+                    format!("{what} has no shape")
+                } else {
+                    format!("{what} has {count} shapes")
+                },
             )
-            .expected("exactly one of box: [x, y, z], sphere: r, cylinder: {radius, height}, capsule: {radius, height}"),
+            .expected(
+                "exactly one of box: [x, y, z], sphere: r, cylinder: {radius, height}, capsule: {radius, height}",
+            ),
         );
     }
     if let Some(b) = box_ {
@@ -849,9 +804,7 @@ pub(crate) fn validate(
                     cx.spans.key(&p),
                     format!("target name `{name}` is not valid"),
                 )
-                .expected(
-                    "letters, digits and `_`, starting with a letter, and not a body name (object)",
-                ),
+                .expected("letters, digits and `_`, starting with a letter, and not a body name (object)"),
             );
         }
         if names.contains(name) {
@@ -880,13 +833,7 @@ pub(crate) fn validate(
         "the object",
     );
     let mass = cx.num("object.mass", Some(&o.mass), &MASS, "the object's mass");
-    let oat = cx.vec3(
-        "object.at",
-        Some(&o.at),
-        &POSITION,
-        "object position",
-        [0.0; 3],
-    );
+    let oat = cx.vec3("object.at", Some(&o.at), &POSITION, "object position", [0.0; 3]);
     let orot = cx.vec3(
         "object.rotation",
         o.rotation.as_ref(),
@@ -936,13 +883,7 @@ pub(crate) fn validate(
             d
         });
     }
-    let hgrasp = grasp(
-        &mut cx,
-        "partners.human.grasp",
-        &h.grasp,
-        &object,
-        "human grasp",
-    );
+    let hgrasp = grasp(&mut cx, "partners.human.grasp", &h.grasp, &object, "human grasp");
     let hp = "partners.human";
     let noise = h.noise.as_ref();
     let human_fields = (
@@ -1007,8 +948,7 @@ pub(crate) fn validate(
             intent.push(entry);
         }
     }
-    let (stiffness, damping, reaction_delay, max_force, speed, noise_force, noise_time) =
-        human_fields;
+    let (stiffness, damping, reaction_delay, max_force, speed, noise_force, noise_time) = human_fields;
     let human = Human {
         model: HumanModel::IntentDriven,
         grasp: hgrasp,
@@ -1054,13 +994,7 @@ pub(crate) fn validate(
             RobotModel::Cartesian
         }
     };
-    let rgrasp = grasp(
-        &mut cx,
-        &format!("{rp}.grasp"),
-        &r.grasp,
-        &object,
-        "robot grasp",
-    );
+    let rgrasp = grasp(&mut cx, &format!("{rp}.grasp"), &r.grasp, &object, "robot grasp");
     let base = cx.vec3(
         &format!("{rp}.base"),
         r.base.as_ref(),
@@ -1089,6 +1023,12 @@ pub(crate) fn validate(
             &WORKSPACE,
             "the workspace radius",
         ),
+        force: cx.num(
+            &format!("{rp}.limits.force"),
+            lim.force.as_ref(),
+            &EE_FORCE,
+            "the force limit",
+        ),
     };
     let sensor_rate = cx.num(
         &format!("{rp}.sensor_rate"),
@@ -1100,12 +1040,7 @@ pub(crate) fn validate(
     let mut roles = Vec::new();
     for (i, e) in r.roles.iter().enumerate().take(MAX_LIST) {
         let p = format!("{rp}.roles[{i}]");
-        let at = cx.num(
-            &format!("{p}.at"),
-            Some(&e.at),
-            &TIME_POINT,
-            "the role switch time",
-        );
+        let at = cx.num(&format!("{p}.at"), Some(&e.at), &TIME_POINT, "the role switch time");
         let role = match e.role.as_str() {
             "follower" => Role::Follower,
             "proactive" => Role::Proactive,
@@ -1131,6 +1066,7 @@ pub(crate) fn validate(
         limits,
         sensor_rate,
         controller,
+        controller_span: cx.span(&format!("{rp}.controller")),
         roles,
     };
 
@@ -1226,12 +1162,7 @@ fn intent_entry(
     let trigger = if let Some(at) = &e.at {
         Trigger::At(cx.num(&format!("{p}.at"), Some(at), &TIME_POINT, "the intent time"))
     } else if let Some(after) = &e.after {
-        Trigger::After(cx.num(
-            &format!("{p}.after"),
-            Some(after),
-            &TIME_POINT,
-            "the intent delay",
-        ))
+        Trigger::After(cx.num(&format!("{p}.after"), Some(after), &TIME_POINT, "the intent delay"))
     } else {
         let text = e.when.clone().unwrap_or_default();
         let f = cx.formula(&format!("{p}.when"), &text, vocab)?;
@@ -1274,11 +1205,7 @@ fn intent_entry(
         flag(cx, "hold", e.hold.unwrap_or(true));
         Action::Hold
     };
-    Some(IntentEntry {
-        trigger,
-        action,
-        span,
-    })
+    Some(IntentEntry { trigger, action, span })
 }
 
 fn plant(cx: &mut Cx, raw: Option<&raw::RawPlant>, s0: bool) -> Plant {
@@ -1320,12 +1247,7 @@ fn plant(cx: &mut Cx, raw: Option<&raw::RawPlant>, s0: bool) -> Plant {
         }
         "virtual" => {
             unused(cx, "gain", get(|r| &r.gain).is_some(), mode);
-            unused(
-                cx,
-                "time_constant",
-                get(|r| &r.time_constant).is_some(),
-                mode,
-            );
+            unused(cx, "time_constant", get(|r| &r.time_constant).is_some(), mode);
             Plant::Virtual {
                 mass: cx.num(
                     &format!("{p}.mass"),
@@ -1367,12 +1289,7 @@ fn apf(
 ) -> ApfParams {
     ApfParams {
         target: None,
-        gain: cx.num(
-            &format!("{p}.gain"),
-            gain.as_ref(),
-            &APF_GAIN,
-            "the APF gain ξ",
-        ),
+        gain: cx.num(&format!("{p}.gain"), gain.as_ref(), &APF_GAIN, "the APF gain ξ"),
         catchment: cx.num(
             &format!("{p}.catchment"),
             catchment.as_ref(),
@@ -1391,30 +1308,15 @@ fn apf(
 fn sng(cx: &mut Cx, p: &str, s: &raw::RawSng, targets: &[String]) -> SngParams {
     SngParams {
         goal: cx.name(&format!("{p}.goal"), &s.goal, targets, "goal"),
-        alpha: cx.num(
-            &format!("{p}.alpha"),
-            s.alpha.as_ref(),
-            &SNG_ALPHA,
-            "the coverage α",
-        ),
+        alpha: cx.num(&format!("{p}.alpha"), s.alpha.as_ref(), &SNG_ALPHA, "the coverage α"),
         confidence: cx.num(
             &format!("{p}.confidence"),
             s.confidence.as_ref(),
             &SNG_CONFIDENCE,
             "the confidence Pc",
         ),
-        speed: cx.num(
-            &format!("{p}.speed"),
-            s.speed.as_ref(),
-            &SNG_SPEED,
-            "the desired speed",
-        ),
-        gain: cx.num(
-            &format!("{p}.gain"),
-            s.gain.as_ref(),
-            &SNG_GAIN,
-            "the gain K_v",
-        ),
+        speed: cx.num(&format!("{p}.speed"), s.speed.as_ref(), &SNG_SPEED, "the desired speed"),
+        gain: cx.num(&format!("{p}.gain"), s.gain.as_ref(), &SNG_GAIN, "the gain K_v"),
         max_force: cx.num(
             &format!("{p}.max_force"),
             s.max_force.as_ref(),
@@ -1490,12 +1392,7 @@ fn controller(cx: &mut Cx, raw: &raw::RawController, targets: &[String]) -> Cont
                 &WORKSPACE_RADIUS,
                 "the workspace radius R_ws",
             ),
-            fade: cx.num(
-                &format!("{p}.fade"),
-                r.fade.as_ref(),
-                &FADE,
-                "the fade time",
-            ),
+            fade: cx.num(&format!("{p}.fade"), r.fade.as_ref(), &FADE, "the fade time"),
             vote_window: cx.num(
                 &format!("{p}.vote_window"),
                 r.vote_window.as_ref(),
@@ -1512,9 +1409,7 @@ fn controller(cx: &mut Cx, raw: &raw::RawController, targets: &[String]) -> Cont
         }),
         raw::RawController::Sng(s) => Controller::Sng(sng(cx, p, s, targets)),
         raw::RawController::Thmm(t) => Controller::Thmm(thmm(cx, p, Some(t))),
-        raw::RawController::PlanInit(f)
-        | raw::RawController::Homotopy(f)
-        | raw::RawController::Mcdm(f) => {
+        raw::RawController::PlanInit(f) | raw::RawController::Homotopy(f) | raw::RawController::Mcdm(f) => {
             let params = FusionParams {
                 sng: sng(cx, &format!("{p}.sng"), &f.sng, targets),
                 thmm: thmm(cx, &format!("{p}.thmm"), f.thmm.as_ref()),

@@ -22,20 +22,13 @@ fn describe(site: &Site) -> String {
                 }
                 Dist::Choice(v) => format!(
                     "choice({})",
-                    v.iter()
-                        .map(|x| format!("{x} {u}"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    v.iter().map(|x| format!("{x} {u}")).collect::<Vec<_>>().join(", ")
                 ),
                 Dist::Grid { lo, hi, n } => format!("grid({lo} {u}, {hi} {u}, {n})"),
             };
             format!("{path}: {d}; nominal {} {u}", dist.nominal())
         }
-        Site::Name { path, choices } => format!(
-            "{path}: choice({}); nominal {}",
-            choices.join(", "),
-            choices[0]
-        ),
+        Site::Name { path, choices } => format!("{path}: choice({}); nominal {}", choices.join(", "), choices[0]),
     }
 }
 

@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 
 mod explain;
+mod run;
 mod schema;
 mod validate;
 
@@ -40,11 +41,7 @@ impl Outcome {
             Outcome::SimFault => 2,
             Outcome::Invalid => 3,
         };
-        if rank(other) > rank(self) {
-            other
-        } else {
-            self
-        }
+        if rank(other) > rank(self) { other } else { self }
     }
 }
 
@@ -66,6 +63,8 @@ pub enum Command {
     Explain(explain::Args),
     /// Print the JSON Schema of the scenario format (for editors).
     Schema(schema::Args),
+    /// Simulate one instance of a scenario and print its metrics.
+    Run(run::Args),
 }
 
 /// Runs a parsed command line.
@@ -74,7 +73,23 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Validate(a) => validate::run(a),
         Command::Explain(a) => explain::run(a),
         Command::Schema(a) => schema::run(a),
+        Command::Run(a) => run::run(a),
     }
+}
+
+/// Loads a scenario file, or the embedded default when `file` is `None`.
+pub(crate) fn load(file: Option<&std::path::Path>) -> Result<dyad_dsl::Loaded, dyad_dsl::Error> {
+    match file {
+        Some(f) => dyad_dsl::load_file(f),
+        None => dyad_dsl::load_str("<embedded default>", dyad_dsl::DEFAULT_SCENARIO),
+    }
+}
+
+/// Renders an engine setup error against the scenario's sources.
+pub(crate) fn report_setup_error(loaded: &dyad_dsl::Loaded, e: &dyad_engine::SetupError) {
+    let d = dyad_dsl::Diagnostic::new(dyad_dsl::ErrorKind::UnknownVariant, e.span, e.message.clone())
+        .help("see `dyad explain` for what the scenario asks for; the README lists what this build runs");
+    report_load_error(&dyad_dsl::Error::single(loaded.sources.clone(), d));
 }
 
 /// Prints a load error to stderr (with colour on a terminal) or as JSON.

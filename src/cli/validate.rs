@@ -64,9 +64,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                     file.display()
                 );
             }
-            results.push(
-                serde_json::json!({"file": file.display().to_string(), "status": "fragment"}),
-            );
+            results.push(serde_json::json!({"file": file.display().to_string(), "status": "fragment"}));
             continue;
         }
         match dyad_dsl::load_file(&file) {

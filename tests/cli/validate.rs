@@ -9,10 +9,7 @@ fn every_shipped_scenario_validates() {
     args.extend(files.iter().map(String::as_str));
     let r = dyad(&args);
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
-    assert_eq!(
-        r.stdout.lines().filter(|l| l.starts_with("ok ")).count(),
-        files.len()
-    );
+    assert_eq!(r.stdout.lines().filter(|l| l.starts_with("ok ")).count(), files.len());
     // A folder is searched too.
     let r = dyad(&["validate", "scenarios"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
@@ -47,10 +44,7 @@ fn bad_command_lines_exit_2() {
 
 #[test]
 fn explain_prints_a_concrete_scenario_that_validates() {
-    for args in [
-        vec!["explain"],
-        vec!["explain", "scenarios/conflict/es2-c3.yaml"],
-    ] {
+    for args in [vec!["explain"], vec!["explain", "scenarios/conflict/es2-c3.yaml"]] {
         let r = dyad(&args);
         assert_eq!(r.code, 0, "{}", r.stderr);
         assert!(r.stdout.contains("Family parameters"));
@@ -76,7 +70,10 @@ fn schema_prints_the_committed_json_schema() {
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["title"], "Dyad scenario v1");
     let committed = std::fs::read_to_string(super::util::repo().join("dyad.schema.json")).unwrap();
-    assert_eq!(r.stdout, committed);
+    assert!(
+        r.stdout == committed,
+        "dyad.schema.json is stale: run `cargo run -- schema > dyad.schema.json`"
+    );
     let val = jsonschema::validator_for(&v).unwrap();
     for f in shipped() {
         let text = std::fs::read_to_string(super::util::repo().join(&f)).unwrap();

@@ -36,10 +36,7 @@ fn every_case_file_is_refused_where_expected() {
             "{file}: the message names the file:\n{rendered}"
         );
         if line_no > 0 {
-            assert!(
-                rendered.contains(&format!("{file}:{line_no}:{col}")),
-                "{rendered}"
-            );
+            assert!(rendered.contains(&format!("{file}:{line_no}:{col}")), "{rendered}");
         }
         assert!(!first.message.is_empty());
     }
@@ -51,10 +48,7 @@ fn every_case_file_is_refused_where_expected() {
         .collect();
     on_disk.sort();
     listed.sort();
-    assert_eq!(
-        on_disk, listed,
-        "every case file has an expectation and vice versa"
-    );
+    assert_eq!(on_disk, listed, "every case file has an expectation and vice versa");
 }
 
 #[test]
@@ -80,9 +74,7 @@ fn a_million_obstacles_are_refused_before_parsing() {
     let mut text = base();
     text.push_str("\nenvironment:\n  obstacles:\n");
     for i in 0..1_000_000 {
-        text.push_str(&format!(
-            "    - {{ name: o{i}, sphere: 1 cm, at: [0, 0, 5] }}\n"
-        ));
+        text.push_str(&format!("    - {{ name: o{i}, sphere: 1 cm, at: [0, 0, 5] }}\n"));
     }
     let err = load_str("huge.yaml", &text).unwrap_err();
     assert_eq!(err.diagnostics[0].kind, ErrorKind::Limit);
@@ -90,12 +82,9 @@ fn a_million_obstacles_are_refused_before_parsing() {
 
 #[test]
 fn more_obstacles_than_the_list_limit_are_refused() {
-    let mut obstacles =
-        String::from("environment:\n  targets: { B: [0.3, 0.4, 0.1] }\n  obstacles:\n");
+    let mut obstacles = String::from("environment:\n  targets: { B: [0.3, 0.4, 0.1] }\n  obstacles:\n");
     for i in 0..1001 {
-        obstacles.push_str(&format!(
-            "    - {{ name: o{i}, sphere: 1 cm, at: [0, 0, 5] }}\n"
-        ));
+        obstacles.push_str(&format!("    - {{ name: o{i}, sphere: 1 cm, at: [0, 0, 5] }}\n"));
     }
     let text = base().replace(
         "environment:\n  targets: { B: [0.3, 0.4, 0.1], E: [0.3, -0.4, 0.1] }\n",

@@ -22,16 +22,14 @@ fn nominal_values_are_midpoints_and_first_choices() {
     assert_eq!(n.human.speed.value(), 0.1);
     assert_eq!(n.sites().len(), 0, "an instance is concrete");
     assert_eq!(s.sites().len(), 5);
-    assert!(s.sites().iter().any(
-        |x| matches!(x, Site::Num { path, dist: Dist::Uniform { lo, hi }, .. }
-        if path == "partners.human.reaction_delay" && (*lo, *hi) == (0.1, 0.3))
-    ));
     assert!(
         s.sites()
             .iter()
-            .any(|x| matches!(x, Site::Name { path, choices }
-        if path == "partners.human.intent[0].goal" && choices == &["E", "B"]))
+            .any(|x| matches!(x, Site::Num { path, dist: Dist::Uniform { lo, hi }, .. }
+        if path == "partners.human.reaction_delay" && (*lo, *hi) == (0.1, 0.3)))
     );
+    assert!(s.sites().iter().any(|x| matches!(x, Site::Name { path, choices }
+        if path == "partners.human.intent[0].goal" && choices == &["E", "B"])));
 }
 
 #[test]
@@ -45,16 +43,10 @@ fn draws_are_seeded_inside_their_support_and_differ_across_seeds() {
         let d = i.human.reaction_delay.value();
         assert!((0.1..=0.3).contains(&d));
         let k = i.human.stiffness.value();
-        assert!(
-            (140.0..=260.0).contains(&k),
-            "normal truncated at 3 sigma: {k}"
-        );
+        assert!((140.0..=260.0).contains(&k), "normal truncated at 3 sigma: {k}");
         assert!([30.0, 40.0, 50.0].contains(&i.human.max_force.value()));
         let v = i.human.speed.value();
-        assert!(
-            [0.05, 0.1, 0.15].iter().any(|g| (g - v).abs() < 1e-12),
-            "{v}"
-        );
+        assert!([0.05, 0.1, 0.15].iter().any(|g| (g - v).abs() < 1e-12), "{v}");
         seen.insert(d.to_bits());
         assert_eq!(i.seed, seed);
     }
@@ -86,20 +78,13 @@ fn integer_fields_refuse_continuous_distributions() {
         "{ kind: conflict-resolver, vote_window: \"uniform(10, 30)\" }",
     );
     let e = load_str("x.yaml", &text).unwrap_err();
-    assert!(
-        e.has(dyad_dsl::ErrorKind::BadDistribution),
-        "{}",
-        e.render(false)
-    );
+    assert!(e.has(dyad_dsl::ErrorKind::BadDistribution), "{}", e.render(false));
     let text = base().replace(
         "{ kind: passive }",
         "{ kind: conflict-resolver, vote_window: \"choice(10, 20, 40)\" }",
     );
     load_str("x.yaml", &text).unwrap();
-    let text = base().replace(
-        "{ kind: passive }",
-        "{ kind: conflict-resolver, vote_window: 20.5 }",
-    );
+    let text = base().replace("{ kind: passive }", "{ kind: conflict-resolver, vote_window: 20.5 }");
     assert!(load_str("x.yaml", &text).is_err());
 }
 
@@ -118,11 +103,7 @@ fn defaults_come_from_the_seed_papers() {
     assert_eq!(c.settle_threshold.value(), 0.08);
     assert_eq!(c.vote_window.value(), 20.0);
     assert_eq!(c.vote_hop.value(), 10.0);
-    let dyad_dsl::model::Plant::Admittance {
-        gain,
-        time_constant,
-    } = &s.robot.plant
-    else {
+    let dyad_dsl::model::Plant::Admittance { gain, time_constant } = &s.robot.plant else {
         panic!()
     };
     assert_eq!((gain.value(), time_constant.value()), (0.0167, 0.054));

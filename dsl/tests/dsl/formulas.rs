@@ -25,16 +25,9 @@ fn the_design_examples_parse_to_the_expected_trees() {
         )
     );
     let f = parse("always (human.intent_changed -> eventually[0 s, 1.5 s] robot.role == follower)");
-    let Formula::Always(None, body) = f else {
-        panic!()
-    };
-    let Formula::Implies(a, b) = *body else {
-        panic!()
-    };
-    assert_eq!(
-        *a,
-        Formula::Indicator(Expr::Column("human.intent_changed".into()))
-    );
+    let Formula::Always(None, body) = f else { panic!() };
+    let Formula::Implies(a, b) = *body else { panic!() };
+    assert_eq!(*a, Formula::Indicator(Expr::Column("human.intent_changed".into())));
     let Formula::Eventually(Some(iv), inner) = *b else {
         panic!()
     };
@@ -80,11 +73,7 @@ fn every_operator_of_the_language_parses() {
 #[test]
 fn unit_mismatches_and_unknown_names_are_refused_with_a_position() {
     let cases = [
-        (
-            "norm(human.force) <= 40 m",
-            dyad_dsl::ErrorKind::WrongDimension,
-            0,
-        ),
+        ("norm(human.force) <= 40 m", dyad_dsl::ErrorKind::WrongDimension, 0),
         (
             "norm(human.force) + dist(object, B) <= 1",
             dyad_dsl::ErrorKind::WrongDimension,
@@ -95,29 +84,13 @@ fn unit_mismatches_and_unknown_names_are_refused_with_a_position() {
             dyad_dsl::ErrorKind::UnknownSignal,
             12,
         ),
-        (
-            "robot.role == leeder",
-            dyad_dsl::ErrorKind::UndefinedName,
-            14,
-        ),
+        ("robot.role == leeder", dyad_dsl::ErrorKind::UndefinedName, 14),
         ("robot.role <= follower", dyad_dsl::ErrorKind::WrongType, 0),
-        (
-            "dist(object, Q) < 1 cm",
-            dyad_dsl::ErrorKind::UndefinedName,
-            13,
-        ),
+        ("dist(object, Q) < 1 cm", dyad_dsl::ErrorKind::UndefinedName, 13),
         ("clearance(B) > 0", dyad_dsl::ErrorKind::UndefinedName, 10),
         ("norm(human.force)", dyad_dsl::ErrorKind::WrongType, 0),
-        (
-            "eventually[1 s, 0 s] true",
-            dyad_dsl::ErrorKind::BadInterval,
-            10,
-        ),
-        (
-            "eventually[-1 s, 0 s] true",
-            dyad_dsl::ErrorKind::BadInterval,
-            10,
-        ),
+        ("eventually[1 s, 0 s] true", dyad_dsl::ErrorKind::BadInterval, 10),
+        ("eventually[-1 s, 0 s] true", dyad_dsl::ErrorKind::BadInterval, 10),
         ("always (t <= ", dyad_dsl::ErrorKind::Syntax, 13),
         ("human.force <= 1 N", dyad_dsl::ErrorKind::WrongType, 0),
         ("robot.sng.ball > 1", dyad_dsl::ErrorKind::UnknownSignal, 0),

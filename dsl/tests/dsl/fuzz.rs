@@ -6,10 +6,7 @@ use dyad_dsl::load_str;
 use proptest::prelude::*;
 
 fn corpus() -> Vec<String> {
-    let mut v: Vec<String> = shipped()
-        .iter()
-        .map(|p| std::fs::read_to_string(p).unwrap())
-        .collect();
+    let mut v: Vec<String> = shipped().iter().map(|p| std::fs::read_to_string(p).unwrap()).collect();
     v.push(dyad_dsl::DEFAULT_SCENARIO.to_string());
     v
 }
@@ -18,9 +15,9 @@ fn corpus() -> Vec<String> {
 /// significant characters.
 fn mutate(text: &str, ops: &[(usize, u8, u8)]) -> String {
     const PIECES: &[&str] = &[
-        ":", "-", " ", "\n", "\t", "[", "]", "{", "}", ",", "\"", "'", "&a", "*a", "#", "!", "|",
-        ">", "(", ")", "N", "m", "s", "1e999", "nan", "-1", "0", "uniform(", "choice(", "always",
-        "->", "<=", "..", "\u{0}", "é", "~", "?", "%", "@", "`",
+        ":", "-", " ", "\n", "\t", "[", "]", "{", "}", ",", "\"", "'", "&a", "*a", "#", "!", "|", ">", "(", ")", "N",
+        "m", "s", "1e999", "nan", "-1", "0", "uniform(", "choice(", "always", "->", "<=", "..", "\u{0}", "é", "~", "?",
+        "%", "@", "`",
     ];
     let mut s = text.as_bytes().to_vec();
     for &(pos, op, piece) in ops {

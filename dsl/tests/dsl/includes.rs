@@ -9,28 +9,17 @@ fn dir() -> PathBuf {
 
 #[test]
 fn included_keys_merge_under_the_including_file() {
-    let s = load_file(&dir().join("uses-include.yaml"))
-        .unwrap()
-        .scenario;
+    let s = load_file(&dir().join("uses-include.yaml")).unwrap().scenario;
     assert_eq!(s.id, "with-include");
     assert_eq!(s.duration.value(), 12.0, "the including file wins");
     assert_eq!(s.human.max_force.value(), 30.0, "mappings merge key by key");
-    assert_eq!(
-        s.object.mass.value(),
-        2.5,
-        "the rest comes from the include"
-    );
+    assert_eq!(s.object.mass.value(), 2.5, "the rest comes from the include");
 }
 
 #[test]
 fn cycles_and_text_without_a_folder_are_refused() {
     let e = load_file(&dir().join("cycle.yaml")).unwrap_err();
-    assert_eq!(
-        e.diagnostics[0].kind,
-        ErrorKind::Include,
-        "{}",
-        e.render(false)
-    );
+    assert_eq!(e.diagnostics[0].kind, ErrorKind::Include, "{}", e.render(false));
     let e = load_str("x.yaml", "include: a.yaml\nscenario: x\n").unwrap_err();
     assert_eq!(e.diagnostics[0].kind, ErrorKind::Include);
 }
@@ -43,11 +32,7 @@ fn errors_inside_an_included_file_point_into_that_file() {
         .unwrap()
         .replace("mass: 2.5 kg", "mass: 2.5 m");
     std::fs::write(tmp.join("sub/_common.yaml"), common).unwrap();
-    std::fs::copy(
-        dir().join("uses-include.yaml"),
-        tmp.join("uses-include.yaml"),
-    )
-    .unwrap();
+    std::fs::copy(dir().join("uses-include.yaml"), tmp.join("uses-include.yaml")).unwrap();
     let e = load_file(&tmp.join("uses-include.yaml")).unwrap_err();
     let loc = e.locations()[0].clone();
     assert!(loc.starts_with("sub/_common.yaml:5:"), "{loc}");

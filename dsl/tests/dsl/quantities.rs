@@ -44,22 +44,13 @@ fn unknown_units_and_non_finite_numbers_are_errors() {
     let e = parse_scalar("1 Nm").unwrap_err();
     assert_eq!(e.kind, dyad_dsl::ErrorKind::UnknownUnit);
     assert_eq!(e.help.as_deref(), Some("did you mean `N`?"));
-    assert_eq!(
-        parse_scalar("nan").unwrap_err().kind,
-        dyad_dsl::ErrorKind::NotFinite
-    );
-    assert_eq!(
-        parse_scalar("-inf N").unwrap_err().kind,
-        dyad_dsl::ErrorKind::NotFinite
-    );
+    assert_eq!(parse_scalar("nan").unwrap_err().kind, dyad_dsl::ErrorKind::NotFinite);
+    assert_eq!(parse_scalar("-inf N").unwrap_err().kind, dyad_dsl::ErrorKind::NotFinite);
     assert_eq!(
         parse_scalar("1e400 m").unwrap_err().kind,
         dyad_dsl::ErrorKind::NotFinite
     );
-    assert_eq!(
-        parse_scalar("").unwrap_err().kind,
-        dyad_dsl::ErrorKind::Syntax
-    );
+    assert_eq!(parse_scalar("").unwrap_err().kind, dyad_dsl::ErrorKind::Syntax);
 }
 
 #[test]
@@ -67,18 +58,11 @@ fn distributions_parse_with_their_arguments() {
     match parse_scalar("uniform(100 ms, 300 ms)").unwrap() {
         ScalarSyntax::Distribution { name, args } => {
             assert_eq!(name, "uniform");
-            assert_eq!(
-                args.iter().map(|a| a.si).collect::<Vec<_>>(),
-                vec![0.1, 0.3]
-            );
+            assert_eq!(args.iter().map(|a| a.si).collect::<Vec<_>>(), vec![0.1, 0.3]);
         }
         _ => panic!(),
     }
-    for t in [
-        "normal(1 N, 0.1 N)",
-        "choice(1, 2, 3)",
-        "grid(10 N, 40 N, 4)",
-    ] {
+    for t in ["normal(1 N, 0.1 N)", "choice(1, 2, 3)", "grid(10 N, 40 N, 4)"] {
         assert!(
             matches!(parse_scalar(t).unwrap(), ScalarSyntax::Distribution { .. }),
             "{t}"

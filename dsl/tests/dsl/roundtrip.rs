@@ -5,15 +5,8 @@ use dyad_dsl::{load_file, load_str};
 use proptest::prelude::*;
 
 fn families() -> Vec<dyad_dsl::Scenario> {
-    let mut v: Vec<_> = shipped()
-        .iter()
-        .map(|p| load_file(p).unwrap().scenario)
-        .collect();
-    v.push(
-        load_str("default", dyad_dsl::DEFAULT_SCENARIO)
-            .unwrap()
-            .scenario,
-    );
+    let mut v: Vec<_> = shipped().iter().map(|p| load_file(p).unwrap().scenario).collect();
+    v.push(load_str("default", dyad_dsl::DEFAULT_SCENARIO).unwrap().scenario);
     v
 }
 

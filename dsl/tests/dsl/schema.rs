@@ -17,17 +17,10 @@ fn the_schema_accepts_every_shipped_scenario_and_instance() {
     let val = validator();
     for p in shipped() {
         let text = std::fs::read_to_string(&p).unwrap();
-        let errors: Vec<String> = val
-            .iter_errors(&yaml_as_json(&text))
-            .map(|e| e.to_string())
-            .collect();
+        let errors: Vec<String> = val.iter_errors(&yaml_as_json(&text)).map(|e| e.to_string()).collect();
         assert!(errors.is_empty(), "{}: {errors:?}", p.display());
         let inst = dyad_dsl::load_file(&p).unwrap().scenario.nominal();
-        assert!(
-            val.is_valid(&yaml_as_json(&inst.to_yaml())),
-            "{}",
-            p.display()
-        );
+        assert!(val.is_valid(&yaml_as_json(&inst.to_yaml())), "{}", p.display());
     }
     assert!(val.is_valid(&yaml_as_json(dyad_dsl::DEFAULT_SCENARIO)));
 }
@@ -38,9 +31,7 @@ fn the_schema_rejects_unknown_keys_and_missing_ones() {
     let base = super::util::base();
     assert!(val.is_valid(&yaml_as_json(&base)));
     assert!(!val.is_valid(&yaml_as_json(&base.replace("mass: 2.5 kg", "mas: 2.5 kg"))));
-    assert!(!val.is_valid(&yaml_as_json(
-        &base.replace("kind: passive", "kind: nonsense")
-    )));
+    assert!(!val.is_valid(&yaml_as_json(&base.replace("kind: passive", "kind: nonsense"))));
 }
 
 #[test]

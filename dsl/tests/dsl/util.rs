@@ -33,6 +33,5 @@ pub fn shipped() -> Vec<PathBuf> {
 
 /// A minimal valid scenario (the base the bad-input cases are edits of).
 pub fn base() -> String {
-    std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/ok-base.yaml"))
-        .unwrap()
+    std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/ok-base.yaml")).unwrap()
 }

@@ -1,0 +1,76 @@
+//! Robot controllers: what the robot adds to the interaction.
+//!
+//! A controller reads what a real controller could read — the sensors ([`Observation`]: the
+//! human handle and wrist F/T readings at the sensor rate, its own gripper state, its
+//! estimate of the object position) but never the human's true intent — and returns a force
+//! ([`Command`]) that the plant adds to the human force (admittance: F_T = F_H + F; virtual
+//! admittance: u_r = F). Scripted `roles:` override the role the controller would choose.
+//!
+//! Registry (alphabetical): [`apf`] (S3 C2), [`passive`] (S3 C1). The conflict resolver and
+//! the S0 planners and learners are kinds of the scenario language that this build refuses
+//! to run with a clear error, until their modules land.
+
+pub mod apf;
+pub mod passive;
+
+use crate::math::V3;
+use crate::trace::Layout;
+use dyad_dsl::Instance;
+use dyad_dsl::controllers::Controller as Spec;
+use dyad_dsl::model::Role;
+
+/// What the controller may read this tick.
+#[derive(Clone, Copy, Debug)]
+pub struct Observation {
+    /// Time (s).
+    pub t: f64,
+    /// Control period (s).
+    pub dt: f64,
+    /// Human handle F/T reading: force (N), torque (N·m).
+    pub human: [f64; 6],
+    /// Robot wrist F/T reading.
+    pub wrist: [f64; 6],
+    /// Gripper position (m).
+    pub ee_pos: V3,
+    /// Gripper velocity (m/s).
+    pub ee_vel: V3,
+    /// The object position as the robot knows it (gripper minus grasp offset).
+    pub object: V3,
+    /// The role scripted for now, if any.
+    pub scripted: Option<Role>,
+}
+
+/// What the controller asks for this tick.
+#[derive(Clone, Copy, Debug)]
+pub struct Command {
+    /// Force added to the plant input (N).
+    pub force: V3,
+    /// The robot's role.
+    pub role: Role,
+    /// Whether it pulls toward a target.
+    pub has_target: bool,
+    /// That target (m), or zero.
+    pub target: V3,
+    /// Classifier label index (`none` = 0).
+    pub prediction: u32,
+}
+
+/// A robot controller.
+pub trait Controller {
+    /// One control tick.
+    fn step(&mut self, obs: &Observation) -> Command;
+    /// Writes the controller's own signals (`robot.<controller>.*`) into the row.
+    fn publish(&self, row: &mut [f64]);
+}
+
+/// Builds the controller of an instance, or says why this build cannot.
+pub fn build(inst: &Instance, layout: &Layout) -> Result<Box<dyn Controller>, String> {
+    match &inst.robot.controller {
+        Spec::Passive => Ok(Box::new(passive::Passive)),
+        Spec::Apf(p) => Ok(Box::new(apf::Apf::new(inst, p, layout)?)),
+        other => Err(format!(
+            "controller `{}` is part of the scenario language but not implemented in this build of the engine",
+            other.kind()
+        )),
+    }
+}

@@ -1,0 +1,105 @@
+//! The seed papers' evaluation measures, computed from a trace (ALGORITHMS.md §8.7).
+//!
+//! S3 (co-manipulation): t_i = the first time the object speed |V| exceeds 2 % of its
+//! maximum; t_f = the end of the task, which Dyad takes as the first time after which the
+//! object stays within 3 cm of the human's final goal [DECISION: S3 ends a trial when the
+//! object is parked at the target], or the end of the run when it never settles there;
+//! V_AVE = mean |V|, F_H_AVE = mean |F_H|, P_AVE = mean |F_H·V| over [t_i, t_f];
+//! TCT = t_f − t_i. Planar quantities (x, y), as S3 measured them.
+//!
+//! S0 (assistance): u_D = mean over the run of the disagreement (−u_h/|u_h|)·u_r when
+//! u_h·u_r < 0 (else 0), with u_h the human force and u_r the robot's command; completion
+//! time = the first time the object is within 3 cm of the final goal; x_RMS = the RMS
+//! distance of the object path to the straight path from the start to the final goal (the
+//! human's reference path; S0 uses the fifth demonstration, which the learning issue adds).
+
+use crate::trace::Trace;
+use std::collections::BTreeMap;
+
+/// Tolerance for "at the goal" (m).
+pub const GOAL_TOLERANCE: f64 = 0.03;
+
+/// The measures of one run, by name (V_AVE, F_H_AVE, P_AVE, TCT, u_D, completion_time,
+/// x_RMS, reached). Units: m/s, N, W, s, N, s, m, 0/1.
+pub fn metrics(trace: &Trace, final_goal: Option<[f64; 3]>) -> BTreeMap<String, f64> {
+    let mut m = BTreeMap::new();
+    let n = trace.len();
+    if n == 0 {
+        return m;
+    }
+    let col = |name: &str| trace.column(name).unwrap_or(&[]);
+    let (vx, vy) = (col("object.vel.x"), col("object.vel.y"));
+    let (fx, fy) = (col("human.force.x"), col("human.force.y"));
+    let (px, py, pz) = (col("object.pose.x"), col("object.pose.y"), col("object.pose.z"));
+    let (ux, uy) = (col("robot.command.x"), col("robot.command.y"));
+    let speed: Vec<f64> = (0..n).map(|k| vx[k].hypot(vy[k])).collect();
+    let vmax = speed.iter().copied().fold(0.0, f64::max);
+    let ti = speed.iter().position(|s| *s > 0.02 * vmax && vmax > 0.0).unwrap_or(0);
+    let near = |k: usize| match final_goal {
+        Some(g) => ((px[k] - g[0]).powi(2) + (py[k] - g[1]).powi(2) + (pz[k] - g[2]).powi(2)).sqrt() <= GOAL_TOLERANCE,
+        None => false,
+    };
+    // The first tick from which the object stays near the goal until the end.
+    let mut tf = n - 1;
+    let mut reached = false;
+    if near(n - 1) {
+        reached = true;
+        let mut k = n - 1;
+        while k > 0 && near(k - 1) {
+            k -= 1;
+        }
+        tf = k;
+    }
+    let tf = tf.max(ti);
+    let span = (tf - ti + 1) as f64;
+    let mean = |f: &dyn Fn(usize) -> f64| (ti..=tf).map(f).sum::<f64>() / span;
+    m.insert("V_AVE".into(), mean(&|k| speed[k]));
+    m.insert("F_H_AVE".into(), mean(&|k| fx[k].hypot(fy[k])));
+    m.insert("P_AVE".into(), mean(&|k| (fx[k] * vx[k] + fy[k] * vy[k]).abs()));
+    m.insert("TCT".into(), (tf - ti) as f64 * trace.dt);
+    m.insert("reached".into(), reached as u8 as f64);
+    let u_d = (0..n)
+        .map(|k| {
+            let dot = fx[k] * ux[k] + fy[k] * uy[k];
+            let nh = fx[k].hypot(fy[k]);
+            if dot < 0.0 && nh > 0.0 { -dot / nh } else { 0.0 }
+        })
+        .sum::<f64>()
+        / n as f64;
+    m.insert("u_D".into(), u_d);
+    if let Some(g) = final_goal {
+        let first = (0..n).find(|&k| near(k));
+        m.insert(
+            "completion_time".into(),
+            first.map_or(f64::NAN, |k| k as f64 * trace.dt),
+        );
+        let (sx, sy) = (px[0], py[0]);
+        let (dx, dy) = (g[0] - sx, g[1] - sy);
+        let len2 = dx * dx + dy * dy;
+        let ms = (0..n)
+            .map(|k| {
+                let s = if len2 > 0.0 {
+                    (((px[k] - sx) * dx + (py[k] - sy) * dy) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                (px[k] - sx - s * dx).powi(2) + (py[k] - sy - s * dy).powi(2)
+            })
+            .sum::<f64>()
+            / n as f64;
+        m.insert("x_RMS".into(), ms.sqrt());
+    }
+    m
+}
+
+/// The human's final goal: the target of the last `goal`/`park` entry of the timeline.
+pub fn final_goal(inst: &dyad_dsl::Instance) -> Option<[f64; 3]> {
+    use dyad_dsl::model::Action;
+    inst.human.intent.iter().rev().find_map(|e| match &e.action {
+        Action::Goal(n) | Action::Park(n) => inst
+            .environment
+            .target(n.value())
+            .map(|t| dyad_dsl::model::values(&t.at)),
+        _ => None,
+    })
+}

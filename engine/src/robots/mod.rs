@@ -1,0 +1,24 @@
+//! Robot models: what moves the gripper when the plant asks for a velocity.
+//!
+//! The loop talks to a robot only through [`Robot`]: ask it to track a gripper velocity for
+//! one tick, read the gripper back, tell it when the grasp spring has hit its force limit.
+//! Articulated models (joint chains, IK, torque limits) implement the same trait.
+
+mod cartesian;
+
+pub use cartesian::Cartesian;
+
+use crate::math::V3;
+
+/// A robot as the simulation loop sees it.
+pub trait Robot {
+    /// Gripper position (m) and velocity (m/s), world frame.
+    fn ee(&self) -> (V3, V3);
+    /// Advances one tick toward the commanded gripper velocity, within the robot's limits.
+    fn track(&mut self, v_ref: V3, dt: f64);
+    /// The grasp spring reached the force limit: the gripper is held at `pos`, moving with
+    /// the object at `vel`.
+    fn stall(&mut self, pos: V3, vel: V3);
+    /// Whether a velocity, acceleration, workspace or force limit acted on the last tick.
+    fn limited(&self) -> bool;
+}

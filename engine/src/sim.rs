@@ -1,0 +1,422 @@
+//! The fixed-step loop: sense, decide, act, step the physics, record.
+//!
+//! Tick k (t = k·T), in this order: (1) if the grasp spring is stretched past the robot's
+//! force limit, the gripper is held back ([`crate::coupling`]); (2) the state is read and the
+//! coupling wrench computed; (3) the state signals and derived columns are written; (4) the
+//! human fires due intent entries and computes its force; (5) the sensors sample (held
+//! between samples); (6) the controller reads them and commands a force; (7) the row is
+//! recorded and checked for divergence; (8) the plant turns F_H + F into the gripper's next
+//! motion, the human and coupling forces are applied and rapier steps. The last tick (k = N)
+//! is recorded without stepping, so a run of duration D at rate R has N + 1 = D·R + 1 samples.
+//!
+//! Divergence — a non-finite value anywhere in the row, the object faster than 50 m/s, or
+//! penetrating an obstacle by more than 5 cm — ends the run with [`RunEnd::Fault`] naming
+//! the signal, the tick and the time; the trace up to that tick is kept.
+
+use crate::controllers::{self, Controller, Observation};
+use crate::coupling::{BodyState, Coupling, Payload};
+use crate::humans::IntentDriven;
+use crate::math::{V3, quat_from_rpy, rpy_from_quat, v3};
+use crate::plant::{Admittance, VirtualAdmittance};
+use crate::robots::{Cartesian, Robot};
+use crate::sensors::SampleHold;
+use crate::trace::{Layout, Trace};
+use crate::world::World;
+use dyad_dsl::Instance;
+use dyad_dsl::model::{Plant, Role, values};
+use dyad_dsl::source::Span;
+use rand_chacha::ChaCha8Rng;
+
+/// Largest object speed before the run is called diverged (m/s).
+pub const MAX_SPEED: f64 = 50.0;
+/// Deepest penetration before the run is called diverged (m).
+pub const MAX_PENETRATION: f64 = 0.05;
+
+/// Why an instance cannot be simulated by this build.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SetupError {
+    /// What is wrong.
+    pub message: String,
+    /// Where in the scenario.
+    pub span: Span,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunEnd {
+    /// Every tick was simulated.
+    Completed,
+    /// The simulation diverged.
+    Fault {
+        /// The tick it was detected at.
+        tick: u64,
+        /// Its time (s).
+        t: f64,
+        /// What diverged.
+        what: String,
+    },
+}
+
+impl RunEnd {
+    /// Whether the run completed.
+    pub fn is_completed(&self) -> bool {
+        matches!(self, RunEnd::Completed)
+    }
+}
+
+/// The result of a run.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// Every signal at every simulated tick.
+    pub trace: Trace,
+    /// How it ended.
+    pub end: RunEnd,
+}
+
+enum PlantState {
+    Admittance(Admittance),
+    Virtual(VirtualAdmittance),
+}
+
+#[derive(Clone, Copy)]
+enum Point {
+    Object,
+    Ee,
+    Hand,
+    Fixed(V3),
+}
+
+struct Cols {
+    t: usize,
+    pose: usize,
+    rpy: usize,
+    vel: usize,
+    angvel: usize,
+    hforce: usize,
+    htorque: usize,
+    hand: usize,
+    goal: usize,
+    changed: usize,
+    grasping: usize,
+    wforce: usize,
+    wtorque: usize,
+    ee: usize,
+    ee_vel: usize,
+    command: usize,
+    role: usize,
+    prediction: usize,
+    has_target: usize,
+    target: usize,
+    clearance: usize,
+}
+
+/// A simulation of one instance.
+pub struct Sim {
+    layout: Layout,
+    world: World,
+    robot: Box<dyn Robot>,
+    plant: PlantState,
+    controller: Box<dyn Controller>,
+    human: IntentDriven,
+    coupling: Coupling,
+    human_sensor: SampleHold,
+    wrist_sensor: SampleHold,
+    rng: ChaCha8Rng,
+    dt: f64,
+    ticks: u64,
+    roles: Vec<(f64, Role)>,
+    cols: Cols,
+    derived: Vec<(usize, Point, Point)>,
+}
+
+fn write3(row: &mut [f64], i: usize, v: V3) {
+    row[i] = v.x;
+    row[i + 1] = v.y;
+    row[i + 2] = v.z;
+}
+
+impl Sim {
+    /// Builds the world of an instance, or explains why this build cannot run it.
+    pub fn new(inst: &Instance) -> Result<Sim, SetupError> {
+        let fail = |message: String, span: Span| SetupError { message, span };
+        let dt = 1.0 / inst.rate.value();
+        let layout = Layout::for_instance(inst);
+        let controller = controllers::build(inst, &layout).map_err(|m| fail(m, inst.robot.controller_span))?;
+        let human = IntentDriven::new(inst, &layout, dt).map_err(|m| fail(m, inst.human.intent[0].span))?;
+        let world = World::new(inst, dt);
+        let start = world.clearance();
+        if start < -crate::world::ALLOWED_PENETRATION {
+            return Err(fail(
+                format!(
+                    "the object starts {:.4} m inside an obstacle; move it or the obstacle",
+                    -start
+                ),
+                inst.object.mass.span,
+            ));
+        }
+        let body = world.body();
+        let mass = body.mass();
+        let inertia = body.mass_properties().local_mprops.principal_inertia();
+        let i_min = inertia.x.min(inertia.y).min(inertia.z);
+        let i_max = inertia.x.max(inertia.y).max(inertia.z);
+        let hold = quat_from_rpy(values(&inst.object.rotation));
+        let grasp = v3(values(&inst.robot.grasp.point));
+        let gravity = v3(values(&inst.environment.gravity));
+        let coupling = Coupling::new(
+            Payload { mass, i_min, i_max },
+            grasp,
+            hold,
+            gravity,
+            dt,
+            inst.robot.limits.force.value(),
+        );
+        // Start in equilibrium: the grasp spring already carries the object's weight.
+        let ee0 = coupling.grasp_point(v3(values(&inst.object.at)), hold) - gravity * (mass / coupling.stiffness());
+        let lim = &inst.robot.limits;
+        let robot: Box<dyn Robot> = Box::new(Cartesian::new(
+            ee0,
+            v3(values(&inst.robot.base)),
+            lim.velocity.value(),
+            lim.acceleration.value(),
+            lim.workspace.value(),
+        ));
+        let plant = match &inst.robot.plant {
+            Plant::Admittance { gain, time_constant } => {
+                PlantState::Admittance(Admittance::new(gain.value(), time_constant.value(), dt))
+            }
+            Plant::Virtual { mass, damping } => PlantState::Virtual(VirtualAdmittance::new(
+                mass.value(),
+                damping.value(),
+                dt,
+                [ee0.x, ee0.y],
+            )),
+        };
+        let period = SampleHold::period_for(inst.robot.sensor_rate.value(), inst.rate.value());
+        let g = |n: &str| layout.get(n).unwrap_or(usize::MAX);
+        let cols = Cols {
+            t: g("t"),
+            pose: g("object.pose.x"),
+            rpy: g("object.rpy.x"),
+            vel: g("object.vel.x"),
+            angvel: g("object.angvel.x"),
+            hforce: g("human.force.x"),
+            htorque: g("human.torque.x"),
+            hand: g("human.hand.x"),
+            goal: g("human.goal"),
+            changed: g("human.intent_changed"),
+            grasping: g("human.grasping"),
+            wforce: g("robot.wrench.force.x"),
+            wtorque: g("robot.wrench.torque.x"),
+            ee: g("robot.ee.pose.x"),
+            ee_vel: g("robot.ee.vel.x"),
+            command: g("robot.command.x"),
+            role: g("robot.role"),
+            prediction: g("robot.prediction"),
+            has_target: g("robot.has_target"),
+            target: g("robot.target_estimate.x"),
+            clearance: g("clearance(object)"),
+        };
+        let mut derived = Vec::new();
+        for name in crate::trace::derived_columns(inst) {
+            if let Some(args) = name.strip_prefix("dist(").and_then(|s| s.strip_suffix(')'))
+                && let Some((a, b)) = args.split_once(',')
+            {
+                let point = |n: &str| match n {
+                    "object" => Some(Point::Object),
+                    "robot.ee" => Some(Point::Ee),
+                    "human.hand" => Some(Point::Hand),
+                    t => inst.environment.target(t).map(|t| Point::Fixed(v3(values(&t.at)))),
+                };
+                match (point(a), point(b)) {
+                    (Some(pa), Some(pb)) => derived.push((g(&name), pa, pb)),
+                    _ => return Err(fail(format!("cannot compute `{name}`"), inst.robot.controller_span)),
+                }
+            }
+        }
+        let mut roles: Vec<(f64, Role)> = inst.robot.roles.iter().map(|r| (r.at.value(), r.role)).collect();
+        roles.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(Sim {
+            rng: dyad_dsl::instance::param_rng(inst.seed, "partners.human"),
+            layout,
+            world,
+            robot,
+            plant,
+            controller,
+            human,
+            coupling,
+            human_sensor: SampleHold::new(period),
+            wrist_sensor: SampleHold::new(period),
+            dt,
+            ticks: inst.ticks(),
+            roles,
+            cols,
+            derived,
+        })
+    }
+
+    /// The columns this run records.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    fn scripted_role(&self, t: f64) -> Option<Role> {
+        self.roles
+            .iter()
+            .rev()
+            .find(|(at, _)| *at <= t + 1e-12)
+            .map(|(_, r)| *r)
+    }
+
+    /// Runs every tick and returns the trace.
+    pub fn run(mut self) -> RunResult {
+        let n = self.ticks;
+        let mut trace = Trace::new(self.layout.clone(), self.dt, n as usize + 1);
+        let mut row = vec![0.0; self.layout.width()];
+        let names: Vec<String> = self.layout.names().to_vec();
+        for k in 0..=n {
+            let t = k as f64 * self.dt;
+            let c = &self.cols;
+            // (1) force limit.
+            let (pos, rot) = {
+                let b = self.world.body();
+                (b.translation(), *b.rotation())
+            };
+            let (ee, _) = self.robot.ee();
+            if let Some(held) = self.coupling.stall(ee, pos, rot) {
+                let b = self.world.body();
+                let g = self.coupling.grasp_point(pos, rot);
+                let vg = b.linvel() + b.angvel().cross(g - b.center_of_mass());
+                self.robot.stall(held, vg);
+                match &mut self.plant {
+                    PlantState::Admittance(a) => a.reset(vg),
+                    PlantState::Virtual(v) => v.reset([held.x, held.y], [vg.x, vg.y]),
+                }
+            }
+            // (2) state.
+            let b = self.world.body();
+            let body = BodyState {
+                pos,
+                rot,
+                com: b.center_of_mass(),
+                linvel: b.linvel(),
+                angvel: b.angvel(),
+            };
+            let linvel = body.linvel;
+            let (ee, ee_vel) = self.robot.ee();
+            let w = self.coupling.wrench(ee, ee_vel, &body);
+            // (3) state signals.
+            row[c.t] = t;
+            write3(&mut row, c.pose, pos);
+            write3(&mut row, c.rpy, v3(rpy_from_quat(rot)));
+            write3(&mut row, c.vel, linvel);
+            write3(&mut row, c.angvel, body.angvel);
+            write3(&mut row, c.ee, ee);
+            write3(&mut row, c.ee_vel, ee_vel);
+            let hand = pos + rot * self.human.grasp();
+            write3(&mut row, c.hand, hand);
+            let clearance = self.world.clearance();
+            row[c.clearance] = clearance;
+            for (col, a, bp) in &self.derived {
+                let p = |x: &Point| match x {
+                    Point::Object => pos,
+                    Point::Ee => ee,
+                    Point::Hand => hand,
+                    Point::Fixed(v) => *v,
+                };
+                row[*col] = (p(a) - p(bp)).length();
+            }
+            // (4) human.
+            self.human.update_intent(t, &row);
+            let h = self.human.act(t, &body, &mut self.rng);
+            // (5) sensors.
+            let hr = self
+                .human_sensor
+                .read(k, [h.force.x, h.force.y, h.force.z, 0.0, 0.0, 0.0]);
+            let wr = self
+                .wrist_sensor
+                .read(k, [w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z]);
+            // (6) controller.
+            let obs = Observation {
+                t,
+                dt: self.dt,
+                human: hr,
+                wrist: wr,
+                ee_pos: ee,
+                ee_vel,
+                object: ee - rot * self.coupling.grasp,
+                scripted: self.scripted_role(t),
+            };
+            let cmd = self.controller.step(&obs);
+            // (7) record.
+            write3(&mut row, c.hforce, h.force);
+            write3(&mut row, c.htorque, V3::ZERO);
+            row[c.goal] = self.human.goal() as f64;
+            row[c.changed] = self.human.intent_changed() as u8 as f64;
+            row[c.grasping] = self.human.grasping() as u8 as f64;
+            write3(&mut row, c.wforce, V3::new(wr[0], wr[1], wr[2]));
+            write3(&mut row, c.wtorque, V3::new(wr[3], wr[4], wr[5]));
+            write3(&mut row, c.command, cmd.force);
+            row[c.role] = cmd.role.index() as f64;
+            row[c.prediction] = cmd.prediction as f64;
+            row[c.has_target] = cmd.has_target as u8 as f64;
+            write3(&mut row, c.target, cmd.target);
+            self.controller.publish(&mut row);
+            trace.push(&row);
+            // clearance is +inf in a world without obstacles; nothing else may be non-finite.
+            if let Some(i) = (0..row.len()).find(|&i| row[i].is_nan() || (row[i].is_infinite() && i != c.clearance)) {
+                return self.fault(trace, k, t, format!("`{}` became {}", names[i], row[i]));
+            }
+            if linvel.length() > MAX_SPEED {
+                return self.fault(
+                    trace,
+                    k,
+                    t,
+                    format!(
+                        "the object moves at {:.1} m/s (more than {MAX_SPEED} m/s)",
+                        linvel.length()
+                    ),
+                );
+            }
+            if clearance < -MAX_PENETRATION {
+                return self.fault(
+                    trace,
+                    k,
+                    t,
+                    format!("the object penetrates an obstacle by {:.3} m", -clearance),
+                );
+            }
+            if k == n {
+                break;
+            }
+            // (8) act and step.
+            let total = [hr[0] + cmd.force.x, hr[1] + cmd.force.y, hr[2] + cmd.force.z];
+            let v_ref = match &mut self.plant {
+                PlantState::Admittance(a) => v3(a.step(total)),
+                PlantState::Virtual(v) => {
+                    let (_, vel) = v.step(total);
+                    V3::new(vel[0], vel[1], 0.0)
+                }
+            };
+            self.robot.track(v_ref, self.dt);
+            let grasp_point = self.coupling.grasp_point(pos, rot);
+            let body = &mut self.world.physics.bodies[self.world.object];
+            body.reset_forces(false);
+            body.reset_torques(false);
+            body.add_force_at_point(w.force, grasp_point, true);
+            body.add_torque(w.torque, true);
+            body.add_force_at_point(h.force, hand, true);
+            self.world.physics.step();
+        }
+        RunResult {
+            trace,
+            end: RunEnd::Completed,
+        }
+    }
+
+    fn fault(self, trace: Trace, tick: u64, t: f64, what: String) -> RunResult {
+        RunResult {
+            trace,
+            end: RunEnd::Fault { tick, t, what },
+        }
+    }
+}

@@ -1,0 +1,184 @@
+//! The columnar trace: one f64 column per scalar signal, sampled every tick.
+//!
+//! A [`Layout`] fixes the columns of a run before it starts: every signal of
+//! `dyad_dsl::signals` that the scenario's controller publishes (vectors as `.x .y .z`,
+//! enums as their label index), then the derived columns its formulas and `when:`
+//! conditions read (`dist(object,B)`, `clearance(object)`). The simulation fills one row per
+//! tick into pre-reserved columns, so the inner loop does not allocate.
+
+use dyad_dsl::Instance;
+use dyad_dsl::signals::{COMPONENTS, SIGNALS, SignalKind};
+use std::collections::BTreeMap;
+
+/// The columns of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    names: Vec<String>,
+    index: BTreeMap<String, usize>,
+    /// Labels of the enum columns (`robot.role` → `[follower, proactive]`).
+    pub labels: BTreeMap<String, Vec<String>>,
+}
+
+impl Layout {
+    /// The layout of an instance's run.
+    pub fn for_instance(inst: &Instance) -> Layout {
+        let kind = inst.robot.controller.kind();
+        let mut l = Layout {
+            names: Vec::new(),
+            index: BTreeMap::new(),
+            labels: BTreeMap::new(),
+        };
+        for s in SIGNALS.iter().filter(|s| s.available_for(kind)) {
+            match s.kind {
+                SignalKind::Vector => {
+                    for c in COMPONENTS {
+                        l.push(format!("{}.{c}", s.name));
+                    }
+                }
+                SignalKind::Enum(labels) => {
+                    l.push(s.name.to_string());
+                    l.labels
+                        .insert(s.name.into(), labels.iter().map(|x| x.to_string()).collect());
+                }
+                SignalKind::TargetEnum => {
+                    l.push(s.name.to_string());
+                    l.labels
+                        .insert(s.name.into(), dyad_dsl::formula::target_labels(&inst.target_names()));
+                }
+                _ => l.push(s.name.to_string()),
+            }
+        }
+        l.push("clearance(object)".into());
+        for d in derived_columns(inst) {
+            if !l.index.contains_key(&d) {
+                l.push(d);
+            }
+        }
+        l
+    }
+
+    /// A layout of the given column names (CSV input, tests).
+    pub fn from_names(names: impl IntoIterator<Item = String>) -> Layout {
+        let mut l = Layout {
+            names: Vec::new(),
+            index: BTreeMap::new(),
+            labels: BTreeMap::new(),
+        };
+        for n in names {
+            l.push(n);
+        }
+        l
+    }
+
+    fn push(&mut self, name: String) {
+        self.index.insert(name.clone(), self.names.len());
+        self.names.push(name);
+    }
+
+    /// Column index of a name.
+    pub fn get(&self, name: &str) -> Option<usize> {
+        self.index.get(name).copied()
+    }
+
+    /// Column names, in order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Number of columns.
+    pub fn width(&self) -> usize {
+        self.names.len()
+    }
+}
+
+/// Every derived column (`dist(…)`, `clearance(…)`) the instance's formulas and conditions
+/// read, in name order.
+pub fn derived_columns(inst: &Instance) -> Vec<String> {
+    let mut out = std::collections::BTreeSet::new();
+    let mut add = |f: &dyad_dsl::formula::Formula| {
+        for c in f.columns() {
+            if c.starts_with("dist(") || c.starts_with("clearance(") {
+                out.insert(c);
+            }
+        }
+    };
+    for p in inst.assume.iter().chain(&inst.properties) {
+        add(&p.formula);
+    }
+    for e in &inst.human.intent {
+        if let dyad_dsl::model::Trigger::When { formula, .. } = &e.trigger {
+            add(formula);
+        }
+    }
+    out.into_iter().collect()
+}
+
+/// A recorded run: columns of equal length, sampled at `dt`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trace {
+    /// Sample period (s).
+    pub dt: f64,
+    /// The columns' names and labels.
+    pub layout: Layout,
+    columns: Vec<Vec<f64>>,
+}
+
+impl Trace {
+    /// An empty trace with room for `capacity` samples.
+    pub fn new(layout: Layout, dt: f64, capacity: usize) -> Trace {
+        let columns = (0..layout.width()).map(|_| Vec::with_capacity(capacity)).collect();
+        Trace { dt, layout, columns }
+    }
+
+    /// A trace from whole columns (they must have equal lengths).
+    pub fn from_columns(layout: Layout, dt: f64, columns: Vec<Vec<f64>>) -> Trace {
+        Trace { dt, layout, columns }
+    }
+
+    /// Appends one sample (one value per column, in layout order).
+    pub fn push(&mut self, row: &[f64]) {
+        for (c, v) in self.columns.iter_mut().zip(row) {
+            c.push(*v);
+        }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.columns.first().map_or(0, Vec::len)
+    }
+
+    /// Whether the trace has no samples.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The column of a signal.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.layout.get(name).map(|i| self.columns[i].as_slice())
+    }
+
+    /// The column at an index.
+    pub fn column_at(&self, i: usize) -> &[f64] {
+        &self.columns[i]
+    }
+
+    /// The value of a column at a sample.
+    pub fn value(&self, name: &str, k: usize) -> Option<f64> {
+        self.column(name).and_then(|c| c.get(k).copied())
+    }
+
+    /// A 3-vector signal at a sample.
+    pub fn vector(&self, name: &str, k: usize) -> Option<[f64; 3]> {
+        Some([
+            self.value(&format!("{name}.x"), k)?,
+            self.value(&format!("{name}.y"), k)?,
+            self.value(&format!("{name}.z"), k)?,
+        ])
+    }
+
+    /// The label of an enum column at a sample.
+    pub fn label(&self, name: &str, k: usize) -> Option<&str> {
+        let i = self.value(name, k)? as usize;
+        self.layout.labels.get(name)?.get(i).map(String::as_str)
+    }
+}

@@ -1,0 +1,166 @@
+//! The rapier world: z-up gravity, fixed obstacles, the object as a dynamic body.
+//!
+//! Parameters follow `notes/physics.md`: rapier 0.36 on f64 with `enhanced-determinism`;
+//! gravity set to the instance's (rapier's default is −y); user forces persist until
+//! `reset_forces`, so every tick resets and re-applies them; `length_unit` is 0.1 m because
+//! the bodies are decimetre-sized, which makes the solver's allowed penetration 0.5 mm.
+//! Cylinders and capsules stand along their body's z axis (parry's cylinder stands along y
+//! and is rotated).
+
+use crate::math::{Pose, Quat, V3, quat_from_rpy, v3};
+use dyad_dsl::Instance;
+use dyad_dsl::model::{Shape, values};
+use rapier3d_f64::prelude::*;
+
+/// Contact penetration the solver may leave (m), from `length_unit` × 0.005.
+pub const ALLOWED_PENETRATION: f64 = 0.1 * 0.005;
+
+/// A shape as parry sees it, with its offset from the body frame.
+pub fn parry_shape(s: &Shape) -> (SharedShape, Pose) {
+    match s {
+        Shape::Box(v) => {
+            let [x, y, z] = values(v);
+            (SharedShape::cuboid(x / 2.0, y / 2.0, z / 2.0), Pose::IDENTITY)
+        }
+        Shape::Sphere(r) => (SharedShape::ball(r.value()), Pose::IDENTITY),
+        Shape::Cylinder { radius, height } => (
+            SharedShape::cylinder(height.value() / 2.0, radius.value()),
+            Pose::from_parts(V3::ZERO, Quat::from_rotation_x(std::f64::consts::FRAC_PI_2)),
+        ),
+        Shape::Capsule { radius, height } => (
+            SharedShape::capsule_z(height.value() / 2.0, radius.value()),
+            Pose::IDENTITY,
+        ),
+    }
+}
+
+/// A fixed obstacle as the clearance queries see it.
+pub struct ObstacleShape {
+    /// Name.
+    pub name: String,
+    /// Shape.
+    pub shape: SharedShape,
+    /// World pose of the shape.
+    pub pose: Pose,
+}
+
+/// The physics world of a run.
+pub struct World {
+    /// rapier's bundle.
+    pub physics: PhysicsWorld,
+    /// The object's body.
+    pub object: RigidBodyHandle,
+    /// The object's collider.
+    pub object_collider: ColliderHandle,
+    /// The object's shape and its offset in the body frame.
+    pub object_shape: (SharedShape, Pose),
+    /// The obstacles, for clearance.
+    pub obstacles: Vec<ObstacleShape>,
+}
+
+impl World {
+    /// Builds the world of an instance at its initial state.
+    pub fn new(inst: &Instance, dt: f64) -> World {
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = v3(values(&inst.environment.gravity));
+        physics.integration_parameters.dt = dt;
+        physics.integration_parameters.length_unit = 0.1;
+        let mut obstacles = Vec::new();
+        for o in &inst.environment.obstacles {
+            let (shape, local) = parry_shape(&o.shape);
+            let pose = Pose::from_parts(v3(values(&o.at)), quat_from_rpy(values(&o.rotation))) * local;
+            physics.insert_collider(ColliderBuilder::new(shape.clone()).position(pose).friction(0.5), None);
+            obstacles.push(ObstacleShape {
+                name: o.name.clone(),
+                shape,
+                pose,
+            });
+        }
+        let ob = &inst.object;
+        let body = RigidBodyBuilder::dynamic()
+            .pose(Pose::from_parts(
+                v3(values(&ob.at)),
+                quat_from_rpy(values(&ob.rotation)),
+            ))
+            .can_sleep(false)
+            .build();
+        let object_shape = parry_shape(&ob.shape);
+        let collider = ColliderBuilder::new(object_shape.0.clone())
+            .position(object_shape.1)
+            .mass(ob.mass.value())
+            .friction(0.5);
+        let (object, object_collider) = physics.insert(body, collider);
+        World {
+            physics,
+            object,
+            object_collider,
+            object_shape,
+            obstacles,
+        }
+    }
+
+    /// The object's body.
+    pub fn body(&self) -> &RigidBody {
+        &self.physics.bodies[self.object]
+    }
+
+    /// Signed distance from the object to the nearest obstacle (negative = penetration),
+    /// `+inf` when there are none.
+    pub fn clearance(&self) -> f64 {
+        let pose = *self.body().position() * self.object_shape.1;
+        let shape = self.object_shape.0.as_ref();
+        let mut best = f64::INFINITY;
+        for o in &self.obstacles {
+            let d = match rapier3d_f64::parry::query::distance(&pose, shape, &o.pose, o.shape.as_ref()) {
+                Ok(d) => d.distance,
+                Err(_) => continue,
+            };
+            let d = if d > 0.0 {
+                d
+            } else {
+                match rapier3d_f64::parry::query::contact(&pose, shape, &o.pose, o.shape.as_ref(), 0.0) {
+                    Ok(Some(c)) => c.dist.min(0.0),
+                    _ => 0.0,
+                }
+            };
+            best = best.min(d);
+        }
+        best
+    }
+
+    /// The total contact force the obstacles exert on the object during the last step (N),
+    /// and its torque about the object's centre of mass (N·m).
+    pub fn contact_wrench(&self) -> (V3, V3) {
+        let dt = self.physics.integration_parameters.dt;
+        let com = self.body().center_of_mass();
+        let mut f = V3::ZERO;
+        let mut tau = V3::ZERO;
+        for pair in self.physics.contact_pairs_with(self.object_collider) {
+            let sign = if pair.collider1 == self.object_collider {
+                -1.0
+            } else {
+                1.0
+            };
+            for m in pair.manifolds() {
+                let n = m.data.normal;
+                for (i, c) in m.points.iter().enumerate() {
+                    let _ = i;
+                    let impulse = c.data.impulse;
+                    let force = n * (sign * impulse / dt);
+                    let p = if pair.collider1 == self.object_collider {
+                        self.physics.colliders[pair.collider1]
+                            .position()
+                            .transform_point(c.local_p1)
+                    } else {
+                        self.physics.colliders[pair.collider2]
+                            .position()
+                            .transform_point(c.local_p2)
+                    };
+                    f += force;
+                    tau += (p - com).cross(force);
+                }
+            }
+        }
+        (f, tau)
+    }
+}

@@ -1,0 +1,8 @@
+//! Integration tests of the engine: physics against closed forms, determinism, the intent
+//! timeline, and every shipped scenario.
+
+mod determinism;
+mod physics;
+mod scenarios;
+mod timeline;
+mod util;

@@ -1,0 +1,56 @@
+//! `dyad run`.
+
+use super::util::{dyad, tmp};
+
+#[test]
+fn run_prints_metrics_and_json_with_the_documented_fields() {
+    let r = dyad(&["run", "scenarios/conflict/es1-c1.yaml"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("V_AVE") && r.stdout.contains("TCT"), "{}", r.stdout);
+    let r = dyad(&["run", "scenarios/conflict/es1-c2.yaml", "--seed", "5", "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    for k in [
+        "scenario",
+        "instance_sha256",
+        "ticks",
+        "wall_s",
+        "outcome",
+        "metrics",
+        "properties",
+    ] {
+        assert!(v.get(k).is_some(), "missing {k}: {v}");
+    }
+    assert_eq!(v["scenario"], "es1-c2");
+    assert_eq!(v["ticks"], 15001);
+    assert_eq!(v["outcome"], "completed");
+    assert_eq!(v["instance_sha256"].as_str().unwrap().len(), 64);
+    // The default scenario runs with no file.
+    assert_eq!(dyad(&["run"]).code, 0);
+}
+
+#[test]
+fn a_controller_this_build_lacks_is_refused_with_exit_2_and_a_position() {
+    let r = dyad(&["run", "scenarios/conflict/es2-c3.yaml"]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("es2-c3.yaml:"), "{}", r.stderr);
+    assert!(r.stderr.contains("conflict-resolver"), "{}", r.stderr);
+}
+
+#[test]
+fn a_diverging_simulation_exits_3() {
+    let d = tmp("diverge");
+    let f = d.join("diverge.yaml");
+    let text = std::fs::read_to_string(super::util::repo().join("scenarios/conflict/es1-c1.yaml"))
+        .unwrap()
+        .replace("mass: 2.5 kg", "mass: 10 g")
+        .replace(
+            "stiffness: uniform(150 N/m, 400 N/m)",
+            "stiffness: 100000 N/m\n    damping: 0\n    max_force: 1000 N",
+        )
+        .replace("speed: uniform(0.08 m/s, 0.15 m/s)", "speed: 2 m/s");
+    std::fs::write(&f, text).unwrap();
+    let r = dyad(&["run", f.to_str().unwrap()]);
+    assert_eq!(r.code, 3, "{}{}", r.stdout, r.stderr);
+    assert!(r.stdout.contains("simulation fault at tick"), "{}", r.stdout);
+}
