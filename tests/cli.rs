@@ -1,7 +1,9 @@
 //! End-to-end tests of the `dyad` binary: one integration binary, a module per subcommand.
 
 mod cli {
+    pub mod monitor;
     pub mod run;
+    pub mod scenarios;
     pub mod tidy;
     pub mod util;
     pub mod validate;

@@ -919,10 +919,16 @@ impl Formula {
             And(a, b) => a.robustness_now(get).min(b.robustness_now(get)),
             Or(a, b) => a.robustness_now(get).max(b.robustness_now(get)),
             Implies(a, b) => (-a.robustness_now(get)).max(b.robustness_now(get)),
-            Iff(a, b) => -(a.robustness_now(get) - b.robustness_now(get)).abs(),
+            Iff(a, b) => iff(a.robustness_now(get), b.robustness_now(get)),
             _ => f64::NAN,
         }
     }
+}
+
+/// Robustness of `a iff b`: −|a − b| (RTAMT), and −0 when both are the same infinity
+/// (where the difference would be NaN).
+pub fn iff(a: f64, b: f64) -> f64 {
+    if a == b { -0.0 } else { -(a - b).abs() }
 }
 
 /// Robustness of `a op b` (DESIGN.md / notes/stl.md §2).

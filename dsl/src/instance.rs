@@ -560,10 +560,7 @@ impl Instance {
                 })
                 .collect(),
         };
-        let prop = |p: &Property| raw::RawProperty {
-            name: p.name.clone(),
-            formula: p.source.clone(),
-        };
+        let prop = |p: &Property| p.raw.clone();
         raw::RawScenario {
             scenario: s.id.clone(),
             description: s.description.clone(),

@@ -37,6 +37,7 @@ pub mod schema;
 pub mod signals;
 pub mod source;
 pub mod spans;
+pub mod templates;
 pub mod units;
 pub mod validate;
 

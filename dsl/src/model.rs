@@ -448,10 +448,15 @@ pub struct Robot {
 pub struct Property {
     /// Unique name.
     pub name: String,
-    /// Typed formula.
+    /// Typed formula (a template's expansion).
     pub formula: Formula,
-    /// As written.
+    /// The formula's text (a template's expansion).
     pub source: String,
+    /// For `response_latency`: the trigger and the response, so the measured latency can be
+    /// reported beside the robustness.
+    pub latency: Option<(Formula, Formula)>,
+    /// As written in the file (written back by `Instance::to_yaml`).
+    pub raw: crate::raw::RawProperty,
     /// Where it was written.
     pub span: Span,
 }

@@ -321,14 +321,45 @@ pub struct RawRole {
     pub role: String,
 }
 
-/// A property or assumption.
-#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+/// A property or assumption: a formula, or a template that expands to one.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawProperty {
     /// Unique name.
     pub name: String,
-    /// The formula.
-    pub formula: String,
+    /// The formula (or use `template`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formula: Option<String>,
+    /// `max_force`, `response_latency`, `clearance`, `reach_within` or `min_distance`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub template: Option<String>,
+    /// max_force: the force bound.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit: Option<Scalar>,
+    /// max_force: the vector signal (default `robot.wrench.force`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signal: Option<String>,
+    /// response_latency: the formula that triggers a response.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trigger: Option<String>,
+    /// response_latency: the formula that answers it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub response: Option<String>,
+    /// response_latency, reach_within: the deadline.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub within: Option<Scalar>,
+    /// clearance, min_distance: the smallest allowed distance (default 0 m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<Scalar>,
+    /// reach_within: the target.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    /// reach_within: how close counts as reached (default 3 cm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<Scalar>,
+    /// min_distance: the two bodies or targets.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub between: Option<[String; 2]>,
 }
 
 /// The controller under test, by kind; parameters default to the seed papers' values.

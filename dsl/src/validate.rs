@@ -178,11 +178,11 @@ pub(crate) struct Cx<'a> {
 }
 
 impl Cx<'_> {
-    fn span(&self, path: &str) -> Span {
+    pub(crate) fn span(&self, path: &str) -> Span {
         self.spans.get(path)
     }
 
-    fn push(&mut self, d: Diagnostic) {
+    pub(crate) fn push(&mut self, d: Diagnostic) {
         self.diags.push(d);
     }
 
@@ -499,7 +499,7 @@ impl Cx<'_> {
         }
     }
 
-    fn formula(&mut self, path: &str, text: &str, vocab: &ScenarioVocabulary) -> Option<Formula> {
+    pub(crate) fn formula(&mut self, path: &str, text: &str, vocab: &ScenarioVocabulary) -> Option<Formula> {
         let offset = quote_offset(self, path);
         match parse_formula(text, vocab) {
             Ok(f) => Some(f),
@@ -1084,11 +1084,13 @@ pub(crate) fn validate(
                     format!("`{}` is defined twice", p.name),
                 ));
             }
-            if let Some(f) = cx.formula(&format!("{path}.formula"), &p.formula, &vocab) {
+            if let Some((source, formula, latency)) = crate::templates::expand(cx, &path, p, &vocab) {
                 out.push(Property {
                     name: p.name.clone(),
-                    formula: f,
-                    source: p.formula.clone(),
+                    formula,
+                    source,
+                    latency,
+                    raw: p.clone(),
                     span: cx.span(&path),
                 });
             }

@@ -98,7 +98,7 @@ impl Cond {
                     '&' => x.min(y),
                     '|' => x.max(y),
                     '>' => (-x).max(y),
-                    _ => -(x - y).abs(),
+                    _ => dyad_dsl::formula::iff(x, y),
                 }
             }
         }

@@ -1,4 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
+# expect: outcome=refused
+# why: the conflict resolver is not in this build of the engine.
 # S3 experimental scenario ES1 under condition C3: harmony: the human and the robot both head for B.
 #
 # S3's target layout (its Figure 5) is not in the paper's text, so Dyad fixes one
@@ -44,4 +46,4 @@ assume:
 properties:
   - { name: bounded-force, formula: "always norm(robot.wrench.force) <= 40 N" }
   - { name: collision-free, formula: "always clearance(object) > 0 m" }
-  - { name: reaches-B, formula: "eventually dist(object, B) < 3 cm" }
+  - { name: parks-at-B, formula: "eventually[0 s, 13 s] (always[0 s, 2 s] dist(object, B) < 3 cm)" }

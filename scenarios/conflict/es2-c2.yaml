@@ -1,4 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
+# expect: outcome=violated parks-at-E=violated conflict-latency=violated
+# why: the fixed-target APF keeps pulling toward B with 10 N and never yields; the modelled human is a spring toward its reference, so it stops short of E by F_ATT/K (about 3.6 cm at the nominal 275 N/m).
 # S3 experimental scenario ES2 under condition C2: direction conflict: 25 cm short of B the human turns toward E.
 #
 # S3's target layout (its Figure 5) is not in the paper's text, so Dyad fixes one
@@ -45,5 +47,5 @@ assume:
 properties:
   - { name: bounded-force, formula: "always norm(robot.wrench.force) <= 40 N" }
   - { name: collision-free, formula: "always clearance(object) > 0 m" }
-  - { name: reaches-E, formula: "eventually dist(object, E) < 3 cm" }
+  - { name: parks-at-E, formula: "eventually[0 s, 13 s] (always[0 s, 2 s] dist(object, E) < 3 cm)" }
   - { name: conflict-latency, formula: "always (human.intent_changed -> eventually[0 s, 1.5 s] robot.role == follower)" }

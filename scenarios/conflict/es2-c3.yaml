@@ -1,4 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
+# expect: outcome=refused
+# why: the conflict resolver is not in this build of the engine.
 # S3 experimental scenario ES2 under condition C3: direction conflict: 25 cm short of B the human turns toward E.
 #
 # S3's target layout (its Figure 5) is not in the paper's text, so Dyad fixes one
@@ -45,5 +47,5 @@ assume:
 properties:
   - { name: bounded-force, formula: "always norm(robot.wrench.force) <= 40 N" }
   - { name: collision-free, formula: "always clearance(object) > 0 m" }
-  - { name: reaches-E, formula: "eventually dist(object, E) < 3 cm" }
+  - { name: parks-at-E, formula: "eventually[0 s, 13 s] (always[0 s, 2 s] dist(object, E) < 3 cm)" }
   - { name: conflict-latency, formula: "always (human.intent_changed -> eventually[0 s, 1.5 s] robot.role == follower)" }

@@ -1,4 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
+# expect: outcome=violated parks-at-C=violated conflict-latency=violated
+# why: the APF pulls past C toward B and never yields.
 # S3 experimental scenario ES3 under condition C2: parking conflict: 10 cm after the start the human decides to park at C, short of B.
 #
 # S3's target layout (its Figure 5) is not in the paper's text, so Dyad fixes one
@@ -45,5 +47,5 @@ assume:
 properties:
   - { name: bounded-force, formula: "always norm(robot.wrench.force) <= 40 N" }
   - { name: collision-free, formula: "always clearance(object) > 0 m" }
-  - { name: reaches-C, formula: "eventually dist(object, C) < 3 cm" }
+  - { name: parks-at-C, formula: "eventually[0 s, 13 s] (always[0 s, 2 s] dist(object, C) < 3 cm)" }
   - { name: conflict-latency, formula: "always (human.intent_changed -> eventually[0 s, 1.5 s] robot.role == follower)" }

@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 
 mod explain;
+mod monitor;
 mod run;
 mod schema;
 mod validate;
@@ -63,8 +64,10 @@ pub enum Command {
     Explain(explain::Args),
     /// Print the JSON Schema of the scenario format (for editors).
     Schema(schema::Args),
-    /// Simulate one instance of a scenario and print its metrics.
+    /// Simulate one instance of a scenario, check its properties, print its metrics.
     Run(run::Args),
+    /// Evaluate a formula on recorded data (a CSV file) and print its robustness.
+    Monitor(monitor::Args),
 }
 
 /// Runs a parsed command line.
@@ -74,6 +77,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Explain(a) => explain::run(a),
         Command::Schema(a) => schema::run(a),
         Command::Run(a) => run::run(a),
+        Command::Monitor(a) => monitor::run(a),
     }
 }
 

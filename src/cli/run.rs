@@ -30,6 +30,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         Some(s) => loaded.scenario.instantiate(s),
         None => loaded.scenario.nominal(),
     };
+    if let Some((_, span, message)) = dyad_properties::verdict::horizon_problem(&inst) {
+        let d = dyad_dsl::Diagnostic::new(dyad_dsl::ErrorKind::OutOfRange, span, message)
+            .help("lengthen `duration` or shorten the formula's time bounds");
+        report_load_error(&dyad_dsl::Error::single(loaded.sources.clone(), d));
+        return Ok(Outcome::Invalid);
+    }
     let sim = match dyad_engine::Sim::new(&inst) {
         Ok(s) => s,
         Err(e) => {
@@ -41,13 +47,29 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let result = sim.run();
     let wall = start.elapsed().as_secs_f64();
     let metrics = dyad_engine::metrics::metrics(&result.trace, dyad_engine::metrics::final_goal(&inst));
-    let (outcome, status) = match &result.end {
-        dyad_engine::RunEnd::Completed => (Outcome::Ok, "completed".to_string()),
-        dyad_engine::RunEnd::Fault { tick, t, what } => (
+    let report = match dyad_properties::check(&inst, &result.trace) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(Outcome::Invalid);
+        }
+    };
+    let (outcome, status) = match (&result.end, report.outcome()) {
+        (dyad_engine::RunEnd::Fault { tick, t, what }, _) => (
             Outcome::SimFault,
             format!("simulation fault at tick {tick} (t = {t:.3} s): {what}"),
         ),
+        (_, dyad_properties::Outcome::Holds) => (Outcome::Ok, "holds".to_string()),
+        (_, dyad_properties::Outcome::Violated) => (Outcome::Violated, "violated".to_string()),
+        // Neither a pass nor a failure: the run says nothing about the robot.
+        (_, dyad_properties::Outcome::Discarded) => (Outcome::Ok, "discarded".to_string()),
     };
+    let verdicts: Vec<(&str, &dyad_properties::Verdict)> = report
+        .assumptions
+        .iter()
+        .map(|v| ("assumption", v))
+        .chain(report.properties.iter().map(|v| ("property", v)))
+        .collect();
     let simulated = (result.trace.len().saturating_sub(1)) as f64 * result.trace.dt;
     if args.json {
         let m: serde_json::Map<String, serde_json::Value> =
@@ -61,7 +83,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             "wall_s": wall,
             "outcome": status,
             "metrics": m,
-            "properties": [],
+            "properties": verdicts.iter().map(|(kind, v)| verdict_json(kind, v)).collect::<Vec<_>>(),
         });
         println!("{}", serde_json::to_string_pretty(&j)?);
     } else {
@@ -89,6 +111,53 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         for (k, v) in &metrics {
             println!("  {k:<16} {v:>10.4} {}", unit(k));
         }
+        println!();
+        println!(
+            "  {:<11} {:<22} {:<9} {:>12} {:>9}  note",
+            "kind", "name", "holds", "robustness", "at (s)"
+        );
+        for (kind, v) in &verdicts {
+            let holds = if v.holds { "yes" } else { "NO" };
+            let mut note = String::new();
+            if v.window_cut {
+                note.push_str("window cut by the end of the run; ");
+            }
+            if let Some(l) = v.latency_s {
+                note.push_str(&format!("latency {} s; ", super::monitor::number(l)));
+            }
+            println!(
+                "  {kind:<11} {:<22} {holds:<9} {:>12} {:>9.3}  {}",
+                v.name,
+                if v.robustness.is_finite() {
+                    format!("{:.4}", v.robustness)
+                } else {
+                    super::monitor::number(v.robustness)
+                },
+                v.at_s,
+                note.trim_end_matches("; ")
+            );
+        }
     }
     Ok(outcome)
+}
+
+fn num(v: f64) -> serde_json::Value {
+    if v.is_finite() {
+        serde_json::json!(v)
+    } else {
+        serde_json::json!(super::monitor::number(v))
+    }
+}
+
+fn verdict_json(kind: &str, v: &dyad_properties::Verdict) -> serde_json::Value {
+    serde_json::json!({
+        "name": v.name,
+        "kind": kind,
+        "holds": v.holds,
+        "robustness": num(v.robustness),
+        "at_s": v.at_s,
+        "values": v.values.iter().map(|(k, x)| (k.clone(), num(*x))).collect::<serde_json::Map<_, _>>(),
+        "window_cut": v.window_cut,
+        "latency_s": v.latency_s.map(num),
+    })
 }

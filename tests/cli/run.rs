@@ -23,7 +23,12 @@ fn run_prints_metrics_and_json_with_the_documented_fields() {
     }
     assert_eq!(v["scenario"], "es1-c2");
     assert_eq!(v["ticks"], 15001);
-    assert_eq!(v["outcome"], "completed");
+    assert_eq!(v["outcome"], "holds");
+    assert_eq!(
+        v["properties"].as_array().unwrap().len(),
+        4,
+        "the assumption and three properties"
+    );
     assert_eq!(v["instance_sha256"].as_str().unwrap().len(), 64);
     // The default scenario runs with no file.
     assert_eq!(dyad(&["run"]).code, 0);

@@ -1,0 +1,223 @@
+//! Verdicts: what a run says about each assumption and property.
+//!
+//! The verdict of a formula is ρ(φ, 0), with one refinement for the most common shape: a
+//! top-level unbounded `always ψ` whose body looks h ahead is evaluated on the samples whose
+//! windows the run covers, [0, T − h] — the last h seconds are not judged on cut windows
+//! (notes/stl.md §3: truncation must never decide a safety verdict). Any other formula whose
+//! bounded horizon passes the end of the run is reported with `window_cut: true`, and a cut
+//! verdict never counts as holding. A formula holds when its robustness is > 0 and no
+//! window was cut.
+//!
+//! `at_s` is the first violation of a top-level `always` (or its tightest margin when it
+//! holds), the best witness of a top-level `eventually`, and 0 otherwise; `values` are the
+//! formula's signals at that sample.
+
+use crate::stl::{Columns, MonitorError, horizon, robustness};
+use dyad_dsl::Instance;
+use dyad_dsl::formula::Formula;
+use std::collections::BTreeMap;
+
+/// The verdict on one formula.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// The property's or assumption's name.
+    pub name: String,
+    /// Whether it holds (robustness > 0 and no window cut).
+    pub holds: bool,
+    /// Robustness, in the unit of the formula's atoms.
+    pub robustness: f64,
+    /// Time of the first violation or tightest margin (s).
+    pub at_s: f64,
+    /// The formula's signals at `at_s`.
+    pub values: BTreeMap<String, f64>,
+    /// Whether a window ran past the end of the trace.
+    pub window_cut: bool,
+    /// For `response_latency`: the longest trigger-to-response time measured (s); `None`
+    /// when nothing triggered; `+∞` when a trigger was never answered.
+    pub latency_s: Option<f64>,
+}
+
+/// How a checked run came out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// Every assumption and property holds.
+    Holds,
+    /// Every assumption holds and a property is violated.
+    Violated,
+    /// An assumption broke: the run says nothing about the properties.
+    Discarded,
+}
+
+/// The verdicts of one run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// Assumptions, in file order.
+    pub assumptions: Vec<Verdict>,
+    /// Properties, in file order.
+    pub properties: Vec<Verdict>,
+}
+
+impl Report {
+    /// Discarded if an assumption broke, else violated if a property did, else holds.
+    pub fn outcome(&self) -> Outcome {
+        if self.assumptions.iter().any(|v| !v.holds) {
+            Outcome::Discarded
+        } else if self.properties.iter().any(|v| !v.holds) {
+            Outcome::Violated
+        } else {
+            Outcome::Holds
+        }
+    }
+}
+
+/// A formula that could not be checked, with its name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckError {
+    /// The property or assumption.
+    pub name: String,
+    /// Why.
+    pub error: MonitorError,
+}
+
+impl std::fmt::Display for CheckError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cannot check `{}`: {}", self.name, self.error)
+    }
+}
+
+/// Checks an instance's assumptions and properties on a trace of its run.
+pub fn check(inst: &Instance, trace: &dyad_engine::Trace) -> Result<Report, CheckError> {
+    let one = |p: &dyad_dsl::model::Property| {
+        verdict(&p.name, &p.formula, p.latency.as_ref(), trace).map_err(|error| CheckError {
+            name: p.name.clone(),
+            error,
+        })
+    };
+    Ok(Report {
+        assumptions: inst.assume.iter().map(one).collect::<Result<_, _>>()?,
+        properties: inst.properties.iter().map(one).collect::<Result<_, _>>()?,
+    })
+}
+
+/// The verdict on one formula over some columns.
+pub fn verdict(
+    name: &str,
+    f: &Formula,
+    latency: Option<&(Formula, Formula)>,
+    c: &dyn Columns,
+) -> Result<Verdict, MonitorError> {
+    let n = c.samples();
+    let p = c.period();
+    let last = n.saturating_sub(1);
+    let (rho, at, cut) = match f {
+        Formula::Always(None, body) => {
+            let h = horizon(body).samples(p) as usize;
+            let r = robustness(body, c)?;
+            if h > last {
+                let whole = robustness(f, c)?;
+                (whole[0], 0, true)
+            } else {
+                let span = &r[..=last - h];
+                let k = span
+                    .iter()
+                    .position(|v| *v <= 0.0)
+                    .unwrap_or_else(|| argext(span, false));
+                (span.iter().copied().fold(f64::INFINITY, f64::min), k, false)
+            }
+        }
+        Formula::Eventually(iv, body) => {
+            let whole = robustness(f, c)?;
+            let h = horizon(f).samples(p) as usize;
+            let r = robustness(body, c)?;
+            let hi = iv.map_or(last, |i| ((i.hi / p).round() as usize).min(last));
+            let lo = iv.map_or(0, |i| ((i.lo / p).round() as usize).min(last));
+            let k = if lo <= hi { lo + argext(&r[lo..=hi], true) } else { 0 };
+            (whole[0], k, h > last)
+        }
+        _ => {
+            let whole = robustness(f, c)?;
+            (whole[0], 0, horizon(f).samples(p) as usize > last)
+        }
+    };
+    let mut values = BTreeMap::new();
+    for col in f.columns() {
+        if let Some(v) = c.column(&col).and_then(|x| x.get(at)) {
+            values.insert(col, *v);
+        }
+    }
+    let latency_s = match latency {
+        Some((trig, resp)) => measured_latency(trig, resp, c)?,
+        None => None,
+    };
+    Ok(Verdict {
+        name: name.to_string(),
+        holds: rho > 0.0 && !cut,
+        robustness: rho,
+        at_s: at as f64 * p,
+        values,
+        window_cut: cut,
+        latency_s,
+    })
+}
+
+fn argext(x: &[f64], max: bool) -> usize {
+    let mut best = 0;
+    for (i, v) in x.iter().enumerate() {
+        if (max && *v > x[best]) || (!max && *v < x[best]) {
+            best = i;
+        }
+    }
+    best
+}
+
+/// The longest time from a sample where the trigger holds to the first sample (at or after
+/// it) where the response holds.
+pub fn measured_latency(trigger: &Formula, response: &Formula, c: &dyn Columns) -> Result<Option<f64>, MonitorError> {
+    let t = robustness(trigger, c)?;
+    let r = robustness(response, c)?;
+    let n = t.len();
+    // next[k] = first j ≥ k with r_j > 0.
+    let mut next = vec![usize::MAX; n + 1];
+    for k in (0..n).rev() {
+        next[k] = if r[k] > 0.0 { k } else { next[k + 1] };
+    }
+    let mut worst: Option<f64> = None;
+    for k in (0..n).filter(|&k| t[k] > 0.0) {
+        let l = if next[k] == usize::MAX {
+            f64::INFINITY
+        } else {
+            (next[k] - k) as f64 * c.period()
+        };
+        worst = Some(worst.map_or(l, |w| w.max(l)));
+    }
+    Ok(worst)
+}
+
+/// The first property or assumption whose bounded look-ahead does not fit in the run:
+/// (name, span, message). A top-level `always` needs its body's horizon to be shorter than
+/// the run; any other formula needs its horizon to fit in it.
+pub fn horizon_problem(inst: &Instance) -> Option<(String, dyad_dsl::source::Span, String)> {
+    let duration = inst.duration.value();
+    for p in inst.assume.iter().chain(&inst.properties) {
+        let (h, need) = match &p.formula {
+            Formula::Always(None, body) => (horizon(body).seconds, "shorter than"),
+            f => (horizon(f).seconds, "at most"),
+        };
+        let too_long = if need == "shorter than" {
+            h >= duration
+        } else {
+            h > duration + 1e-12
+        };
+        if too_long {
+            return Some((
+                p.name.clone(),
+                p.span,
+                format!(
+                    "`{}` looks {h} s ahead, which must be {need} the run's {duration} s",
+                    p.name
+                ),
+            ));
+        }
+    }
+    None
+}
