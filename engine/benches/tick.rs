@@ -1,6 +1,9 @@
 //! Criterion benchmarks of the simulation loop (DESIGN.md budgets: object-level tick
 //! ≤ 10 µs median; a 20 s scenario at 1 kHz ≤ 0.25 s on one core).
 
+// criterion's macros generate undocumented public functions.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::collections::BTreeMap;
 

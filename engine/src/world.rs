@@ -127,40 +127,4 @@ impl World {
         }
         best
     }
-
-    /// The total contact force the obstacles exert on the object during the last step (N),
-    /// and its torque about the object's centre of mass (N·m).
-    pub fn contact_wrench(&self) -> (V3, V3) {
-        let dt = self.physics.integration_parameters.dt;
-        let com = self.body().center_of_mass();
-        let mut f = V3::ZERO;
-        let mut tau = V3::ZERO;
-        for pair in self.physics.contact_pairs_with(self.object_collider) {
-            let sign = if pair.collider1 == self.object_collider {
-                -1.0
-            } else {
-                1.0
-            };
-            for m in pair.manifolds() {
-                let n = m.data.normal;
-                for (i, c) in m.points.iter().enumerate() {
-                    let _ = i;
-                    let impulse = c.data.impulse;
-                    let force = n * (sign * impulse / dt);
-                    let p = if pair.collider1 == self.object_collider {
-                        self.physics.colliders[pair.collider1]
-                            .position()
-                            .transform_point(c.local_p1)
-                    } else {
-                        self.physics.colliders[pair.collider2]
-                            .position()
-                            .transform_point(c.local_p2)
-                    };
-                    f += force;
-                    tau += (p - com).cross(force);
-                }
-            }
-        }
-        (f, tau)
-    }
 }

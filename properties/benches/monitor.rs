@@ -2,6 +2,9 @@
 //! `always (x <= c)` and for bounded always/eventually/until, independent of the window).
 //! The trace is the 100,000-sample shape of notes/stl.md §5's RTAMT measurements.
 
+// criterion's macros generate undocumented public functions.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use dyad_dsl::formula::parse_formula;
 use dyad_engine::{Layout, Trace};

@@ -59,3 +59,37 @@ fn a_diverging_simulation_exits_3() {
     assert_eq!(r.code, 3, "{}{}", r.stdout, r.stderr);
     assert!(r.stdout.contains("simulation fault at tick"), "{}", r.stdout);
 }
+
+#[test]
+fn a_property_that_looks_past_the_end_of_the_run_is_refused() {
+    let d = tmp("horizon");
+    let f = d.join("h.yaml");
+    let text = std::fs::read_to_string(super::util::repo().join("scenarios/conflict/es1-c1.yaml"))
+        .unwrap()
+        .replace("eventually[0 s, 13 s]", "eventually[0 s, 30 s]");
+    std::fs::write(&f, text).unwrap();
+    let r = dyad(&["run", f.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("looks 32 s ahead"), "{}", r.stderr);
+    assert!(r.stderr.contains("h.yaml:"), "{}", r.stderr);
+}
+
+#[test]
+fn explain_shows_what_a_template_expands_to() {
+    let d = tmp("template");
+    let f = d.join("t.yaml");
+    let text = std::fs::read_to_string(super::util::repo().join("scenarios/conflict/es1-c1.yaml"))
+        .unwrap()
+        .replace(
+            "properties:\n",
+            "properties:\n  - { name: t-force, template: max_force, limit: 35 N }\n",
+        );
+    std::fs::write(&f, text).unwrap();
+    let r = dyad(&["explain", f.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("# t-force: always (norm(robot.wrench.force) <= 35)"),
+        "{}",
+        r.stdout
+    );
+}

@@ -44,3 +44,24 @@ fn at_and_after_entries_fire_at_their_times_and_the_force_reacts_after_the_delay
     );
     assert!(fy[1300] > 0.1, "pushes toward B after it: {}", fy[1300]);
 }
+
+#[test]
+fn scripted_roles_override_the_controller_and_the_apf_fades_out() {
+    let inst = instance(&scenario(
+        "    intent:\n      - { at: 0 s, goal: B }",
+        "    controller: { kind: apf, target: B }\n    roles:\n      - { at: 1 s, role: follower }\n      - { at: 2 s, role: proactive }",
+        "",
+    ));
+    let r = run(&inst);
+    assert_eq!(r.trace.label("robot.role", 999), Some("proactive"));
+    assert_eq!(r.trace.label("robot.role", 1000), Some("follower"));
+    assert_eq!(r.trace.label("robot.role", 2000), Some("proactive"));
+    let s = col(&r, "robot.apf.scale");
+    // ALGORITHMS.md §8.1: s falls linearly to 0 over T_fade = 0.5 s after the switch.
+    assert_eq!(s[999], 1.0);
+    assert!((s[1250] - 0.498).abs() < 1e-9, "{}", s[1250]);
+    assert_eq!(s[1500], 0.0);
+    assert_eq!(s[2000], 1.0);
+    let f = col(&r, "robot.apf.force.y");
+    assert_eq!(f[1700], 0.0, "no pull while follower");
+}

@@ -114,56 +114,115 @@ fn column<'a>(c: &'a dyn Columns, name: &str) -> Result<&'a [f64], MonitorError>
     Ok(col)
 }
 
-/// Values of an expression at every sample.
-pub fn eval_expr(e: &Expr, c: &dyn Columns) -> Result<Vec<f64>, MonitorError> {
-    let n = c.samples();
-    let bin = |a: &Expr, b: &Expr, f: fn(f64, f64) -> f64| -> Result<Vec<f64>, MonitorError> {
-        let (x, y) = (eval_expr(a, c)?, eval_expr(b, c)?);
-        Ok(x.iter().zip(&y).map(|(p, q)| f(*p, *q)).collect())
-    };
+/// An expression's values: a constant, a borrowed column, or computed values.
+enum Val<'a> {
+    C(f64),
+    S(&'a [f64]),
+    V(Vec<f64>),
+}
+
+impl Val<'_> {
+    fn slice(&self) -> Option<&[f64]> {
+        match self {
+            Val::C(_) => None,
+            Val::S(s) => Some(s),
+            Val::V(v) => Some(v),
+        }
+    }
+    fn into_vec(self, n: usize) -> Vec<f64> {
+        match self {
+            Val::C(c) => vec![c; n],
+            Val::S(s) => s.to_vec(),
+            Val::V(v) => v,
+        }
+    }
+}
+
+/// Combines two values elementwise (constants stay constants).
+fn combine<'a>(a: Val<'a>, b: Val<'a>, f: impl Fn(f64, f64) -> f64) -> Val<'a> {
+    match (&a, &b) {
+        (Val::C(x), Val::C(y)) => Val::C(f(*x, *y)),
+        (Val::C(x), _) => Val::V(b.slice().unwrap_or(&[]).iter().map(|v| f(*x, *v)).collect()),
+        (_, Val::C(y)) => Val::V(a.slice().unwrap_or(&[]).iter().map(|v| f(*v, *y)).collect()),
+        _ => {
+            let (x, y) = (a.slice().unwrap_or(&[]), b.slice().unwrap_or(&[]));
+            Val::V(x.iter().zip(y).map(|(p, q)| f(*p, *q)).collect())
+        }
+    }
+}
+
+fn map(a: Val<'_>, f: impl Fn(f64) -> f64) -> Val<'_> {
+    match a {
+        Val::C(c) => Val::C(f(c)),
+        Val::S(s) => Val::V(s.iter().map(|v| f(*v)).collect()),
+        Val::V(mut v) => {
+            v.iter_mut().for_each(|x| *x = f(*x));
+            Val::V(v)
+        }
+    }
+}
+
+fn values<'a>(e: &Expr, c: &'a dyn Columns) -> Result<Val<'a>, MonitorError> {
     let out = match e {
-        Expr::Const(v) => vec![*v; n],
-        Expr::Column(name) => column(c, name)?.to_vec(),
+        Expr::Const(v) => return Ok(Val::C(*v)),
+        Expr::Column(name) => return Ok(Val::S(column(c, name)?)),
         Expr::EnumIs {
             column: name, index, ..
-        } => column(c, name)?
-            .iter()
-            .map(|v| if *v == *index as f64 { 1.0 } else { 0.0 })
-            .collect(),
-        Expr::Neg(a) => eval_expr(a, c)?.into_iter().map(|v| -v).collect(),
-        Expr::Add(a, b) => bin(a, b, |p, q| p + q)?,
-        Expr::Sub(a, b) => bin(a, b, |p, q| p - q)?,
-        Expr::Mul(a, b) => bin(a, b, |p, q| p * q)?,
-        Expr::Div(a, b) => bin(a, b, |p, q| p / q)?,
-        Expr::Abs(a) => eval_expr(a, c)?.into_iter().map(f64::abs).collect(),
+        } => {
+            let i = *index as f64;
+            return Ok(Val::V(
+                column(c, name)?
+                    .iter()
+                    .map(|v| if *v == i { 1.0 } else { 0.0 })
+                    .collect(),
+            ));
+        }
+        Expr::Neg(a) => map(values(a, c)?, |v| -v),
+        Expr::Add(a, b) => combine(values(a, c)?, values(b, c)?, |p, q| p + q),
+        Expr::Sub(a, b) => combine(values(a, c)?, values(b, c)?, |p, q| p - q),
+        Expr::Mul(a, b) => combine(values(a, c)?, values(b, c)?, |p, q| p * q),
+        Expr::Div(a, b) => combine(values(a, c)?, values(b, c)?, |p, q| p / q),
+        Expr::Abs(a) => map(values(a, c)?, f64::abs),
         Expr::Norm(v) => {
             let (x, y, z) = (
                 column(c, &format!("{v}.x"))?,
                 column(c, &format!("{v}.y"))?,
                 column(c, &format!("{v}.z"))?,
             );
-            (0..n)
-                .map(|k| (x[k] * x[k] + y[k] * y[k] + z[k] * z[k]).sqrt())
-                .collect()
+            Val::V(
+                x.iter()
+                    .zip(y)
+                    .zip(z)
+                    .map(|((a, b), c)| (a * a + b * b + c * c).sqrt())
+                    .collect(),
+            )
         }
         Expr::Min(v) | Expr::Max(v) => {
             let is_min = matches!(e, Expr::Min(_));
-            let mut acc = vec![if is_min { f64::INFINITY } else { f64::NEG_INFINITY }; n];
+            let mut acc = Val::C(if is_min { f64::INFINITY } else { f64::NEG_INFINITY });
             for x in v {
-                for (a, b) in acc.iter_mut().zip(eval_expr(x, c)?) {
-                    *a = if is_min { a.min(b) } else { a.max(b) };
-                }
+                acc = combine(acc, values(x, c)?, if is_min { f64::min } else { f64::max });
             }
             acc
         }
     };
-    if let Some(k) = out.iter().position(|v| v.is_nan()) {
+    let nan = match &out {
+        Val::C(v) => v.is_nan().then_some(0),
+        Val::S(s) => s.iter().position(|v| v.is_nan()),
+        Val::V(s) => s.iter().position(|v| v.is_nan()),
+    };
+    if let Some(k) = nan {
         return Err(MonitorError::NotANumber {
             what: e.to_string(),
             t: k as f64 * c.period(),
         });
     }
     Ok(out)
+}
+
+/// Values of an expression at every sample.
+pub fn eval_expr(e: &Expr, c: &dyn Columns) -> Result<Vec<f64>, MonitorError> {
+    Ok(values(e, c)?.into_vec(c.samples()))
 }
 
 /// ρ(φ, k) for every sample k.
@@ -180,12 +239,22 @@ pub fn robustness(f: &Formula, c: &dyn Columns) -> Result<Vec<f64>, MonitorError
     Ok(match f {
         Formula::Bool(b) => vec![if *b { f64::INFINITY } else { f64::NEG_INFINITY }; n],
         Formula::Cmp { lhs, op, rhs } => {
-            let (a, b) = (eval_expr(lhs, c)?, eval_expr(rhs, c)?);
-            let op: CmpOp = *op;
-            a.iter().zip(&b).map(|(x, y)| cmp_robustness(*x, op, *y)).collect()
+            let (l, r) = (values(lhs, c)?, values(rhs, c)?);
+            // One loop per operator, so the comparison is not re-decided per sample.
+            match op {
+                CmpOp::Lt | CmpOp::Le => combine(l, r, |x, y| y - x),
+                CmpOp::Gt | CmpOp::Ge => combine(l, r, |x, y| x - y),
+                CmpOp::Eq => combine(l, r, |x, y| cmp_robustness(x, CmpOp::Eq, y)),
+                CmpOp::Ne => combine(l, r, |x, y| cmp_robustness(x, CmpOp::Ne, y)),
+            }
+            .into_vec(n)
         }
-        Formula::Indicator(e) => eval_expr(e, c)?.into_iter().map(|v| v - 0.5).collect(),
-        Formula::Not(a) => robustness(a, c)?.into_iter().map(|v| -v).collect(),
+        Formula::Indicator(e) => map(values(e, c)?, |v| v - 0.5).into_vec(n),
+        Formula::Not(a) => {
+            let mut v = robustness(a, c)?;
+            v.iter_mut().for_each(|x| *x = -*x);
+            v
+        }
         Formula::And(a, b) => zip(a, b, f64::min)?,
         Formula::Or(a, b) => zip(a, b, f64::max)?,
         Formula::Implies(a, b) => zip(a, b, |x, y| (-x).max(y))?,
@@ -260,28 +329,32 @@ pub fn robustness(f: &Formula, c: &dyn Columns) -> Result<Vec<f64>, MonitorError
 /// φ U[lo,hi] ψ with φ needed on [k, j).
 fn until(phi: &[f64], psi: &[f64], lo: i64, hi: Option<i64>) -> Vec<f64> {
     let n = phi.len();
-    // U∞(m) = max(ψ_m, min(φ_m, U∞(m+1))).
-    let mut unb = vec![f64::NEG_INFINITY; n + 1];
+    // U∞(m) = max(ψ_m, min(φ_m, U∞(m+1))), computed in place.
+    let mut unb = vec![f64::NEG_INFINITY; n];
+    let mut next = f64::NEG_INFINITY;
     for m in (0..n).rev() {
-        unb[m] = psi[m].max(phi[m].min(unb[m + 1]));
+        next = psi[m].max(phi[m].min(next));
+        unb[m] = next;
     }
-    let lead = if lo > 0 {
-        sliding(phi, 0, Some(lo - 1), Extreme::Min)
-    } else {
-        vec![f64::INFINITY; n]
-    };
+    let lead = (lo > 0).then(|| sliding(phi, 0, Some(lo - 1), Extreme::Min));
     let reach = hi.map(|h| sliding(psi, 0, Some(h - lo), Extreme::Max));
-    (0..n)
-        .map(|k| {
-            let m = k + lo as usize;
-            if m >= n {
-                return f64::NEG_INFINITY;
-            }
-            let mut v = lead[k].min(unb[m]);
+    let lo = lo as usize;
+    let mut out = unb;
+    // out[k] = min(lead[k], U∞(k+lo), reach(k+lo)); reading ahead of k keeps it in place.
+    for k in 0..n {
+        let m = k + lo;
+        out[k] = if m >= n {
+            f64::NEG_INFINITY
+        } else {
+            let mut v = out[m];
             if let Some(r) = &reach {
                 v = v.min(r[m]);
             }
+            if let Some(l) = &lead {
+                v = v.min(l[k]);
+            }
             v
-        })
-        .collect()
+        };
+    }
+    out
 }

@@ -1,12 +1,13 @@
 //! Sliding-window minimum and maximum in O(n), whatever the window width.
 //!
-//! For every sample k the window is the index range [l(k), r(k)] ∩ [0, n−1] with l and r
-//! non-decreasing in k — true of every future window [k+A, k+B] and past window
-//! [k−B, k−A] — so one monotone deque (van Herk/Gil–Werman style ascending minima) serves all
-//! of them. An empty window gives `empty` (+∞ for a minimum, −∞ for a maximum: RTAMT's
-//! conventions).
-
-use std::collections::VecDeque;
+//! For every sample k the window is the index range [k + lo, k + hi] ∩ [0, n−1] — a future
+//! window [k+A, k+B] or a past one [k−B, k−A]. The van Herk / Gil–Werman algorithm computes
+//! all of them with three comparisons per sample: pad the signal with the operator's
+//! identity so that every window has the same width w and starts inside the padded array,
+//! split it into blocks of w, take running extremes forward (g) and backward (h) inside each
+//! block, and read window k as ext(h[start], g[start + w − 1]). Clipped windows see the
+//! padding, which is why an empty window gives +∞ for a minimum and −∞ for a maximum
+//! (RTAMT's conventions). Unbounded windows are prefix/suffix scans.
 
 /// Which extreme to take.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -17,53 +18,80 @@ pub enum Extreme {
     Max,
 }
 
+impl Extreme {
+    fn identity(self) -> f64 {
+        match self {
+            Extreme::Min => f64::INFINITY,
+            Extreme::Max => f64::NEG_INFINITY,
+        }
+    }
+}
+
 /// `out[k] = extreme of x[j] for j in [k + lo, k + hi] ∩ [0, n−1]`; `hi = None` means the
 /// window runs to the end of the trace. Offsets may be negative (past windows).
 pub fn sliding(x: &[f64], lo: i64, hi: Option<i64>, which: Extreme) -> Vec<f64> {
-    let n = x.len() as i64;
-    let empty = match which {
-        Extreme::Min => f64::INFINITY,
-        Extreme::Max => f64::NEG_INFINITY,
-    };
-    let better = |a: f64, b: f64| match which {
-        Extreme::Min => a <= b,
-        Extreme::Max => a >= b,
-    };
-    let mut out = Vec::with_capacity(x.len());
-    let mut dq: VecDeque<usize> = VecDeque::new();
-    let mut next = 0i64; // next index to push
-    for k in 0..n {
-        let l = (k + lo).max(0);
-        let r = match hi {
-            Some(h) => (k + h).min(n - 1),
-            None => n - 1,
-        };
-        while next <= r {
-            let v = x[next as usize];
-            while let Some(&b) = dq.back() {
-                if better(v, x[b]) {
-                    dq.pop_back();
-                } else {
-                    break;
-                }
-            }
-            dq.push_back(next as usize);
-            next += 1;
-        }
-        while let Some(&f) = dq.front() {
-            if (f as i64) < l {
-                dq.pop_front();
-            } else {
-                break;
-            }
-        }
-        out.push(if l > r {
-            empty
-        } else {
-            dq.front().map_or(empty, |&f| x[f])
-        });
+    // Monomorphised per extreme so the inner loops carry no branch on `which`.
+    match which {
+        Extreme::Min => sliding_impl::<true>(x, lo, hi),
+        Extreme::Max => sliding_impl::<false>(x, lo, hi),
     }
-    out
+}
+
+#[inline(always)]
+fn pick<const MIN: bool>(a: f64, b: f64) -> f64 {
+    if MIN { a.min(b) } else { a.max(b) }
+}
+
+fn sliding_impl<const MIN: bool>(x: &[f64], lo: i64, hi: Option<i64>) -> Vec<f64> {
+    let which = if MIN { Extreme::Min } else { Extreme::Max };
+    let n = x.len() as i64;
+    let id = which.identity();
+    if n == 0 {
+        return Vec::new();
+    }
+    let Some(hi) = hi else {
+        // Suffix extreme from k + lo.
+        let mut suffix = vec![id; n as usize + 1];
+        for i in (0..n as usize).rev() {
+            suffix[i] = pick::<MIN>(x[i], suffix[i + 1]);
+        }
+        return (0..n).map(|k| suffix[(k + lo).clamp(0, n) as usize]).collect();
+    };
+    // Clip the offsets: every window lies inside [−(n−1), 2(n−1)] of the trace anyway.
+    let lo = lo.max(-(n - 1));
+    let hi = hi.min(n - 1);
+    if lo > n - 1 || hi < -(n - 1) || hi < lo {
+        return vec![id; n as usize];
+    }
+    let w = (hi - lo + 1) as usize;
+    let off = (-lo).max(0) as usize; // padding before the signal
+    let len = n as usize + off + w + hi.max(0) as usize;
+    // The padded signal: x inside the trace, the identity outside.
+    let mut p = vec![id; len];
+    p[off..off + n as usize].copy_from_slice(x);
+    let mut g = vec![id; len];
+    let mut h = vec![id; len];
+    for (start, block) in p.chunks(w).enumerate() {
+        let start = start * w;
+        let gb = &mut g[start..start + block.len()];
+        let mut acc = id;
+        for (gi, v) in gb.iter_mut().zip(block) {
+            acc = pick::<MIN>(acc, *v);
+            *gi = acc;
+        }
+        let hb = &mut h[start..start + block.len()];
+        let mut acc = id;
+        for (hi, v) in hb.iter_mut().zip(block).rev() {
+            acc = pick::<MIN>(acc, *v);
+            *hi = acc;
+        }
+    }
+    let first = (lo + off as i64) as usize;
+    h[first..first + n as usize]
+        .iter()
+        .zip(&g[first + w - 1..first + w - 1 + n as usize])
+        .map(|(a, b)| pick::<MIN>(*a, *b))
+        .collect()
 }
 
 #[cfg(test)]
