@@ -5,6 +5,7 @@ mod cli {
     pub mod run;
     pub mod scenarios;
     pub mod tidy;
+    pub mod trace;
     pub mod util;
     pub mod validate;
 }

@@ -31,6 +31,7 @@ pub mod humans;
 pub mod math;
 pub mod metrics;
 pub mod plant;
+pub mod record;
 pub mod robots;
 pub mod sensors;
 mod sim;

@@ -268,7 +268,13 @@ impl Sim {
     }
 
     /// Runs every tick and returns the trace.
-    pub fn run(mut self) -> RunResult {
+    pub fn run(self) -> RunResult {
+        self.run_with(&mut |_, _| {})
+    }
+
+    /// Runs every tick, handing each recorded row to `sink` as it is produced (the MCAP
+    /// recorder), and returns the trace.
+    pub fn run_with(mut self, sink: &mut dyn FnMut(u64, &[f64])) -> RunResult {
         let n = self.ticks;
         let mut trace = Trace::new(self.layout.clone(), self.dt, n as usize + 1);
         let mut row = vec![0.0; self.layout.width()];
@@ -362,6 +368,7 @@ impl Sim {
             write3(&mut row, c.target, cmd.target);
             self.controller.publish(&mut row);
             trace.push(&row);
+            sink(k, &row);
             // clearance is +inf in a world without obstacles; nothing else may be non-finite.
             if let Some(i) = (0..row.len()).find(|&i| row[i].is_nan() || (row[i].is_infinite() && i != c.clearance)) {
                 return self.fault(trace, k, t, format!("`{}` became {}", names[i], row[i]));

@@ -3,8 +3,11 @@
 
 use clap::{Parser, Subcommand};
 
+mod exec;
 mod explain;
+mod inspect;
 mod monitor;
+mod replay;
 mod run;
 mod schema;
 mod validate;
@@ -66,8 +69,12 @@ pub enum Command {
     Schema(schema::Args),
     /// Simulate one instance of a scenario, check its properties, print its metrics.
     Run(run::Args),
-    /// Evaluate a formula on recorded data (a CSV file) and print its robustness.
+    /// Evaluate a formula on recorded data (a CSV file or an MCAP trace) and print its robustness.
     Monitor(monitor::Args),
+    /// Show what an MCAP trace holds, and where a damaged one breaks.
+    Inspect(inspect::Args),
+    /// Re-simulate a recorded run and compare it message by message.
+    Replay(replay::Args),
 }
 
 /// Runs a parsed command line.
@@ -78,6 +85,8 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Schema(a) => schema::run(a),
         Command::Run(a) => run::run(a),
         Command::Monitor(a) => monitor::run(a),
+        Command::Inspect(a) => inspect::run(a),
+        Command::Replay(a) => replay::run(a),
     }
 }
 

@@ -12,8 +12,11 @@ pub struct Args {
     #[arg(long)]
     pub formula: String,
     /// CSV file: first column `t` (seconds, uniform step), then one column per signal.
+    #[arg(long, conflicts_with = "mcap", required_unless_present = "mcap")]
+    pub csv: Option<PathBuf>,
+    /// A dyad MCAP trace: the formula reads the recorded run's signals (as in the scenario).
     #[arg(long)]
-    pub csv: PathBuf,
+    pub mcap: Option<PathBuf>,
     /// Print the robustness at every sample (`t,robustness`) before the final line.
     #[arg(long)]
     pub trace: bool,
@@ -32,17 +35,24 @@ pub(crate) fn number(v: f64) -> String {
 
 /// Runs `dyad monitor`.
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let text = match std::fs::read_to_string(&args.csv) {
+    if let Some(m) = &args.mcap {
+        return run_mcap(&args, m);
+    }
+    let Some(csv) = &args.csv else {
+        eprintln!("error: give --csv FILE or --mcap TRACE");
+        return Ok(Outcome::Invalid);
+    };
+    let text = match std::fs::read_to_string(csv) {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("error: cannot read {}: {e}", args.csv.display());
+            eprintln!("error: cannot read {}: {e}", csv.display());
             return Ok(Outcome::Invalid);
         }
     };
     let cols = match CsvColumns::parse(&text) {
         Ok(c) => c,
         Err(e) => {
-            eprintln!("error: {}: {e}", args.csv.display());
+            eprintln!("error: {}: {e}", csv.display());
             return Ok(Outcome::Invalid);
         }
     };
@@ -73,6 +83,75 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         let t = dyad_properties::stl::Columns::column(&cols, "t").unwrap_or(&[]);
         for (k, r) in rho.iter().enumerate() {
             println!("{},{}", t.get(k).copied().unwrap_or(k as f64), number(*r));
+        }
+    }
+    println!("{}", number(rho[0]));
+    Ok(Outcome::Ok)
+}
+
+/// `dyad monitor --mcap`: the formula over a recorded run, with the scenario's vocabulary.
+fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
+    let bytes = match super::inspect::read(path) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(Outcome::Invalid);
+        }
+    };
+    let rec = dyad_engine::record::read::inspect(&bytes);
+    if let Some(e) = &rec.error {
+        eprintln!(
+            "warning: {} is damaged ({e}); monitoring what is readable",
+            path.display()
+        );
+    }
+    let (names, columns, period) = match dyad_engine::record::read::signal_columns(&bytes) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {}: {e}", path.display());
+            return Ok(Outcome::Invalid);
+        }
+    };
+    // The recorded instance gives the vocabulary (signal kinds and units, targets).
+    let inst = rec
+        .attachments
+        .get("instance.yaml")
+        .and_then(|y| dyad_dsl::load_str("instance.yaml", &String::from_utf8_lossy(y)).ok())
+        .map(|l| l.scenario);
+    let Some(inst) = inst else {
+        eprintln!("error: {} has no loadable instance.yaml attachment", path.display());
+        return Ok(Outcome::Invalid);
+    };
+    let targets = inst.target_names();
+    let tn: Vec<&str> = targets.iter().map(String::as_str).collect();
+    let vocab = dyad_dsl::formula::ScenarioVocabulary::for_controller(inst.robot.controller.kind(), &tn, &[]);
+    let f = match dyad_dsl::formula::parse_formula(&args.formula, &vocab) {
+        Ok(f) => f,
+        Err(e) => {
+            let mut sources = dyad_dsl::source::SourceMap::new();
+            let file = sources.add("--formula", None, args.formula.clone());
+            let mut d = dyad_dsl::Diagnostic::new(
+                e.kind,
+                dyad_dsl::source::Span::new(file, e.range.start, e.range.end),
+                e.message,
+            );
+            d.expected = e.expected;
+            d.help = e.help;
+            super::report_load_error(&dyad_dsl::Error::single(sources, d));
+            return Ok(Outcome::Invalid);
+        }
+    };
+    let trace = dyad_engine::Trace::from_columns(dyad_engine::Layout::from_names(names), period, columns);
+    let rho = match robustness(&f, &trace) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(Outcome::Invalid);
+        }
+    };
+    if args.trace {
+        for (k, r) in rho.iter().enumerate() {
+            println!("{},{}", k as f64 * period, number(*r));
         }
     }
     println!("{}", number(rho[0]));

@@ -1,5 +1,7 @@
-//! `dyad run FILE [--seed N] [--json]`: simulate one instance and print its metrics.
+//! `dyad run FILE [--seed N] [--json] [--record OUT.mcap]`: simulate one instance, check its
+//! assumptions and properties, print its metrics and verdicts, optionally record it.
 
+use super::exec::{self, Executed};
 use super::{Outcome, load, report_load_error, report_setup_error};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -15,6 +17,9 @@ pub struct Args {
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Record the run as an MCAP trace at this path.
+    #[arg(long, value_name = "OUT.mcap")]
+    pub record: Option<PathBuf>,
 }
 
 /// Runs `dyad run`.
@@ -36,44 +41,72 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         report_load_error(&dyad_dsl::Error::single(loaded.sources.clone(), d));
         return Ok(Outcome::Invalid);
     }
-    let sim = match dyad_engine::Sim::new(&inst) {
-        Ok(s) => s,
-        Err(e) => {
-            report_setup_error(&loaded, &e);
-            return Ok(Outcome::Invalid);
+    if let Err(e) = dyad_engine::Sim::new(&inst) {
+        report_setup_error(&loaded, &e);
+        return Ok(Outcome::Invalid);
+    }
+    let start = Instant::now();
+    let executed: Result<Executed, String> = match &args.record {
+        None => exec::execute(&inst, &mut |_, _| {}),
+        Some(path) => {
+            let layout = dyad_engine::Layout::for_instance(&inst);
+            let mut out = None;
+            let recorded = dyad_engine::record::record_to_file(path, &inst, &layout, &exec::build(), |sink| {
+                match exec::execute(&inst, sink) {
+                    Ok(ex) => {
+                        let r = (ex.summary.clone(), ex.verdicts.clone(), exec::end_ns(&inst, &ex.result));
+                        out = Some(ex);
+                        r
+                    }
+                    Err(e) => {
+                        out = None;
+                        (
+                            dyad_engine::record::RunSummary {
+                                outcome: format!("error: {e}"),
+                                ticks: 0,
+                                failed: vec![],
+                                first_failure_ns: None,
+                            },
+                            vec![],
+                            0,
+                        )
+                    }
+                }
+            });
+            match (recorded, out) {
+                (Ok(_), Some(ex)) => Ok(ex),
+                (Err(e), _) => Err(format!("recording {}: {e}", path.display())),
+                (Ok(_), None) => Err("the run failed before it could be recorded".into()),
+            }
         }
     };
-    let start = Instant::now();
-    let result = sim.run();
-    let wall = start.elapsed().as_secs_f64();
-    let metrics = dyad_engine::metrics::metrics(&result.trace, dyad_engine::metrics::final_goal(&inst));
-    let report = match dyad_properties::check(&inst, &result.trace) {
-        Ok(r) => r,
+    let ex = match executed {
+        Ok(ex) => ex,
         Err(e) => {
             eprintln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
-    let (outcome, status) = match (&result.end, report.outcome()) {
-        (dyad_engine::RunEnd::Fault { tick, t, what }, _) => (
-            Outcome::SimFault,
-            format!("simulation fault at tick {tick} (t = {t:.3} s): {what}"),
-        ),
-        (_, dyad_properties::Outcome::Holds) => (Outcome::Ok, "holds".to_string()),
-        (_, dyad_properties::Outcome::Violated) => (Outcome::Violated, "violated".to_string()),
-        // Neither a pass nor a failure: the run says nothing about the robot.
-        (_, dyad_properties::Outcome::Discarded) => (Outcome::Ok, "discarded".to_string()),
+    let wall = start.elapsed().as_secs_f64();
+    let result = &ex.result;
+    let metrics = dyad_engine::metrics::metrics(&result.trace, dyad_engine::metrics::final_goal(&inst));
+    let status = exec::outcome_word(&result.end, &ex.report);
+    let outcome = match (&result.end, ex.report.outcome()) {
+        (dyad_engine::RunEnd::Fault { .. }, _) => Outcome::SimFault,
+        (_, dyad_properties::Outcome::Violated) => Outcome::Violated,
+        // Holds, or discarded by an assumption: neither is a failure of the robot.
+        _ => Outcome::Ok,
     };
-    let verdicts: Vec<(&str, &dyad_properties::Verdict)> = report
+    let verdicts: Vec<(&str, &dyad_properties::Verdict)> = ex
+        .report
         .assumptions
         .iter()
         .map(|v| ("assumption", v))
-        .chain(report.properties.iter().map(|v| ("property", v)))
+        .chain(ex.report.properties.iter().map(|v| ("property", v)))
         .collect();
     let simulated = (result.trace.len().saturating_sub(1)) as f64 * result.trace.dt;
     if args.json {
-        let m: serde_json::Map<String, serde_json::Value> =
-            metrics.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
+        let m: serde_json::Map<String, serde_json::Value> = metrics.iter().map(|(k, v)| (k.clone(), num(*v))).collect();
         let j = serde_json::json!({
             "scenario": inst.id,
             "instance_sha256": inst.sha256(),
@@ -84,6 +117,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             "outcome": status,
             "metrics": m,
             "properties": verdicts.iter().map(|(kind, v)| verdict_json(kind, v)).collect::<Vec<_>>(),
+            "trace": args.record.as_ref().map(|p| p.display().to_string()),
         });
         println!("{}", serde_json::to_string_pretty(&j)?);
     } else {
@@ -100,6 +134,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         );
         println!("wall      {wall:.3} s ({:.0}× real time)", simulated / wall.max(1e-9));
         println!("outcome   {status}");
+        if let Some(p) = &args.record {
+            println!("trace     {}", p.display());
+        }
         let unit = |k: &str| match k {
             "V_AVE" => "m/s",
             "F_H_AVE" | "u_D" => "N",
@@ -113,7 +150,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         }
         println!();
         println!(
-            "  {:<11} {:<22} {:<9} {:>12} {:>9}  note",
+            "  {:<11} {:<22} {:<6} {:>12} {:>9}  note",
             "kind", "name", "holds", "robustness", "at (s)"
         );
         for (kind, v) in &verdicts {
@@ -125,14 +162,14 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             if let Some(l) = v.latency_s {
                 note.push_str(&format!("latency {} s; ", super::monitor::number(l)));
             }
+            let rob = if v.robustness.is_finite() {
+                format!("{:.4}", v.robustness)
+            } else {
+                super::monitor::number(v.robustness)
+            };
             println!(
-                "  {kind:<11} {:<22} {holds:<9} {:>12} {:>9.3}  {}",
+                "  {kind:<11} {:<22} {holds:<6} {rob:>12} {:>9.3}  {}",
                 v.name,
-                if v.robustness.is_finite() {
-                    format!("{:.4}", v.robustness)
-                } else {
-                    super::monitor::number(v.robustness)
-                },
                 v.at_s,
                 note.trim_end_matches("; ")
             );

@@ -3,6 +3,7 @@
 
 mod determinism;
 mod physics;
+mod record;
 mod scenarios;
 mod timeline;
 mod util;

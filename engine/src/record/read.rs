@@ -1,0 +1,295 @@
+//! Reading recordings: what a file holds, where a damaged one breaks, and the first
+//! difference between two recordings.
+//!
+//! Every read validates chunk CRCs. A truncated or corrupt file is read as far as it is
+//! readable and the rest reported as an error with its byte position — never a panic.
+
+use mcap::read::{LinearReader, Options};
+use mcap::records::Record;
+use std::collections::BTreeMap;
+
+/// One message, as compared on replay.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Message {
+    /// Topic.
+    pub topic: String,
+    /// Schema name.
+    pub schema: String,
+    /// Sequence number in its channel.
+    pub sequence: u32,
+    /// Log time (ns).
+    pub log_time: u64,
+    /// Publish time (ns).
+    pub publish_time: u64,
+    /// Payload bytes.
+    pub data: Vec<u8>,
+}
+
+/// What a recording holds.
+#[derive(Clone, Debug, Default)]
+pub struct Inspection {
+    /// Messages per topic, with the topic's schema name.
+    pub topics: BTreeMap<String, (String, u64)>,
+    /// All messages read, in file order.
+    pub messages: Vec<Message>,
+    /// First and last log time (ns).
+    pub time_range: Option<(u64, u64)>,
+    /// Metadata records by name.
+    pub metadata: BTreeMap<String, BTreeMap<String, String>>,
+    /// Attachments by name.
+    pub attachments: BTreeMap<String, Vec<u8>>,
+    /// Whether the file ends with a readable summary and footer.
+    pub complete: bool,
+    /// Where and why reading stopped early.
+    pub error: Option<String>,
+    /// Statistics from the summary section: message count per channel topic.
+    pub summary_counts: Option<BTreeMap<String, u64>>,
+}
+
+/// Reads everything readable from a recording's bytes.
+pub fn inspect(bytes: &[u8]) -> Inspection {
+    let mut out = Inspection::default();
+    if bytes.len() < 8 || &bytes[..8] != mcap::MAGIC {
+        out.error = Some("not an MCAP file (the first 8 bytes are not the MCAP magic)".into());
+        return out;
+    }
+    // Metadata and attachments sit before the first message: a linear scan finds them even
+    // in a truncated file.
+    match LinearReader::new_with_options(bytes, Options::IgnoreEndMagic.into()) {
+        Ok(reader) => {
+            for r in reader {
+                match r {
+                    Ok(Record::Metadata(m)) => {
+                        out.metadata.insert(m.name.clone(), m.metadata.clone());
+                    }
+                    Ok(Record::Attachment { header, data, .. }) => {
+                        out.attachments.insert(header.name.clone(), data.into_owned());
+                    }
+                    Ok(_) => {}
+                    Err(e) => {
+                        out.error = Some(format!("record scan stopped: {e}"));
+                        break;
+                    }
+                }
+            }
+        }
+        Err(e) => out.error = Some(format!("cannot start reading: {e}")),
+    }
+    let opts = Options::IgnoreEndMagic | Options::ValidateChunkCrcs;
+    match mcap::MessageStream::new_with_options(bytes, opts) {
+        Ok(stream) => {
+            for m in stream {
+                match m {
+                    Ok(m) => {
+                        let schema = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
+                        let e = out.topics.entry(m.channel.topic.clone()).or_insert((schema.clone(), 0));
+                        e.1 += 1;
+                        out.time_range = Some(match out.time_range {
+                            None => (m.log_time, m.log_time),
+                            Some((a, b)) => (a.min(m.log_time), b.max(m.log_time)),
+                        });
+                        out.messages.push(Message {
+                            topic: m.channel.topic.clone(),
+                            schema,
+                            sequence: m.sequence,
+                            log_time: m.log_time,
+                            publish_time: m.publish_time,
+                            data: m.data.into_owned(),
+                        });
+                    }
+                    Err(e) => {
+                        out.error = Some(format!("messages readable up to #{}; then: {e}", out.messages.len()));
+                        break;
+                    }
+                }
+            }
+        }
+        Err(e) => out.error = Some(format!("cannot read messages: {e}")),
+    }
+    if let Ok(Some(summary)) = mcap::Summary::read(bytes) {
+        out.complete = out.error.is_none();
+        if let Some(stats) = &summary.stats {
+            let mut counts = BTreeMap::new();
+            for (id, n) in &stats.channel_message_counts {
+                if let Some(ch) = summary.channels.get(id) {
+                    counts.insert(ch.topic.clone(), *n);
+                }
+            }
+            out.summary_counts = Some(counts);
+        }
+    } else if out.error.is_none() {
+        out.error = Some("the file has no readable summary or footer (truncated?)".into());
+    }
+    out
+}
+
+/// The first difference between two message sequences.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Difference {
+    /// Index of the message in file order.
+    pub index: usize,
+    /// Topic (of the recorded message).
+    pub topic: String,
+    /// Log time of the recorded message (ns).
+    pub log_time: u64,
+    /// What differs: `topic`, `sequence`, `log_time`, `count`, or a field path in the payload
+    /// (`values.object.pose.x`).
+    pub field: String,
+    /// The recorded value.
+    pub recorded: String,
+    /// The re-simulated value.
+    pub replayed: String,
+}
+
+/// Compares two recordings message by message (topic, sequence, log time, payload bytes);
+/// at the first difference decodes both payloads and names the field.
+pub fn first_difference(recorded: &[Message], replayed: &[Message]) -> Option<Difference> {
+    for (i, (a, b)) in recorded.iter().zip(replayed).enumerate() {
+        let d = |field: &str, x: String, y: String| Difference {
+            index: i,
+            topic: a.topic.clone(),
+            log_time: a.log_time,
+            field: field.into(),
+            recorded: x,
+            replayed: y,
+        };
+        if a.topic != b.topic {
+            return Some(d("topic", a.topic.clone(), b.topic.clone()));
+        }
+        if a.sequence != b.sequence {
+            return Some(d("sequence", a.sequence.to_string(), b.sequence.to_string()));
+        }
+        if a.log_time != b.log_time {
+            return Some(d("log_time", a.log_time.to_string(), b.log_time.to_string()));
+        }
+        if a.data != b.data {
+            let pa: Result<serde_json::Value, _> = serde_json::from_slice(&a.data);
+            let pb: Result<serde_json::Value, _> = serde_json::from_slice(&b.data);
+            return Some(match (pa, pb) {
+                (Ok(x), Ok(y)) => match field_difference(&x, &y, String::new()) {
+                    Some((path, vx, vy)) => d(&path, vx, vy),
+                    None => d(
+                        "payload bytes",
+                        String::from_utf8_lossy(&a.data).into(),
+                        String::from_utf8_lossy(&b.data).into(),
+                    ),
+                },
+                _ => d(
+                    "payload (not JSON)",
+                    format!("{} bytes", a.data.len()),
+                    format!("{} bytes", b.data.len()),
+                ),
+            });
+        }
+    }
+    if recorded.len() != replayed.len() {
+        let i = recorded.len().min(replayed.len());
+        let at = recorded.get(i).or(replayed.get(i));
+        return Some(Difference {
+            index: i,
+            topic: at.map(|m| m.topic.clone()).unwrap_or_default(),
+            log_time: at.map(|m| m.log_time).unwrap_or(0),
+            field: "count".into(),
+            recorded: recorded.len().to_string(),
+            replayed: replayed.len().to_string(),
+        });
+    }
+    None
+}
+
+fn field_difference(a: &serde_json::Value, b: &serde_json::Value, path: String) -> Option<(String, String, String)> {
+    use serde_json::Value::*;
+    let join = |k: &str| {
+        if path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    match (a, b) {
+        (Object(x), Object(y)) => {
+            for (k, va) in x {
+                match y.get(k) {
+                    Some(vb) => {
+                        if let Some(r) = field_difference(va, vb, join(k)) {
+                            return Some(r);
+                        }
+                    }
+                    None => return Some((join(k), va.to_string(), "(missing)".into())),
+                }
+            }
+            y.keys()
+                .find(|k| !x.contains_key(*k))
+                .map(|k| (join(k), "(missing)".into(), y[k].to_string()))
+        }
+        (Array(x), Array(y)) => {
+            for (i, (va, vb)) in x.iter().zip(y).enumerate() {
+                if let Some(r) = field_difference(va, vb, format!("{path}[{i}]")) {
+                    return Some(r);
+                }
+            }
+            (x.len() != y.len()).then(|| (format!("{path}.length"), x.len().to_string(), y.len().to_string()))
+        }
+        _ => (a != b).then(|| {
+            (
+                if path.is_empty() { "payload".into() } else { path },
+                a.to_string(),
+                b.to_string(),
+            )
+        }),
+    }
+}
+
+/// Column names, columns, sample period (s).
+pub type SignalColumns = (Vec<String>, Vec<Vec<f64>>, f64);
+
+/// The run's columns rebuilt from `/signals` (for `dyad monitor --mcap`): names from the
+/// channel's `columns` metadata, columns, and the sample period from the log times.
+pub fn signal_columns(bytes: &[u8]) -> Result<SignalColumns, String> {
+    let stream = mcap::MessageStream::new_with_options(bytes, Options::IgnoreEndMagic | Options::ValidateChunkCrcs)
+        .map_err(|e| format!("cannot read messages: {e}"))?;
+    let mut names: Vec<String> = Vec::new();
+    let mut cols: Vec<Vec<f64>> = Vec::new();
+    let mut times = Vec::new();
+    for m in stream {
+        let Ok(m) = m else { break };
+        if m.channel.topic != "/signals" {
+            continue;
+        }
+        if names.is_empty() {
+            names = m
+                .channel
+                .metadata
+                .get("columns")
+                .map(|c| c.split(';').map(String::from).collect())
+                .unwrap_or_default();
+            if names.is_empty() {
+                return Err("the /signals channel names no columns".into());
+            }
+            cols = vec![Vec::new(); names.len()];
+        }
+        let v: serde_json::Value =
+            serde_json::from_slice(&m.data).map_err(|e| format!("a /signals message is not JSON: {e}"))?;
+        let values = v
+            .get("values")
+            .and_then(|x| x.as_array())
+            .ok_or("a /signals message has no `values`")?;
+        if values.len() != names.len() {
+            return Err(format!(
+                "a /signals message has {} values for {} columns",
+                values.len(),
+                names.len()
+            ));
+        }
+        for (c, x) in cols.iter_mut().zip(values) {
+            // null is written for infinite values (clearance with no obstacle in reach).
+            c.push(x.as_f64().unwrap_or(f64::INFINITY));
+        }
+        times.push(m.log_time);
+    }
+    if times.len() < 2 {
+        return Err("the recording has fewer than two /signals messages".into());
+    }
+    let period = (times[1] - times[0]) as f64 * 1e-9;
+    Ok((names, cols, period))
+}

@@ -1,0 +1,180 @@
+//! MCAP recording: round trips, summary statistics, topic/time reads, Foxglove schemas,
+//! damaged files.
+
+use dyad_engine::record::read::{inspect, signal_columns};
+use dyad_engine::record::{Build, Recorder, RunSummary, record_to_file};
+use dyad_engine::{Layout, Sim};
+
+fn instance() -> dyad_dsl::Instance {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2.yaml");
+    let s = dyad_dsl::load_file(&p).unwrap().scenario;
+    let mut v = std::collections::BTreeMap::new();
+    v.insert("duration".to_string(), dyad_dsl::Value::Num(3.0));
+    s.instantiate_with(s.seed, &v)
+}
+
+fn build() -> Build {
+    Build { version: "test".into(), commit: "none".into() }
+}
+
+fn record(inst: &dyad_dsl::Instance) -> (dyad_engine::RunResult, Vec<u8>) {
+    let layout = Layout::for_instance(inst);
+    let mut rec = Recorder::new(std::io::Cursor::new(Vec::new()), inst, &layout, &build()).unwrap();
+    let r = Sim::new(inst).unwrap().run_with(&mut |k, row| rec.tick(k, row).unwrap());
+    let summary = RunSummary { outcome: "holds".into(), ticks: r.trace.len() as u64, failed: vec![], first_failure_ns: None };
+    let bytes = rec.finish(&summary, &[], (r.trace.len() as u64 - 1) * inst.dt_ns()).unwrap().into_inner();
+    (r, bytes)
+}
+
+#[test]
+fn a_recording_round_trips_with_its_summary_metadata_and_attachment() {
+    let inst = instance();
+    let (run, bytes) = record(&inst);
+    let i = inspect(&bytes);
+    assert!(i.complete && i.error.is_none(), "{:?}", i.error);
+    let n = run.trace.len() as u64;
+    for t in ["/signals", "/object/pose", "/robot/ee", "/human/wrench", "/robot/wrench", "/robot/role", "/robot/prediction", "/human/intent", "/robot/command"] {
+        assert_eq!(i.topics[t].1, n, "{t}");
+    }
+    assert_eq!(i.topics["/scene"].1, n.div_ceil(20), "50 Hz of 1 kHz");
+    let summary: std::collections::BTreeMap<String, u64> = i.topics.iter().map(|(t, (_, c))| (t.clone(), *c)).collect();
+    assert_eq!(i.summary_counts.as_ref().unwrap(), &summary, "statistics match what was written");
+    assert_eq!(i.time_range, Some((0, (n - 1) * 1_000_000)));
+    let meta = &i.metadata["dyad.run"];
+    assert_eq!(meta["scenario_id"], "es2-c2");
+    assert_eq!(meta["instance_sha256"], inst.sha256());
+    assert_eq!(meta["dt_ns"], "1000000");
+    assert_eq!(i.metadata["dyad.result"]["outcome"], "holds");
+    assert_eq!(i.attachments["instance.yaml"], inst.to_yaml().as_bytes());
+    // Per channel: sequences count up from 0 and log times never go back.
+    let mut last: std::collections::BTreeMap<&str, (u32, u64)> = Default::default();
+    for m in &i.messages {
+        assert_eq!(m.log_time, m.publish_time);
+        if let Some((s, t)) = last.get(m.topic.as_str()) {
+            assert_eq!(m.sequence, s + 1);
+            assert!(m.log_time >= *t);
+        } else {
+            assert_eq!(m.sequence, 0);
+        }
+        last.insert(&m.topic, (m.sequence, m.log_time));
+    }
+}
+
+#[test]
+fn topic_and_time_window_reads_return_what_was_written() {
+    let inst = instance();
+    let (run, bytes) = record(&inst);
+    let i = inspect(&bytes);
+    let window: Vec<_> = i.messages.iter().filter(|m| m.topic == "/robot/wrench" && (1_000_000_000..2_000_000_000).contains(&m.log_time)).collect();
+    assert_eq!(window.len(), 1000);
+    let fx = run.trace.column("robot.wrench.force.x").unwrap();
+    for m in window {
+        let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let k = (m.log_time / 1_000_000) as usize;
+        assert_eq!(v["force"]["x"].as_f64().unwrap().to_bits(), fx[k].to_bits(), "exact floats at tick {k}");
+        assert_eq!(v["timestamp"]["sec"].as_u64().unwrap() * 1_000_000_000 + v["timestamp"]["nsec"].as_u64().unwrap(), m.log_time);
+    }
+    // /signals rebuilds every column bit for bit.
+    let (names, cols, period) = signal_columns(&bytes).unwrap();
+    assert_eq!(period, 1e-3);
+    assert_eq!(names, run.trace.layout.names());
+    for (j, name) in names.iter().enumerate() {
+        let want = run.trace.column(name).unwrap();
+        assert!(want.iter().zip(&cols[j]).all(|(a, b)| a.to_bits() == b.to_bits()), "{name}");
+    }
+}
+
+#[test]
+fn well_known_messages_satisfy_the_published_foxglove_schemas() {
+    let inst = instance();
+    let (_, bytes) = record(&inst);
+    let all: serde_json::Value = serde_json::from_str(include_str!("../../schemas/foxglove-schemas-2.1.0.json")).unwrap();
+    let i = inspect(&bytes);
+    let mut checked = std::collections::BTreeSet::new();
+    for m in &i.messages {
+        if let Some(schema) = all.get(&m.schema) {
+            let v = jsonschema::validator_for(schema).unwrap();
+            let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            let errors: Vec<String> = v.iter_errors(&msg).map(|e| e.to_string()).collect();
+            assert!(errors.is_empty(), "{} on {}: {errors:?}", m.schema, m.topic);
+            checked.insert(m.schema.clone());
+            if checked.len() == 4 && m.topic == "/log" {
+                break;
+            }
+        }
+    }
+    for s in ["foxglove.SceneUpdate", "foxglove.FrameTransforms", "foxglove.PoseInFrame", "foxglove.Log"] {
+        assert!(checked.contains(s), "no {s} message checked");
+    }
+    // Every dyad.* message satisfies the schema written for its channel.
+    for name in dyad_engine::record::schemas::names().iter().filter(|n| n.starts_with("dyad.")) {
+        let schema: serde_json::Value = serde_json::from_str(&dyad_engine::record::schemas::schema(name)).unwrap();
+        let v = jsonschema::validator_for(&schema).unwrap();
+        if let Some(m) = i.messages.iter().find(|m| m.schema == *name) {
+            assert!(v.is_valid(&serde_json::from_slice(&m.data).unwrap()), "{name}");
+        }
+    }
+}
+
+#[test]
+fn files_are_written_through_a_temporary_name() {
+    let inst = instance();
+    let dir = std::env::temp_dir().join("dyad-record-file");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("run.mcap");
+    let layout = Layout::for_instance(&inst);
+    record_to_file(&path, &inst, &layout, &build(), |sink| {
+        let r = Sim::new(&inst).unwrap().run_with(sink);
+        (RunSummary { outcome: "holds".into(), ticks: r.trace.len() as u64, failed: vec![], first_failure_ns: None }, vec![], 0)
+    })
+    .unwrap();
+    assert!(path.exists() && !dir.join("run.mcap.tmp").exists());
+    assert!(inspect(&std::fs::read(&path).unwrap()).complete);
+}
+
+#[test]
+fn damaged_files_are_read_as_far_as_they_go_and_never_panic() {
+    let inst = instance();
+    let (_, bytes) = record(&inst);
+    let whole = inspect(&bytes).messages.len();
+    // A flipped byte inside the first chunk's compressed data fails its CRC.
+    let mut bad = bytes.clone();
+    let mid = bytes.len() / 3;
+    bad[mid] ^= 0xff;
+    let i = inspect(&bad);
+    assert!(i.error.is_some(), "a corrupt chunk is reported");
+    assert!(i.messages.len() < whole);
+    // A truncated file keeps its metadata, attachment and the chunks before the cut.
+    let cut = &bytes[..bytes.len() * 2 / 3];
+    let i = inspect(cut);
+    assert!(i.error.is_some() && !i.complete);
+    assert!(i.metadata.contains_key("dyad.run") && i.attachments.contains_key("instance.yaml"));
+    assert!(!i.messages.is_empty() && i.messages.len() < whole, "{} of {whole}", i.messages.len());
+    // Garbage and empty input.
+    assert!(inspect(b"").error.is_some());
+    assert!(inspect(b"\x89MCAP0\r\n garbage").error.is_some());
+    for n in (0..bytes.len()).step_by(bytes.len() / 37 + 1) {
+        let _ = inspect(&bytes[..n]);
+    }
+}
+
+#[test]
+fn a_trace_whose_messages_come_from_another_instance_diverges_at_the_first_field() {
+    // Messages of one instance under the metadata and attachment of another: what replay of
+    // "a file from another scenario" meets. The first difference names topic and field.
+    let inst = instance();
+    let mut v = std::collections::BTreeMap::new();
+    v.insert("duration".to_string(), dyad_dsl::Value::Num(3.0));
+    v.insert("partners.human.stiffness".to_string(), dyad_dsl::Value::Num(400.0));
+    let other = dyad_dsl::load_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2.yaml"))
+        .unwrap()
+        .scenario
+        .instantiate_with(inst.seed, &v);
+    let (_, a) = record(&inst);
+    let (_, b) = record(&other);
+    let d = dyad_engine::record::read::first_difference(&inspect(&a).messages, &inspect(&b).messages).expect("they differ");
+    assert_eq!(d.topic, "/signals");
+    assert!(d.field.starts_with("values["), "{d:?}");
+    assert!(d.log_time > 0);
+}

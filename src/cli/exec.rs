@@ -1,0 +1,102 @@
+//! Glue shared by `run`, `replay` and `monitor`: simulate an instance, check it, record it.
+
+use dyad_dsl::Instance;
+use dyad_engine::record::{Build, Recorder, RunSummary, VerdictRecord};
+use dyad_engine::{RunEnd, RunResult, Sim};
+use dyad_properties::Report;
+
+/// This build, as recordings name it.
+pub(crate) fn build() -> Build {
+    Build {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        commit: env!("DYAD_GIT_COMMIT").to_string(),
+    }
+}
+
+/// A simulated and checked run.
+pub(crate) struct Executed {
+    pub result: RunResult,
+    pub report: Report,
+    pub summary: RunSummary,
+    pub verdicts: Vec<VerdictRecord>,
+}
+
+/// How a run ended, in the words recordings and `--json` use.
+pub(crate) fn outcome_word(end: &RunEnd, report: &Report) -> String {
+    match end {
+        RunEnd::Fault { tick, t, what } => format!("simulation fault at tick {tick} (t = {t:.3} s): {what}"),
+        RunEnd::Completed => match report.outcome() {
+            dyad_properties::Outcome::Holds => "holds".into(),
+            dyad_properties::Outcome::Violated => "violated".into(),
+            dyad_properties::Outcome::Discarded => "discarded".into(),
+        },
+    }
+}
+
+fn summarize(inst: &Instance, result: &RunResult, report: &Report) -> (RunSummary, Vec<VerdictRecord>) {
+    let verdicts: Vec<VerdictRecord> = report
+        .assumptions
+        .iter()
+        .map(|v| ("assumption", v))
+        .chain(report.properties.iter().map(|v| ("property", v)))
+        .map(|(kind, v)| VerdictRecord {
+            name: v.name.clone(),
+            kind: kind.into(),
+            holds: v.holds,
+            robustness: v.robustness,
+            at_s: v.at_s,
+            window_cut: v.window_cut,
+        })
+        .collect();
+    let failed: Vec<&dyad_properties::Verdict> = report.properties.iter().filter(|v| !v.holds).collect();
+    let _ = inst;
+    let summary = RunSummary {
+        outcome: outcome_word(&result.end, report),
+        ticks: result.trace.len() as u64,
+        failed: failed.iter().map(|v| v.name.clone()).collect(),
+        first_failure_ns: failed.iter().map(|v| (v.at_s * 1e9).round() as u64).min(),
+    };
+    (summary, verdicts)
+}
+
+/// Simulates and checks an instance, handing every row to `sink`.
+pub(crate) fn execute(inst: &Instance, sink: &mut dyn FnMut(u64, &[f64])) -> Result<Executed, String> {
+    let sim = Sim::new(inst).map_err(|e| e.message)?;
+    let result = sim.run_with(sink);
+    let report = dyad_properties::check(inst, &result.trace).map_err(|e| e.to_string())?;
+    let (summary, verdicts) = summarize(inst, &result, &report);
+    Ok(Executed {
+        result,
+        report,
+        summary,
+        verdicts,
+    })
+}
+
+/// The end time of a run (ns), where verdicts and logs are stamped.
+pub(crate) fn end_ns(inst: &Instance, result: &RunResult) -> u64 {
+    result.trace.len().saturating_sub(1) as u64 * inst.dt_ns()
+}
+
+/// Simulates, checks and records an instance into an in-memory MCAP file.
+pub(crate) fn record_in_memory(inst: &Instance) -> Result<(Executed, Vec<u8>), String> {
+    let layout = dyad_engine::Layout::for_instance(inst);
+    let mut rec =
+        Recorder::new(std::io::Cursor::new(Vec::new()), inst, &layout, &build()).map_err(|e| e.to_string())?;
+    let mut err = None;
+    let ex = execute(inst, &mut |k, row| {
+        if err.is_none()
+            && let Err(e) = rec.tick(k, row)
+        {
+            err = Some(e.to_string());
+        }
+    })?;
+    if let Some(e) = err {
+        return Err(e);
+    }
+    let bytes = rec
+        .finish(&ex.summary, &ex.verdicts, end_ns(inst, &ex.result))
+        .map_err(|e| e.to_string())?
+        .into_inner();
+    Ok((ex, bytes))
+}

@@ -1,0 +1,109 @@
+//! `dyad inspect TRACE.mcap [--json]`: topics, counts, duration, scenario, seed, verdicts;
+//! for a damaged file, what is readable and where it breaks.
+
+use super::Outcome;
+use dyad_engine::record::read::{Inspection, inspect};
+use std::path::PathBuf;
+
+/// Arguments of `dyad inspect`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The trace.
+    pub trace: PathBuf,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Reads a trace file, or says why it cannot.
+pub(crate) fn read(path: &std::path::Path) -> Result<Vec<u8>, String> {
+    std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
+fn verdicts(i: &Inspection) -> Vec<serde_json::Value> {
+    i.messages
+        .iter()
+        .filter(|m| m.topic == "/verdicts")
+        .filter_map(|m| serde_json::from_slice(&m.data).ok())
+        .collect()
+}
+
+/// Runs `dyad inspect`.
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let bytes = match read(&args.trace) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(Outcome::Invalid);
+        }
+    };
+    let i = inspect(&bytes);
+    let run = i.metadata.get("dyad.run").cloned().unwrap_or_default();
+    let result = i.metadata.get("dyad.result").cloned();
+    let duration = i.time_range.map(|(a, b)| (b - a) as f64 * 1e-9);
+    let vs = verdicts(&i);
+    if args.json {
+        let topics: serde_json::Map<String, serde_json::Value> = i
+            .topics
+            .iter()
+            .map(|(t, (schema, n))| (t.clone(), serde_json::json!({"schema": schema, "messages": n})))
+            .collect();
+        let j = serde_json::json!({
+            "file": args.trace.display().to_string(),
+            "complete": i.complete,
+            "error": i.error,
+            "messages": i.messages.len(),
+            "duration_s": duration,
+            "topics": topics,
+            "run": run,
+            "result": result,
+            "attachments": i.attachments.keys().collect::<Vec<_>>(),
+            "verdicts": vs,
+        });
+        println!("{}", serde_json::to_string_pretty(&j)?);
+    } else {
+        println!("file      {}", args.trace.display());
+        println!(
+            "scenario  {} (seed {})",
+            run.get("scenario_id").map_or("?", |s| s),
+            run.get("seed").map_or("?", |s| s)
+        );
+        println!(
+            "recorded  by dyad {} ({})",
+            run.get("dyad_version").map_or("?", |s| s),
+            run.get("git_commit").map_or("?", |s| s)
+        );
+        println!(
+            "messages  {}{}",
+            i.messages.len(),
+            duration.map(|d| format!(" over {d:.3} s")).unwrap_or_default()
+        );
+        if let Some(r) = &result {
+            println!("outcome   {}", r.get("outcome").map_or("?", |s| s));
+        }
+        for (t, (schema, n)) in &i.topics {
+            println!("  {t:<20} {n:>8}  {schema}");
+        }
+        for v in &vs {
+            println!(
+                "  verdict {:<24} holds={} robustness={}",
+                v["property"].as_str().unwrap_or(""),
+                v["holds"],
+                v["robustness"]
+            );
+        }
+        match &i.error {
+            Some(e) => println!("damaged   {e}"),
+            None if !i.complete => println!("damaged   no summary"),
+            None => println!("complete  summary and CRCs check out"),
+        }
+    }
+    Ok(if i.error.is_some() && i.messages.is_empty() && i.metadata.is_empty() {
+        Outcome::Invalid
+    } else if i.error.is_some() {
+        // Readable in part: reported above; the file is still damaged.
+        Outcome::Invalid
+    } else {
+        Outcome::Ok
+    })
+}

@@ -1,0 +1,91 @@
+//! `dyad run --record`, `dyad inspect`, `dyad replay`, `dyad monitor --mcap`.
+
+use super::util::{dyad, shipped, tmp};
+
+fn record(file: &str, out: &std::path::Path) -> super::util::Run {
+    dyad(&["run", file, "--record", out.to_str().unwrap()])
+}
+
+#[test]
+fn every_runnable_shipped_scenario_replays_bit_for_bit() {
+    let d = tmp("replay-all");
+    let mut replayed = 0;
+    for f in shipped() {
+        let out = d.join(format!("{}.mcap", f.replace('/', "_")));
+        let r = record(&f, &out);
+        if r.code == 2 {
+            continue; // refused by this build (its header says so; see scenarios.rs)
+        }
+        assert!(out.exists(), "{f}: {}", r.stderr);
+        let p = dyad(&["replay", out.to_str().unwrap(), "--json"]);
+        assert_eq!(p.code, 0, "{f}: {}{}", p.stdout, p.stderr);
+        let v: serde_json::Value = serde_json::from_str(&p.stdout).unwrap();
+        assert_eq!(v["status"], "identical");
+        assert!(v["verdicts_confirmed"].as_u64().unwrap() >= 4);
+        replayed += 1;
+    }
+    assert_eq!(replayed, 6, "C1 and C2 for ES1-ES3");
+}
+
+#[test]
+fn inspect_reports_topics_and_verdicts_and_monitor_reads_the_trace() {
+    let d = tmp("inspect");
+    let out = d.join("es1.mcap");
+    assert_eq!(record("scenarios/conflict/es1-c1.yaml", &out).code, 0);
+    let r = dyad(&["inspect", out.to_str().unwrap(), "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["complete"], true);
+    assert_eq!(v["run"]["scenario_id"], "es1-c1");
+    assert_eq!(v["run"]["seed"], "11");
+    assert_eq!(v["topics"]["/signals"]["messages"], 15001);
+    assert_eq!(v["topics"]["/scene"]["schema"], "foxglove.SceneUpdate");
+    assert_eq!(v["verdicts"].as_array().unwrap().len(), 4);
+    // The monitor on the trace agrees with the run's own verdict.
+    let run = dyad(&["run", "scenarios/conflict/es1-c1.yaml", "--json"]);
+    let j: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    let want = j["properties"].as_array().unwrap().iter().find(|p| p["name"] == "bounded-force").unwrap()["robustness"].as_f64().unwrap();
+    let m = dyad(&["monitor", "--mcap", out.to_str().unwrap(), "--formula", "always norm(robot.wrench.force) <= 40 N"]);
+    assert_eq!(m.code, 0, "{}", m.stderr);
+    assert_eq!(m.stdout.trim().parse::<f64>().unwrap(), want);
+}
+
+#[test]
+fn damaged_changed_and_foreign_traces_give_the_right_errors() {
+    let d = tmp("damaged");
+    let good = d.join("good.mcap");
+    assert_eq!(record("scenarios/conflict/es1-c2.yaml", &good).code, 0);
+    let bytes = std::fs::read(&good).unwrap();
+    // A flipped payload byte: the chunk CRC fails; replay refuses the file (2).
+    let mut bad = bytes.clone();
+    bad[bytes.len() / 2] ^= 0x55;
+    let f = d.join("flipped.mcap");
+    std::fs::write(&f, &bad).unwrap();
+    let r = dyad(&["replay", f.to_str().unwrap()]);
+    assert_eq!(r.code, 2, "{}", r.stdout);
+    assert!(r.stderr.contains("damaged"), "{}", r.stderr);
+    // Truncated: inspect shows what is readable and where it breaks; replay refuses it.
+    let t = d.join("truncated.mcap");
+    std::fs::write(&t, &bytes[..bytes.len() / 2]).unwrap();
+    let r = dyad(&["inspect", t.to_str().unwrap(), "--json"]);
+    assert_eq!(r.code, 2);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["complete"], false);
+    assert!(v["messages"].as_u64().unwrap() > 0 && v["error"].is_string(), "{v}");
+    assert_eq!(v["run"]["scenario_id"], "es1-c2");
+    assert_eq!(dyad(&["replay", t.to_str().unwrap()]).code, 2);
+    // A changed attachment: its SHA-256 no longer matches dyad.run.
+    let yaml_at = bytes.windows(9).position(|w| w == b"scenario:").unwrap();
+    let mut changed = bytes.clone();
+    changed[yaml_at + 10] ^= 0x01;
+    let c = d.join("changed.mcap");
+    std::fs::write(&c, &changed).unwrap();
+    let r = dyad(&["replay", c.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("SHA-256") || r.stderr.contains("damaged"), "{}", r.stderr);
+    // Not a trace at all.
+    let n = d.join("not.mcap");
+    std::fs::write(&n, b"hello").unwrap();
+    assert_eq!(dyad(&["replay", n.to_str().unwrap()]).code, 2);
+    assert_eq!(dyad(&["inspect", n.to_str().unwrap()]).code, 2);
+}

@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""Reads a dyad MCAP trace with Python's `mcap` package — an independent reader — and
+checks what DESIGN.md promises: message counts equal the summary statistics, log times are
+monotone and equal each payload's timestamp, sequences are contiguous per channel, schema
+names and encodings are the documented ones, `dyad.run` and `dyad.result` are present, and
+the attachment's SHA-256 is the one `dyad.run` records.
+
+Usage: tools/mcap_check.py TRACE.mcap   (needs `pip install mcap==1.6.0`)
+"""
+import hashlib
+import json
+import sys
+from collections import defaultdict
+
+from mcap.reader import make_reader
+
+EXPECTED = {
+    "/signals": "dyad.Signals",
+    "/object/pose": "foxglove.PoseInFrame",
+    "/robot/ee": "foxglove.PoseInFrame",
+    "/human/wrench": "dyad.Wrench",
+    "/robot/wrench": "dyad.Wrench",
+    "/robot/role": "dyad.Role",
+    "/robot/prediction": "dyad.Prediction",
+    "/human/intent": "dyad.Intent",
+    "/robot/command": "dyad.Vector3Stamped",
+    "/tf": "foxglove.FrameTransforms",
+    "/scene": "foxglove.SceneUpdate",
+    "/verdicts": "dyad.Verdict",
+    "/log": "foxglove.Log",
+}
+
+
+def main():
+    path = sys.argv[1]
+    failures = []
+    with open(path, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        summary = reader.get_summary()
+        stats = summary.statistics
+        counts = defaultdict(int)
+        last = {}
+        for schema, channel, message in reader.iter_messages(log_time_order=False):
+            topic = channel.topic
+            counts[channel.id] += 1
+            if EXPECTED.get(topic) != schema.name:
+                failures.append(f"{topic}: schema {schema.name}")
+            if schema.encoding != "jsonschema" or channel.message_encoding != "json":
+                failures.append(f"{topic}: encodings {schema.encoding}/{channel.message_encoding}")
+            if message.log_time != message.publish_time:
+                failures.append(f"{topic}: log_time != publish_time")
+            seq, t = last.get(topic, (-1, -1))
+            if message.sequence != seq + 1 or message.log_time < t:
+                failures.append(f"{topic}: sequence {message.sequence} after {seq}, time {message.log_time} after {t}")
+            last[topic] = (message.sequence, message.log_time)
+            payload = json.loads(message.data)
+            stamp = payload.get("timestamp")
+            if stamp is not None and stamp["sec"] * 1_000_000_000 + stamp["nsec"] != message.log_time:
+                failures.append(f"{topic}: payload timestamp {stamp} != log_time {message.log_time}")
+        for cid, n in counts.items():
+            if stats.channel_message_counts.get(cid) != n:
+                failures.append(f"channel {cid}: {n} messages, statistics say {stats.channel_message_counts.get(cid)}")
+        if sum(counts.values()) != stats.message_count:
+            failures.append("message_count mismatch")
+        meta = {m.name: m.metadata for m in reader.iter_metadata()}
+        for name in ("dyad.run", "dyad.result"):
+            if name not in meta:
+                failures.append(f"no {name} metadata")
+        atts = {a.name: a.data for a in reader.iter_attachments()}
+        sha = hashlib.sha256(atts.get("instance.yaml", b"")).hexdigest()
+        if meta.get("dyad.run", {}).get("instance_sha256") != sha:
+            failures.append("instance.yaml SHA-256 does not match dyad.run")
+    for f in failures[:20]:
+        print("FAIL", f)
+    n = sum(counts.values())
+    print(f"{path}: {n} messages on {len(counts)} channels read by python mcap; attachment sha256 {sha[:12]}")
+    print(f"{1 if not failures else 0} passed, {1 if failures else 0} failed")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
