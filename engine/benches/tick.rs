@@ -20,6 +20,28 @@ fn bench(c: &mut Criterion) {
     c.bench_function("engine/run_1s_1kHz (1001 ticks)", |b| {
         b.iter(|| dyad_engine::Sim::new(&one).unwrap().run())
     });
+    // Recording: the same 1 s run into an in-memory MCAP file (zstd, 1 MiB chunks).
+    let layout = dyad_engine::Layout::for_instance(&one);
+    let build = dyad_engine::record::Build {
+        version: "bench".into(),
+        commit: "bench".into(),
+    };
+    c.bench_function("engine/run_1s_1kHz_recorded (1001 ticks)", |b| {
+        b.iter(|| {
+            let mut rec =
+                dyad_engine::record::Recorder::new(std::io::Cursor::new(Vec::new()), &one, &layout, &build).unwrap();
+            let r = dyad_engine::Sim::new(&one)
+                .unwrap()
+                .run_with(&mut |k, row| rec.tick(k, row).unwrap());
+            let summary = dyad_engine::record::RunSummary {
+                outcome: "holds".into(),
+                ticks: r.trace.len() as u64,
+                failed: vec![],
+                first_failure_ns: None,
+            };
+            rec.finish(&summary, &[], 0).unwrap()
+        })
+    });
     let twenty = instance(20.0);
     let mut g = c.benchmark_group("engine");
     g.sample_size(10);

@@ -44,8 +44,21 @@ fn inspect_reports_topics_and_verdicts_and_monitor_reads_the_trace() {
     // The monitor on the trace agrees with the run's own verdict.
     let run = dyad(&["run", "scenarios/conflict/es1-c1.yaml", "--json"]);
     let j: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
-    let want = j["properties"].as_array().unwrap().iter().find(|p| p["name"] == "bounded-force").unwrap()["robustness"].as_f64().unwrap();
-    let m = dyad(&["monitor", "--mcap", out.to_str().unwrap(), "--formula", "always norm(robot.wrench.force) <= 40 N"]);
+    let want = j["properties"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == "bounded-force")
+        .unwrap()["robustness"]
+        .as_f64()
+        .unwrap();
+    let m = dyad(&[
+        "monitor",
+        "--mcap",
+        out.to_str().unwrap(),
+        "--formula",
+        "always norm(robot.wrench.force) <= 40 N",
+    ]);
     assert_eq!(m.code, 0, "{}", m.stderr);
     assert_eq!(m.stdout.trim().parse::<f64>().unwrap(), want);
 }
@@ -82,7 +95,11 @@ fn damaged_changed_and_foreign_traces_give_the_right_errors() {
     std::fs::write(&c, &changed).unwrap();
     let r = dyad(&["replay", c.to_str().unwrap()]);
     assert_eq!(r.code, 2);
-    assert!(r.stderr.contains("SHA-256") || r.stderr.contains("damaged"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("SHA-256") || r.stderr.contains("damaged"),
+        "{}",
+        r.stderr
+    );
     // Not a trace at all.
     let n = d.join("not.mcap");
     std::fs::write(&n, b"hello").unwrap();

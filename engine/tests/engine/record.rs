@@ -14,15 +14,28 @@ fn instance() -> dyad_dsl::Instance {
 }
 
 fn build() -> Build {
-    Build { version: "test".into(), commit: "none".into() }
+    Build {
+        version: "test".into(),
+        commit: "none".into(),
+    }
 }
 
 fn record(inst: &dyad_dsl::Instance) -> (dyad_engine::RunResult, Vec<u8>) {
     let layout = Layout::for_instance(inst);
     let mut rec = Recorder::new(std::io::Cursor::new(Vec::new()), inst, &layout, &build()).unwrap();
-    let r = Sim::new(inst).unwrap().run_with(&mut |k, row| rec.tick(k, row).unwrap());
-    let summary = RunSummary { outcome: "holds".into(), ticks: r.trace.len() as u64, failed: vec![], first_failure_ns: None };
-    let bytes = rec.finish(&summary, &[], (r.trace.len() as u64 - 1) * inst.dt_ns()).unwrap().into_inner();
+    let r = Sim::new(inst)
+        .unwrap()
+        .run_with(&mut |k, row| rec.tick(k, row).unwrap());
+    let summary = RunSummary {
+        outcome: "holds".into(),
+        ticks: r.trace.len() as u64,
+        failed: vec![],
+        first_failure_ns: None,
+    };
+    let bytes = rec
+        .finish(&summary, &[], (r.trace.len() as u64 - 1) * inst.dt_ns())
+        .unwrap()
+        .into_inner();
     (r, bytes)
 }
 
@@ -33,12 +46,26 @@ fn a_recording_round_trips_with_its_summary_metadata_and_attachment() {
     let i = inspect(&bytes);
     assert!(i.complete && i.error.is_none(), "{:?}", i.error);
     let n = run.trace.len() as u64;
-    for t in ["/signals", "/object/pose", "/robot/ee", "/human/wrench", "/robot/wrench", "/robot/role", "/robot/prediction", "/human/intent", "/robot/command"] {
+    for t in [
+        "/signals",
+        "/object/pose",
+        "/robot/ee",
+        "/human/wrench",
+        "/robot/wrench",
+        "/robot/role",
+        "/robot/prediction",
+        "/human/intent",
+        "/robot/command",
+    ] {
         assert_eq!(i.topics[t].1, n, "{t}");
     }
     assert_eq!(i.topics["/scene"].1, n.div_ceil(20), "50 Hz of 1 kHz");
     let summary: std::collections::BTreeMap<String, u64> = i.topics.iter().map(|(t, (_, c))| (t.clone(), *c)).collect();
-    assert_eq!(i.summary_counts.as_ref().unwrap(), &summary, "statistics match what was written");
+    assert_eq!(
+        i.summary_counts.as_ref().unwrap(),
+        &summary,
+        "statistics match what was written"
+    );
     assert_eq!(i.time_range, Some((0, (n - 1) * 1_000_000)));
     let meta = &i.metadata["dyad.run"];
     assert_eq!(meta["scenario_id"], "es2-c2");
@@ -65,14 +92,25 @@ fn topic_and_time_window_reads_return_what_was_written() {
     let inst = instance();
     let (run, bytes) = record(&inst);
     let i = inspect(&bytes);
-    let window: Vec<_> = i.messages.iter().filter(|m| m.topic == "/robot/wrench" && (1_000_000_000..2_000_000_000).contains(&m.log_time)).collect();
+    let window: Vec<_> = i
+        .messages
+        .iter()
+        .filter(|m| m.topic == "/robot/wrench" && (1_000_000_000..2_000_000_000).contains(&m.log_time))
+        .collect();
     assert_eq!(window.len(), 1000);
     let fx = run.trace.column("robot.wrench.force.x").unwrap();
     for m in window {
         let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
         let k = (m.log_time / 1_000_000) as usize;
-        assert_eq!(v["force"]["x"].as_f64().unwrap().to_bits(), fx[k].to_bits(), "exact floats at tick {k}");
-        assert_eq!(v["timestamp"]["sec"].as_u64().unwrap() * 1_000_000_000 + v["timestamp"]["nsec"].as_u64().unwrap(), m.log_time);
+        assert_eq!(
+            v["force"]["x"].as_f64().unwrap().to_bits(),
+            fx[k].to_bits(),
+            "exact floats at tick {k}"
+        );
+        assert_eq!(
+            v["timestamp"]["sec"].as_u64().unwrap() * 1_000_000_000 + v["timestamp"]["nsec"].as_u64().unwrap(),
+            m.log_time
+        );
     }
     // /signals rebuilds every column bit for bit.
     let (names, cols, period) = signal_columns(&bytes).unwrap();
@@ -80,7 +118,10 @@ fn topic_and_time_window_reads_return_what_was_written() {
     assert_eq!(names, run.trace.layout.names());
     for (j, name) in names.iter().enumerate() {
         let want = run.trace.column(name).unwrap();
-        assert!(want.iter().zip(&cols[j]).all(|(a, b)| a.to_bits() == b.to_bits()), "{name}");
+        assert!(
+            want.iter().zip(&cols[j]).all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{name}"
+        );
     }
 }
 
@@ -88,7 +129,8 @@ fn topic_and_time_window_reads_return_what_was_written() {
 fn well_known_messages_satisfy_the_published_foxglove_schemas() {
     let inst = instance();
     let (_, bytes) = record(&inst);
-    let all: serde_json::Value = serde_json::from_str(include_str!("../../schemas/foxglove-schemas-2.1.0.json")).unwrap();
+    let all: serde_json::Value =
+        serde_json::from_str(include_str!("../../schemas/foxglove-schemas-2.1.0.json")).unwrap();
     let i = inspect(&bytes);
     let mut checked = std::collections::BTreeSet::new();
     for m in &i.messages {
@@ -103,11 +145,19 @@ fn well_known_messages_satisfy_the_published_foxglove_schemas() {
             }
         }
     }
-    for s in ["foxglove.SceneUpdate", "foxglove.FrameTransforms", "foxglove.PoseInFrame", "foxglove.Log"] {
+    for s in [
+        "foxglove.SceneUpdate",
+        "foxglove.FrameTransforms",
+        "foxglove.PoseInFrame",
+        "foxglove.Log",
+    ] {
         assert!(checked.contains(s), "no {s} message checked");
     }
     // Every dyad.* message satisfies the schema written for its channel.
-    for name in dyad_engine::record::schemas::names().iter().filter(|n| n.starts_with("dyad.")) {
+    for name in dyad_engine::record::schemas::names()
+        .iter()
+        .filter(|n| n.starts_with("dyad."))
+    {
         let schema: serde_json::Value = serde_json::from_str(&dyad_engine::record::schemas::schema(name)).unwrap();
         let v = jsonschema::validator_for(&schema).unwrap();
         if let Some(m) = i.messages.iter().find(|m| m.schema == *name) {
@@ -126,7 +176,16 @@ fn files_are_written_through_a_temporary_name() {
     let layout = Layout::for_instance(&inst);
     record_to_file(&path, &inst, &layout, &build(), |sink| {
         let r = Sim::new(&inst).unwrap().run_with(sink);
-        (RunSummary { outcome: "holds".into(), ticks: r.trace.len() as u64, failed: vec![], first_failure_ns: None }, vec![], 0)
+        (
+            RunSummary {
+                outcome: "holds".into(),
+                ticks: r.trace.len() as u64,
+                failed: vec![],
+                first_failure_ns: None,
+            },
+            vec![],
+            0,
+        )
     })
     .unwrap();
     assert!(path.exists() && !dir.join("run.mcap.tmp").exists());
@@ -150,7 +209,11 @@ fn damaged_files_are_read_as_far_as_they_go_and_never_panic() {
     let i = inspect(cut);
     assert!(i.error.is_some() && !i.complete);
     assert!(i.metadata.contains_key("dyad.run") && i.attachments.contains_key("instance.yaml"));
-    assert!(!i.messages.is_empty() && i.messages.len() < whole, "{} of {whole}", i.messages.len());
+    assert!(
+        !i.messages.is_empty() && i.messages.len() < whole,
+        "{} of {whole}",
+        i.messages.len()
+    );
     // Garbage and empty input.
     assert!(inspect(b"").error.is_some());
     assert!(inspect(b"\x89MCAP0\r\n garbage").error.is_some());
@@ -167,14 +230,23 @@ fn a_trace_whose_messages_come_from_another_instance_diverges_at_the_first_field
     let mut v = std::collections::BTreeMap::new();
     v.insert("duration".to_string(), dyad_dsl::Value::Num(3.0));
     v.insert("partners.human.stiffness".to_string(), dyad_dsl::Value::Num(400.0));
-    let other = dyad_dsl::load_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2.yaml"))
-        .unwrap()
-        .scenario
-        .instantiate_with(inst.seed, &v);
+    let other = dyad_dsl::load_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2.yaml"),
+    )
+    .unwrap()
+    .scenario
+    .instantiate_with(inst.seed, &v);
     let (_, a) = record(&inst);
     let (_, b) = record(&other);
-    let d = dyad_engine::record::read::first_difference(&inspect(&a).messages, &inspect(&b).messages).expect("they differ");
+    let d =
+        dyad_engine::record::read::first_difference(&inspect(&a).messages, &inspect(&b).messages).expect("they differ");
     assert_eq!(d.topic, "/signals");
     assert!(d.field.starts_with("values["), "{d:?}");
     assert!(d.log_time > 0);
+}
+
+#[test]
+fn recording_the_same_instance_twice_gives_the_same_bytes() {
+    let inst = instance();
+    assert_eq!(record(&inst).1, record(&inst).1);
 }
