@@ -38,11 +38,11 @@ fn every_path_in_the_architecture_map_exists() {
     let text = std::fs::read_to_string(repo().join("ARCHITECTURE.md")).unwrap();
     let mut checked = 0;
     for part in text.split('`').skip(1).step_by(2) {
-        let looks_like_path =
-            (part.contains('/') || part.ends_with(".rs") || part.ends_with(".md") || part.ends_with(".pest"))
+        let looks_like_path = (part.contains('/') || part.ends_with(".rs") || part.ends_with(".md") || part.ends_with(".pest"))
                 && !part.contains(' ')
                 && !part.contains('*')
                 && !part.starts_with("robot.")
+            && !part.starts_with('/') // MCAP topics
                 && !part.contains("::");
         if looks_like_path {
             assert!(

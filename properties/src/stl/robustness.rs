@@ -17,7 +17,7 @@
 //! window's largest ψ without lowering the minimum (proved in the module tests by the
 //! brute-force evaluator under proptest).
 
-use super::window::{Extreme, sliding};
+use super::window::{Extreme, pick, sliding};
 use dyad_dsl::formula::{CmpOp, Expr, Formula, Interval, cmp_robustness, iff};
 use std::fmt;
 
@@ -333,7 +333,7 @@ fn until(phi: &[f64], psi: &[f64], lo: i64, hi: Option<i64>) -> Vec<f64> {
     let mut unb = vec![f64::NEG_INFINITY; n];
     let mut next = f64::NEG_INFINITY;
     for m in (0..n).rev() {
-        next = psi[m].max(phi[m].min(next));
+        next = pick::<false>(psi[m], pick::<true>(phi[m], next));
         unb[m] = next;
     }
     let lead = (lo > 0).then(|| sliding(phi, 0, Some(lo - 1), Extreme::Min));
@@ -348,10 +348,10 @@ fn until(phi: &[f64], psi: &[f64], lo: i64, hi: Option<i64>) -> Vec<f64> {
         } else {
             let mut v = out[m];
             if let Some(r) = &reach {
-                v = v.min(r[m]);
+                v = pick::<true>(v, r[m]);
             }
             if let Some(l) = &lead {
-                v = v.min(l[k]);
+                v = pick::<true>(v, l[k]);
             }
             v
         };

@@ -37,9 +37,18 @@ pub fn sliding(x: &[f64], lo: i64, hi: Option<i64>, which: Extreme) -> Vec<f64> 
     }
 }
 
+/// The smaller (or larger) of two values. Robustness values are never NaN (the monitor
+/// refuses NaN inputs), so a plain comparison — one `minsd`/`maxsd` — is exact here and
+/// avoids `f64::min`'s NaN handling in the serial chains below.
 #[inline(always)]
-fn pick<const MIN: bool>(a: f64, b: f64) -> f64 {
-    if MIN { a.min(b) } else { a.max(b) }
+pub(crate) fn pick<const MIN: bool>(a: f64, b: f64) -> f64 {
+    if MIN {
+        if a < b { a } else { b }
+    } else if a > b {
+        a
+    } else {
+        b
+    }
 }
 
 fn sliding_impl<const MIN: bool>(x: &[f64], lo: i64, hi: Option<i64>) -> Vec<f64> {
