@@ -38,8 +38,8 @@ pub fn sliding(x: &[f64], lo: i64, hi: Option<i64>, which: Extreme) -> Vec<f64> 
 }
 
 /// The smaller (or larger) of two values. Robustness values are never NaN (the monitor
-/// refuses NaN inputs), so a plain comparison — one `minsd`/`maxsd` — is exact here and
-/// avoids `f64::min`'s NaN handling in the serial chains below.
+/// refuses NaN inputs), so a plain comparison is exact here and avoids `f64::min`'s NaN
+/// handling, which costs several cycles in the serial chains below.
 #[inline(always)]
 pub(crate) fn pick<const MIN: bool>(a: f64, b: f64) -> f64 {
     if MIN {
