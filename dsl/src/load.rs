@@ -422,3 +422,30 @@ fn expected_list(msg: &str) -> Vec<String> {
     };
     tail.split('`').skip(1).step_by(2).map(|s| s.to_string()).collect()
 }
+
+/// Whether a file is an include fragment (its name starts with `_`): it is checked through
+/// the files that include it, not on its own.
+pub fn is_fragment(p: &Path) -> bool {
+    p.file_name()
+        .and_then(|n| n.to_str())
+        .is_some_and(|n| n.starts_with('_'))
+}
+
+/// Every scenario file (`*.yaml`, `*.yml`) below `dir`, sorted, fragments left out.
+pub fn scenario_files(dir: &Path) -> Vec<PathBuf> {
+    fn walk(d: &Path, out: &mut Vec<PathBuf>) {
+        let Ok(rd) = std::fs::read_dir(d) else { return };
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "yaml" || x == "yml") && !is_fragment(&p) {
+                out.push(p);
+            }
+        }
+    }
+    let mut v = Vec::new();
+    walk(dir, &mut v);
+    v.sort();
+    v
+}

@@ -1,7 +1,7 @@
 //! `dyad validate FILE…`: load every file and report every problem.
 
 use super::{Outcome, report_load_error};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `dyad validate`.
 #[derive(clap::Args, Debug)]
@@ -14,42 +14,19 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Whether a file is an include fragment (name starts with `_`): checked through the files
-/// that include it, not on its own.
-pub(crate) fn is_fragment(p: &Path) -> bool {
-    p.file_name()
-        .and_then(|n| n.to_str())
-        .is_some_and(|n| n.starts_with('_'))
-}
+use dyad_dsl::load::is_fragment;
 
-/// Expands folders into their `*.yaml` files (sorted, fragments skipped).
+/// Expands folders into their scenario files (sorted, fragments skipped).
 pub(crate) fn expand(paths: &[PathBuf]) -> Vec<PathBuf> {
     let mut out = Vec::new();
     for p in paths {
         if p.is_dir() {
-            let mut found = Vec::new();
-            walk(p, &mut found);
-            found.sort();
-            out.extend(found.into_iter().filter(|f| !is_fragment(f)));
+            out.extend(dyad_dsl::load::scenario_files(p));
         } else {
             out.push(p.clone());
         }
     }
     out
-}
-
-fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(rd) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for e in rd.flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            walk(&p, out);
-        } else if p.extension().is_some_and(|x| x == "yaml" || x == "yml") {
-            out.push(p);
-        }
-    }
 }
 
 /// Runs `dyad validate`.

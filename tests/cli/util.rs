@@ -34,21 +34,8 @@ pub fn dyad(args: &[&str]) -> Run {
 
 /// Every shipped scenario, as paths relative to the repository root.
 pub fn shipped() -> Vec<String> {
-    fn walk(d: &std::path::Path, out: &mut Vec<PathBuf>) {
-        for e in std::fs::read_dir(d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                walk(&p, out)
-            } else if p.extension().is_some_and(|x| x == "yaml") {
-                out.push(p)
-            }
-        }
-    }
-    let mut v = Vec::new();
-    walk(&repo().join("scenarios"), &mut v);
-    v.sort();
-    v.into_iter()
-        .filter(|p| !p.file_name().unwrap().to_str().unwrap().starts_with('_'))
+    dyad::dsl::load::scenario_files(&repo().join("scenarios"))
+        .into_iter()
         .map(|p| p.strip_prefix(repo()).unwrap().display().to_string())
         .collect()
 }

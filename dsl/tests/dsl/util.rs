@@ -12,21 +12,7 @@ pub fn repo() -> PathBuf {
 
 /// Every shipped scenario file (`scenarios/**/*.yaml`, fragments `_*.yaml` excluded).
 pub fn shipped() -> Vec<PathBuf> {
-    fn walk(d: &std::path::Path, out: &mut Vec<PathBuf>) {
-        for e in std::fs::read_dir(d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                walk(&p, out)
-            } else if p.extension().is_some_and(|x| x == "yaml")
-                && !p.file_name().unwrap().to_str().unwrap().starts_with('_')
-            {
-                out.push(p)
-            }
-        }
-    }
-    let mut v = Vec::new();
-    walk(&repo().join("scenarios"), &mut v);
-    v.sort();
+    let v = dyad_dsl::load::scenario_files(&repo().join("scenarios"));
     assert!(v.len() >= 3, "scenarios/ should hold at least three files");
     v
 }

@@ -9,22 +9,7 @@ fn shipped() -> Vec<PathBuf> {
         .parent()
         .unwrap()
         .join("scenarios");
-    let mut v = Vec::new();
-    fn walk(d: &std::path::Path, out: &mut Vec<PathBuf>) {
-        for e in std::fs::read_dir(d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                walk(&p, out)
-            } else if p.extension().is_some_and(|x| x == "yaml")
-                && !p.file_name().unwrap().to_str().unwrap().starts_with('_')
-            {
-                out.push(p)
-            }
-        }
-    }
-    walk(&root, &mut v);
-    v.sort();
-    v
+    dyad_dsl::load::scenario_files(&root)
 }
 
 #[test]
