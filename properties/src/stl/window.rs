@@ -3,9 +3,9 @@
 //! For every sample k the window is the index range [k + lo, k + hi] ∩ [0, n−1] — a future
 //! window [k+A, k+B] or a past one [k−B, k−A]. The van Herk / Gil–Werman algorithm computes
 //! all of them with three comparisons per sample: pad the signal with the operator's
-//! identity so that every window has the same width w and starts inside the padded array,
-//! split it into blocks of w, take running extremes forward (g) and backward (h) inside each
-//! block, and read window k as ext(h[start], g[start + w − 1]). Clipped windows see the
+//! identity so that every window has the same width w, split it into blocks of w, take
+//! running extremes backward (h) inside a block and forward (g) inside the next, and read a
+//! window starting at offset i of a block as ext(h[i], g[i − 1]). Clipped windows see the
 //! padding, which is why an empty window gives +∞ for a minimum and −∞ for a maximum
 //! (RTAMT's conventions). Unbounded windows are prefix/suffix scans.
 
@@ -73,34 +73,38 @@ fn sliding_impl<const MIN: bool>(x: &[f64], lo: i64, hi: Option<i64>) -> Vec<f64
         return vec![id; n as usize];
     }
     let w = (hi - lo + 1) as usize;
+    let nn = n as usize;
     let off = (-lo).max(0) as usize; // padding before the signal
-    let len = n as usize + off + w + hi.max(0) as usize;
     // The padded signal: x inside the trace, the identity outside.
-    let mut p = vec![id; len];
-    p[off..off + n as usize].copy_from_slice(x);
-    let mut g = vec![id; len];
-    let mut h = vec![id; len];
-    for (start, block) in p.chunks(w).enumerate() {
-        let start = start * w;
-        let gb = &mut g[start..start + block.len()];
+    let p = |i: usize| if i >= off && i < off + nn { x[i - off] } else { id };
+    // Window k covers p[s, s + w − 1] with s = first + k. Blocks of w are processed one at a
+    // time with two buffers of w (backward extremes of this block, forward extremes of the
+    // next), so memory traffic stays one pass over the signal and one over the output.
+    let first = (lo + off as i64) as usize;
+    let last = first + nn - 1;
+    let mut out = Vec::with_capacity(nn);
+    let mut h = vec![id; w];
+    let mut g = vec![id; w];
+    let mut bs = first / w * w;
+    while bs <= last {
         let mut acc = id;
-        for (gi, v) in gb.iter_mut().zip(block) {
-            acc = pick::<MIN>(acc, *v);
+        for i in (0..w).rev() {
+            acc = pick::<MIN>(acc, p(bs + i));
+            h[i] = acc;
+        }
+        let mut acc = id;
+        for (i, gi) in g.iter_mut().enumerate() {
+            acc = pick::<MIN>(acc, p(bs + w + i));
             *gi = acc;
         }
-        let hb = &mut h[start..start + block.len()];
-        let mut acc = id;
-        for (hi, v) in hb.iter_mut().zip(block).rev() {
-            acc = pick::<MIN>(acc, *v);
-            *hi = acc;
+        // Window [s, s + w − 1] = [s, bs + w − 1] ∪ [bs + w, s + w − 1].
+        for s in bs.max(first)..=(bs + w - 1).min(last) {
+            let i = s - bs;
+            out.push(if i == 0 { h[0] } else { pick::<MIN>(h[i], g[i - 1]) });
         }
+        bs += w;
     }
-    let first = (lo + off as i64) as usize;
-    h[first..first + n as usize]
-        .iter()
-        .zip(&g[first + w - 1..first + w - 1 + n as usize])
-        .map(|(a, b)| pick::<MIN>(*a, *b))
-        .collect()
+    out
 }
 
 #[cfg(test)]
