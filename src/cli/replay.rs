@@ -3,7 +3,7 @@
 
 use super::Outcome;
 use super::exec;
-use dyad_engine::record::read::{first_difference, inspect};
+use dyad_engine::record::read::{first_difference, headers, inspect};
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
 
@@ -32,7 +32,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         Ok(b) => b,
         Err(e) => return bad(args.json, e),
     };
-    let rec = inspect(&bytes);
+    // Metadata and attachment first (no message decoded): a byte-identical re-recording
+    // needs nothing more.
+    let rec = headers(&bytes);
     if let Some(e) = &rec.error {
         return bad(args.json, format!("{} is damaged: {e}", args.trace.display()));
     }
@@ -84,14 +86,32 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         Ok(r) => r,
         Err(e) => return bad(args.json, format!("cannot re-simulate the attached instance: {e}")),
     };
-    let again = inspect(&replayed);
-    let diff = first_difference(&rec.messages, &again.messages);
-    let verdicts = rec.messages.iter().filter(|m| m.topic == "/verdicts").count();
+    let (diff, total, verdicts) = if replayed == bytes {
+        // Same bytes: every message (topic, sequence, time, payload) is the same.
+        let counts = rec.summary_counts.clone().unwrap_or_default();
+        (
+            None,
+            counts.values().sum::<u64>() as usize,
+            counts.get("/verdicts").copied().unwrap_or(0) as usize,
+        )
+    } else {
+        let full = inspect(&bytes);
+        if let Some(e) = &full.error {
+            return bad(args.json, format!("{} is damaged: {e}", args.trace.display()));
+        }
+        let again = inspect(&replayed);
+        let verdicts = full.messages.iter().filter(|m| m.topic == "/verdicts").count();
+        (
+            first_difference(&full.messages, &again.messages),
+            full.messages.len(),
+            verdicts,
+        )
+    };
     let dt_ns = inst.dt_ns().max(1);
     if args.json {
         let j = serde_json::json!({
             "status": if diff.is_none() { "identical" } else { "diverged" },
-            "messages": rec.messages.len(),
+            "messages": total,
             "verdicts_confirmed": if diff.is_none() { verdicts } else { 0 },
             "warnings": warnings,
             "difference": diff.as_ref().map(|d| serde_json::json!({
@@ -105,10 +125,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             eprintln!("warning: {w}");
         }
         match &diff {
-            None => println!(
-                "identical: {} messages re-simulated bit for bit; {verdicts} recorded verdicts confirmed",
-                rec.messages.len()
-            ),
+            None => {
+                println!("identical: {total} messages re-simulated bit for bit; {verdicts} recorded verdicts confirmed")
+            }
             Some(d) => println!(
                 "diverged at message {} ({} at tick {}, t = {:.3} s): `{}` recorded {} but replayed {}",
                 d.index,

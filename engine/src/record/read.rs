@@ -46,15 +46,34 @@ pub struct Inspection {
     pub summary_counts: Option<BTreeMap<String, u64>>,
 }
 
-/// Reads everything readable from a recording's bytes.
-pub fn inspect(bytes: &[u8]) -> Inspection {
+/// Reads only the metadata, attachments and summary statistics (no message is decoded):
+/// what replay needs before it knows whether it must compare message by message.
+pub fn headers(bytes: &[u8]) -> Inspection {
     let mut out = Inspection::default();
     if bytes.len() < 8 || &bytes[..8] != mcap::MAGIC {
         out.error = Some("not an MCAP file (the first 8 bytes are not the MCAP magic)".into());
         return out;
     }
-    // Metadata and attachments sit before the first message: a linear scan finds them even
-    // in a truncated file.
+    scan_records(bytes, &mut out);
+    if let Ok(Some(summary)) = mcap::Summary::read(bytes) {
+        out.complete = out.error.is_none();
+        out.summary_counts = summary_counts(&summary);
+    }
+    out
+}
+
+fn summary_counts(summary: &mcap::Summary) -> Option<BTreeMap<String, u64>> {
+    let stats = summary.stats.as_ref()?;
+    let mut counts = BTreeMap::new();
+    for (id, n) in &stats.channel_message_counts {
+        if let Some(ch) = summary.channels.get(id) {
+            counts.insert(ch.topic.clone(), *n);
+        }
+    }
+    Some(counts)
+}
+
+fn scan_records(bytes: &[u8], out: &mut Inspection) {
     match LinearReader::new_with_options(bytes, Options::IgnoreEndMagic.into()) {
         Ok(reader) => {
             for r in reader {
@@ -75,6 +94,18 @@ pub fn inspect(bytes: &[u8]) -> Inspection {
         }
         Err(e) => out.error = Some(format!("cannot start reading: {e}")),
     }
+}
+
+/// Reads everything readable from a recording's bytes.
+pub fn inspect(bytes: &[u8]) -> Inspection {
+    let mut out = Inspection::default();
+    if bytes.len() < 8 || &bytes[..8] != mcap::MAGIC {
+        out.error = Some("not an MCAP file (the first 8 bytes are not the MCAP magic)".into());
+        return out;
+    }
+    // Metadata and attachments sit before the first message: a linear scan finds them even
+    // in a truncated file.
+    scan_records(bytes, &mut out);
     let opts = Options::IgnoreEndMagic | Options::ValidateChunkCrcs;
     match mcap::MessageStream::new_with_options(bytes, opts) {
         Ok(stream) => {
@@ -108,15 +139,7 @@ pub fn inspect(bytes: &[u8]) -> Inspection {
     }
     if let Ok(Some(summary)) = mcap::Summary::read(bytes) {
         out.complete = out.error.is_none();
-        if let Some(stats) = &summary.stats {
-            let mut counts = BTreeMap::new();
-            for (id, n) in &stats.channel_message_counts {
-                if let Some(ch) = summary.channels.get(id) {
-                    counts.insert(ch.topic.clone(), *n);
-                }
-            }
-            out.summary_counts = Some(counts);
-        }
+        out.summary_counts = summary_counts(&summary);
     } else if out.error.is_none() {
         out.error = Some("the file has no readable summary or footer (truncated?)".into());
     }
