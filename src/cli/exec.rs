@@ -33,7 +33,7 @@ pub(crate) fn outcome_word(end: &RunEnd, report: &Report) -> String {
     }
 }
 
-fn summarize(inst: &Instance, result: &RunResult, report: &Report) -> (RunSummary, Vec<VerdictRecord>) {
+fn summarize(result: &RunResult, report: &Report) -> (RunSummary, Vec<VerdictRecord>) {
     let verdicts: Vec<VerdictRecord> = report
         .assumptions
         .iter()
@@ -49,7 +49,6 @@ fn summarize(inst: &Instance, result: &RunResult, report: &Report) -> (RunSummar
         })
         .collect();
     let failed: Vec<&dyad_properties::Verdict> = report.properties.iter().filter(|v| !v.holds).collect();
-    let _ = inst;
     let summary = RunSummary {
         outcome: outcome_word(&result.end, report),
         ticks: result.trace.len() as u64,
@@ -59,12 +58,11 @@ fn summarize(inst: &Instance, result: &RunResult, report: &Report) -> (RunSummar
     (summary, verdicts)
 }
 
-/// Simulates and checks an instance, handing every row to `sink`.
-pub(crate) fn execute(inst: &Instance, sink: &mut dyn FnMut(u64, &[f64])) -> Result<Executed, String> {
-    let sim = Sim::new(inst).map_err(|e| e.message)?;
+/// Runs a built simulation of `inst` and checks it, handing every row to `sink`.
+pub(crate) fn execute(inst: &Instance, sim: Sim, sink: &mut dyn FnMut(u64, &[f64])) -> Result<Executed, String> {
     let result = sim.run_with(sink);
     let report = dyad_properties::check(inst, &result.trace).map_err(|e| e.to_string())?;
-    let (summary, verdicts) = summarize(inst, &result, &report);
+    let (summary, verdicts) = summarize(&result, &report);
     Ok(Executed {
         result,
         report,
@@ -83,8 +81,9 @@ pub(crate) fn record_in_memory(inst: &Instance) -> Result<(Executed, Vec<u8>), S
     let layout = dyad_engine::Layout::for_instance(inst);
     let mut rec =
         Recorder::new(std::io::Cursor::new(Vec::new()), inst, &layout, &build()).map_err(|e| e.to_string())?;
+    let sim = Sim::new(inst).map_err(|e| e.message)?;
     let mut err = None;
-    let ex = execute(inst, &mut |k, row| {
+    let ex = execute(inst, sim, &mut |k, row| {
         if err.is_none()
             && let Err(e) = rec.tick(k, row)
         {

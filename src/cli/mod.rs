@@ -35,18 +35,6 @@ impl Outcome {
             Outcome::SimFault => 3,
         }
     }
-
-    /// The worse of two outcomes (invalid input outranks a simulation fault, which outranks
-    /// a violation).
-    pub fn worst(self, other: Outcome) -> Outcome {
-        let rank = |o: Outcome| match o {
-            Outcome::Ok => 0,
-            Outcome::Violated => 1,
-            Outcome::SimFault => 2,
-            Outcome::Invalid => 3,
-        };
-        if rank(other) > rank(self) { other } else { self }
-    }
 }
 
 /// Dyad: describe a pHRI scenario in YAML, simulate it, check its safety properties.

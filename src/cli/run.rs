@@ -41,18 +41,21 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         report_load_error(&dyad_dsl::Error::single(loaded.sources.clone(), d));
         return Ok(Outcome::Invalid);
     }
-    if let Err(e) = dyad_engine::Sim::new(&inst) {
-        report_setup_error(&loaded, &e);
-        return Ok(Outcome::Invalid);
-    }
+    let sim = match dyad_engine::Sim::new(&inst) {
+        Ok(s) => s,
+        Err(e) => {
+            report_setup_error(&loaded, &e);
+            return Ok(Outcome::Invalid);
+        }
+    };
     let start = Instant::now();
     let executed: Result<Executed, String> = match &args.record {
-        None => exec::execute(&inst, &mut |_, _| {}),
+        None => exec::execute(&inst, sim, &mut |_, _| {}),
         Some(path) => {
             let layout = dyad_engine::Layout::for_instance(&inst);
             let mut out = None;
             let recorded = dyad_engine::record::record_to_file(path, &inst, &layout, &exec::build(), |sink| {
-                match exec::execute(&inst, sink) {
+                match exec::execute(&inst, sim, sink) {
                     Ok(ex) => {
                         let r = (ex.summary.clone(), ex.verdicts.clone(), exec::end_ns(&inst, &ex.result));
                         out = Some(ex);

@@ -342,7 +342,6 @@ impl<W: Write + Seek> Recorder<W> {
         let [role, prediction, goal] = labels;
         let [role_i, pred_i] = idx;
         let (changed, grasping) = (row[c.changed] == 1.0, row[c.grasping] == 1.0);
-        let _ = c;
         // /signals
         {
             // Values only, in the order of the channel's `columns` metadata: a message per tick
