@@ -393,7 +393,7 @@ pub struct Limits {
 }
 
 /// Robot roles.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Role {
     /// Follows the human force only.
     Follower,

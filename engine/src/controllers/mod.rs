@@ -12,6 +12,7 @@
 
 pub mod apf;
 pub mod passive;
+pub mod roles;
 
 use crate::math::V3;
 use crate::trace::Layout;
