@@ -1,6 +1,7 @@
 //! End-to-end tests of the `dyad` binary: one integration binary, a module per subcommand.
 
 mod cli {
+    pub mod check;
     pub mod monitor;
     pub mod run;
     pub mod scenarios;

@@ -402,6 +402,18 @@ fn raw_thmm(t: &ThmmParams) -> raw::RawThmm {
 }
 
 impl Instance {
+    /// The same instance without the human's `i`-th intent event (the explorer's schedule
+    /// shrinking); `None` for the first event, which every schedule needs, or an `i` past
+    /// the end. Later `after:` events then count from the event before the removed one.
+    pub fn without_intent(&self, i: usize) -> Option<Instance> {
+        if i == 0 || i >= self.scenario.human.intent.len() {
+            return None;
+        }
+        let mut s = self.scenario.clone();
+        s.human.intent.remove(i);
+        Some(Instance { scenario: s })
+    }
+
     /// The scenario this instance is.
     pub fn scenario(&self) -> &Scenario {
         &self.scenario

@@ -11,6 +11,8 @@
 //!   `response_latency` the measured latency) and a [`Report`] whose outcome is
 //!   holds / violated / discarded.
 //! - [`csv`] reads recorded data for `dyad monitor`.
+//! - [`explore`] hunts through a scenario family for counterexamples (sweep, proptest
+//!   random, robustness-guided search), shrinks them and writes them as files.
 //!
 //! ```
 //! let loaded = dyad_dsl::load_str("d.yaml", dyad_dsl::DEFAULT_SCENARIO).unwrap();
@@ -21,9 +23,11 @@
 //! ```
 //!
 //! Invariant: this crate reads traces; it reaches the engine only through "run this
-//! instance" (later: the explorer) and never looks inside the simulation.
+//! instance" ([`explore::Runner`]) and never looks inside the simulation.
 
 pub mod csv;
+pub mod explore;
+pub mod model;
 pub mod stl;
 pub mod verdict;
 

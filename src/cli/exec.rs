@@ -99,3 +99,35 @@ pub(crate) fn record_in_memory(inst: &Instance) -> Result<(Executed, Vec<u8>), S
         .into_inner();
     Ok((ex, bytes))
 }
+
+/// Simulates, checks and records an instance to `path` (through `path.tmp`).
+pub(crate) fn record_file(inst: &Instance, sim: Sim, path: &std::path::Path) -> Result<Executed, String> {
+    let layout = dyad_engine::Layout::for_instance(inst);
+    let mut out = None;
+    let recorded =
+        dyad_engine::record::record_to_file(path, inst, &layout, &build(), |sink| match execute(inst, sim, sink) {
+            Ok(ex) => {
+                let r = (ex.summary.clone(), ex.verdicts.clone(), end_ns(inst, &ex.result));
+                out = Some(ex);
+                r
+            }
+            Err(e) => {
+                out = None;
+                (
+                    RunSummary {
+                        outcome: format!("error: {e}"),
+                        ticks: 0,
+                        failed: vec![],
+                        first_failure_ns: None,
+                    },
+                    vec![],
+                    0,
+                )
+            }
+        });
+    match (recorded, out) {
+        (Ok(_), Some(ex)) => Ok(ex),
+        (Err(e), _) => Err(format!("recording {}: {e}", path.display())),
+        (Ok(_), None) => Err("the run failed before it could be recorded".into()),
+    }
+}

@@ -3,9 +3,11 @@
 
 use clap::{Parser, Subcommand};
 
+pub(crate) mod check;
 mod exec;
 mod explain;
 mod inspect;
+mod merge;
 mod monitor;
 mod replay;
 mod run;
@@ -63,6 +65,10 @@ pub enum Command {
     Inspect(inspect::Args),
     /// Re-simulate a recorded run and compare it message by message.
     Replay(replay::Args),
+    /// Explore scenario families for counterexamples, shrink them, save them as files.
+    Check(check::Args),
+    /// Join the `--json` results of sharded `dyad check` runs.
+    Merge(merge::Args),
 }
 
 /// Runs a parsed command line.
@@ -75,6 +81,8 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Monitor(a) => monitor::run(a),
         Command::Inspect(a) => inspect::run(a),
         Command::Replay(a) => replay::run(a),
+        Command::Check(a) => check::run(a),
+        Command::Merge(a) => merge::run(a),
     }
 }
 

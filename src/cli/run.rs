@@ -51,37 +51,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let start = Instant::now();
     let executed: Result<Executed, String> = match &args.record {
         None => exec::execute(&inst, sim, &mut |_, _| {}),
-        Some(path) => {
-            let layout = dyad_engine::Layout::for_instance(&inst);
-            let mut out = None;
-            let recorded = dyad_engine::record::record_to_file(path, &inst, &layout, &exec::build(), |sink| {
-                match exec::execute(&inst, sim, sink) {
-                    Ok(ex) => {
-                        let r = (ex.summary.clone(), ex.verdicts.clone(), exec::end_ns(&inst, &ex.result));
-                        out = Some(ex);
-                        r
-                    }
-                    Err(e) => {
-                        out = None;
-                        (
-                            dyad_engine::record::RunSummary {
-                                outcome: format!("error: {e}"),
-                                ticks: 0,
-                                failed: vec![],
-                                first_failure_ns: None,
-                            },
-                            vec![],
-                            0,
-                        )
-                    }
-                }
-            });
-            match (recorded, out) {
-                (Ok(_), Some(ex)) => Ok(ex),
-                (Err(e), _) => Err(format!("recording {}: {e}", path.display())),
-                (Ok(_), None) => Err("the run failed before it could be recorded".into()),
-            }
-        }
+        Some(path) => exec::record_file(&inst, sim, path),
     };
     let ex = match executed {
         Ok(ex) => ex,

@@ -60,7 +60,7 @@ fn the_readme_starts_with_the_two_commands_and_ci_runs_the_test_one() {
     let readme = std::fs::read_to_string(repo().join("README.md")).unwrap();
     let head: String = readme.lines().take(30).collect::<Vec<_>>().join("\n");
     assert!(
-        head.contains("cargo run --release -- check") || head.contains("cargo run --release --"),
+        head.lines().any(|l| l.trim() == "cargo run --release -- check"),
         "{head}"
     );
     let test_cmd = head

@@ -21,10 +21,15 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         assert_eq!(p.code, 0, "{f}: {}{}", p.stdout, p.stderr);
         let v: serde_json::Value = serde_json::from_str(&p.stdout).unwrap();
         assert_eq!(v["status"], "identical");
-        assert!(v["verdicts_confirmed"].as_u64().unwrap() >= 4);
+        let s = dyad::dsl::load_file(&super::util::repo().join(&f)).unwrap().scenario;
+        assert_eq!(
+            v["verdicts_confirmed"].as_u64().unwrap() as usize,
+            s.assume.len() + s.properties.len(),
+            "{f}"
+        );
         replayed += 1;
     }
-    assert_eq!(replayed, 6, "C1 and C2 for ES1-ES3");
+    assert_eq!(replayed, 7, "C1 and C2 for ES1-ES3, and the planted family");
 }
 
 #[test]

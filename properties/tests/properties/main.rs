@@ -2,7 +2,9 @@
 //! evaluator under proptest, verdicts and templates.
 
 mod brute;
+mod explore;
 mod hand;
+mod model;
 mod proptests;
 mod rtamt;
 mod util;

@@ -1,0 +1,268 @@
+//! Checking one scenario family end to end: the nominal run, the exploration, the shrinking
+//! of every counterexample, and the result.
+
+use super::report::{Counterexample, Coverage, PropertyResult, ScenarioResult, finite};
+use super::shrink::{Shrunk, shrink};
+use super::space::{Kind, Point, show};
+use super::{Config, Evaluation, ExploreError, Method, Progress, RunKind, Runner, Session, random};
+use crate::verdict::Outcome;
+use dyad_dsl::Instance;
+use dyad_dsl::model::Scenario;
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// A checked family: its result and the concrete instance of each counterexample (same
+/// order as `result.counterexamples`).
+pub struct Checked {
+    /// The result.
+    pub result: ScenarioResult,
+    /// The shrunk instances.
+    pub instances: Vec<Instance>,
+}
+
+/// What a counterexample must keep failing.
+enum Failure {
+    Property(usize),
+    Fault,
+}
+
+impl Failure {
+    fn fails(&self, e: &Evaluation) -> bool {
+        match self {
+            Failure::Property(p) => e.violates(*p),
+            Failure::Fault => e.is_fault(),
+        }
+    }
+}
+
+fn values(session: &Session<'_>, p: &Point) -> BTreeMap<String, String> {
+    session
+        .space
+        .values(p)
+        .iter()
+        .map(|(k, v)| (k.clone(), show(v)))
+        .collect()
+}
+
+/// Checks `scenario` (read from `file`) within `cfg`, running instances with `runner`.
+pub fn check(
+    scenario: &Scenario,
+    file: &str,
+    runner: &Runner<'_>,
+    cfg: &Config,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Checked, ExploreError> {
+    let start = Instant::now();
+    let nominal_inst = scenario.nominal();
+    let nominal = runner(&nominal_inst);
+    let mut session = Session::new(scenario, runner, &nominal, cfg, progress);
+    let nominal_point = session.space.nominal();
+    session.tally.seed_nominal(&nominal_point, &nominal);
+    let nominal_word = match &nominal.kind {
+        RunKind::Checked(Outcome::Holds) => "holds".to_string(),
+        RunKind::Checked(Outcome::Violated) => "violated".to_string(),
+        RunKind::Checked(Outcome::Discarded) => "discarded".to_string(),
+        RunKind::Fault(w) => format!("simulation fault {w}"),
+        RunKind::Invalid(w) => format!("invalid: {w}"),
+    };
+    let method = if matches!(nominal.kind, RunKind::Invalid(_)) {
+        // An instance that cannot be set up says nothing; do not explore around it.
+        "nominal"
+    } else if session.space.is_empty() {
+        "nominal"
+    } else {
+        super::explore(&mut session, cfg)?.name()
+    };
+    let explore_wall = start.elapsed().as_secs_f64();
+
+    // Counterexamples: every violated property, then the first fault.
+    let mut cexs = Vec::new();
+    let mut instances = Vec::new();
+    let mut todo: Vec<(String, Failure, usize, Point)> = session
+        .tally
+        .properties
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| {
+            p.first_violation
+                .as_ref()
+                .map(|(run, pt)| (p.name.clone(), Failure::Property(i), *run, pt.clone()))
+        })
+        .collect();
+    if nominal.is_fault() {
+        todo.push(("simulation-fault".into(), Failure::Fault, 0, nominal_point.clone()));
+    } else if let Some(f) = &session.tally.first_fault {
+        todo.push(("simulation-fault".into(), Failure::Fault, f.run, f.point.clone()));
+    }
+    for (name, failure, run, found) in todo {
+        let fails = |e: &Evaluation| failure.fails(e);
+        let mut spent = 0;
+        let mut from = found.clone();
+        // The random method's cases are shrunk by proptest first.
+        if method == Method::Random.name()
+            && run > 0
+            && let Some((_, case)) = session.random_cases.iter().find(|(r, _)| *r == run)
+        {
+            let (p, n) = random::shrink(&session, cfg.seed, *case, cfg.shrink_budget / 2, &fails);
+            spent += n;
+            if let Some(p) = p {
+                from = p;
+            }
+        }
+        let eval = if run == 0 && from == nominal_point {
+            nominal.clone()
+        } else {
+            spent += 1;
+            session.evaluate(std::slice::from_ref(&from)).remove(0)
+        };
+        let shrunk: Shrunk = if fails(&eval) {
+            shrink(&session, from, eval, cfg.shrink_budget.saturating_sub(spent), &fails)
+        } else {
+            // Cannot happen with a deterministic runner; keep what was found.
+            Shrunk {
+                instance: session.instance(&found),
+                point: found.clone(),
+                evaluation: eval,
+                runs: 0,
+                dropped_switches: vec![],
+            }
+        };
+        spent += shrunk.runs;
+        let (robustness, at_s, detail, kind) = match failure {
+            Failure::Property(p) => {
+                let m = shrunk.evaluation.margins.get(p).copied();
+                (
+                    m.and_then(|m| finite(m.robustness)),
+                    m.map_or(0.0, |m| m.at_s),
+                    None,
+                    "violation",
+                )
+            }
+            Failure::Fault => (
+                None,
+                0.0,
+                match &shrunk.evaluation.kind {
+                    RunKind::Fault(w) => Some(w.clone()),
+                    _ => None,
+                },
+                "fault",
+            ),
+        };
+        cexs.push(Counterexample {
+            property: name,
+            kind: kind.into(),
+            found_at_run: run,
+            found_values: values(&session, &found),
+            values: values(&session, &shrunk.point),
+            dropped_switches: shrunk.dropped_switches.clone(),
+            robustness,
+            at_s,
+            detail,
+            shrink_runs: spent,
+            instance_sha256: shrunk.instance.sha256(),
+            instance: None,
+            trace: None,
+        });
+        instances.push(shrunk.instance);
+    }
+    // An instance of the family that cannot be set up is a defect of the file: keep it.
+    let invalid_found = if let RunKind::Invalid(w) = &nominal.kind {
+        Some((0, nominal_point.clone(), w.clone()))
+    } else {
+        session
+            .tally
+            .first_invalid
+            .as_ref()
+            .map(|f| (f.run, f.point.clone(), f.what.clone()))
+    };
+    if let Some((run, p, what)) = invalid_found {
+        let inst = session.instance(&p);
+        cexs.push(Counterexample {
+            property: "invalid-instance".into(),
+            kind: "invalid".into(),
+            found_at_run: run,
+            found_values: values(&session, &p),
+            values: values(&session, &p),
+            dropped_switches: vec![],
+            robustness: None,
+            at_s: 0.0,
+            detail: Some(what),
+            shrink_runs: 0,
+            instance_sha256: inst.sha256(),
+            instance: None,
+            trace: None,
+        });
+        instances.push(inst);
+    }
+
+    let t = &session.tally;
+    let outcome = if cexs.iter().any(|c| c.kind == "invalid") {
+        "invalid"
+    } else if cexs.iter().any(|c| c.kind == "fault") {
+        "fault"
+    } else if cexs.iter().any(|c| c.kind == "violation") {
+        "violated"
+    } else {
+        "holds"
+    };
+    let properties = t
+        .properties
+        .iter()
+        .map(|p| PropertyResult {
+            name: p.name.clone(),
+            runs: p.runs,
+            violations: p.violations,
+            min_robustness: finite(p.min_robustness),
+            min_at_s: p.min_at_s,
+            min_run: p.min_run,
+            min_values: p.min_point.as_ref().map(|pt| values(&session, pt)).unwrap_or_default(),
+            first_violation_run: p.first_violation.as_ref().map(|(r, _)| *r),
+            scale: p.scale,
+        })
+        .collect();
+    let coverage = session
+        .space
+        .dims
+        .iter()
+        .zip(&t.coverage)
+        .filter_map(|(d, counts)| match &d.kind {
+            Kind::Discrete(vals) => Some(Coverage {
+                parameter: d.path.clone(),
+                values: vals.iter().map(show).zip(counts.iter().copied()).collect(),
+            }),
+            Kind::Continuous(_) => None,
+        })
+        .collect();
+    let jobs = cfg.jobs.max(1);
+    let result = ScenarioResult {
+        scenario: scenario.id.clone(),
+        file: file.to_string(),
+        outcome: outcome.into(),
+        method: method.into(),
+        seed: cfg.seed,
+        budget: cfg.budget,
+        shards: vec![cfg.shard.to_string()],
+        jobs,
+        nominal: nominal_word,
+        runs: t.runs,
+        discarded: t.discarded,
+        invalid: t.invalid,
+        faults: t.faults,
+        properties,
+        coverage,
+        counterexamples: cexs,
+        wall_s: explore_wall,
+        run_s: t.run_s,
+        runs_per_s: if explore_wall > 0.0 {
+            t.runs as f64 / explore_wall
+        } else {
+            0.0
+        },
+        harness_overhead: if explore_wall > 0.0 && t.runs > 0 {
+            (1.0 - (t.run_s + nominal.run_s) / (explore_wall * jobs as f64)).max(0.0)
+        } else {
+            0.0
+        },
+    };
+    Ok(Checked { result, instances })
+}

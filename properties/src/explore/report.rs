@@ -1,0 +1,234 @@
+//! The JSON result of `dyad check` (`--json`, `summary.json`, the input of `dyad merge`).
+//!
+//! Robustness values that are not finite (a property with nothing to measure gives +∞)
+//! are written as `null`. Field names are an interface: scripts read them.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The result of one `dyad check` (or of merging several).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CheckResult {
+    /// The dyad version that produced it.
+    pub dyad_version: String,
+    /// `holds`, `violated`, `fault` or `invalid` (the worst over the scenarios).
+    pub outcome: String,
+    /// One entry per scenario file.
+    pub scenarios: Vec<ScenarioResult>,
+}
+
+/// One scenario family's exploration.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioResult {
+    /// The scenario id.
+    pub scenario: String,
+    /// The file (or `<embedded default>`).
+    pub file: String,
+    /// `holds`, `violated`, `fault` or `invalid`.
+    pub outcome: String,
+    /// The method that ran (`sweep`, `random`, `search`; `nominal` for a single instance).
+    pub method: String,
+    /// The explorer's seed.
+    pub seed: u64,
+    /// The exploration budget (simulations).
+    pub budget: usize,
+    /// The shards whose work this is (`1/1` for a whole run).
+    pub shards: Vec<String>,
+    /// Worker threads.
+    pub jobs: usize,
+    /// How the nominal instance came out.
+    pub nominal: String,
+    /// Runs explored (nominal and shrinking not included).
+    pub runs: usize,
+    /// Runs discarded because an assumption broke.
+    pub discarded: usize,
+    /// Runs whose instance could not be set up.
+    pub invalid: usize,
+    /// Runs whose simulation failed.
+    pub faults: usize,
+    /// Per property.
+    pub properties: Vec<PropertyResult>,
+    /// Runs per value of each discrete parameter.
+    pub coverage: Vec<Coverage>,
+    /// The counterexamples found (shrunk).
+    pub counterexamples: Vec<Counterexample>,
+    /// Wall time of the exploration (s).
+    pub wall_s: f64,
+    /// Sum of the runs' own times (s): simulation and monitoring.
+    pub run_s: f64,
+    /// Explored runs per second of wall time.
+    pub runs_per_s: f64,
+    /// Share of the wall time × jobs not spent inside runs (the harness).
+    pub harness_overhead: f64,
+}
+
+/// One property over the explored runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PropertyResult {
+    /// The property's name.
+    pub name: String,
+    /// Runs that counted for it.
+    pub runs: usize,
+    /// Runs that violated it.
+    pub violations: usize,
+    /// The smallest robustness seen (null: none finite).
+    pub min_robustness: Option<f64>,
+    /// Its time (s).
+    pub min_at_s: f64,
+    /// The run where it was seen (0: the nominal run).
+    pub min_run: usize,
+    /// The parameter values of that run.
+    pub min_values: BTreeMap<String, String>,
+    /// The first explored run that violated it (null: none).
+    pub first_violation_run: Option<usize>,
+    /// The scale dividing its robustness in the search objective.
+    pub scale: f64,
+}
+
+/// Runs per value of a discrete parameter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Coverage {
+    /// The parameter's YAML path.
+    pub parameter: String,
+    /// Value → runs.
+    pub values: BTreeMap<String, usize>,
+}
+
+/// A shrunk counterexample.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Counterexample {
+    /// The violated property, or `simulation-fault` / `invalid-instance`.
+    pub property: String,
+    /// `violation`, `fault` or `invalid`.
+    pub kind: String,
+    /// The explored run that found it.
+    pub found_at_run: usize,
+    /// The parameter values as found.
+    pub found_values: BTreeMap<String, String>,
+    /// The parameter values after shrinking.
+    pub values: BTreeMap<String, String>,
+    /// Intent switches shrinking removed (indices in the file's `intent:` list).
+    pub dropped_switches: Vec<usize>,
+    /// The property's robustness in the shrunk instance (null for faults).
+    pub robustness: Option<f64>,
+    /// Its time (s).
+    pub at_s: f64,
+    /// What happened, for faults and invalid instances.
+    pub detail: Option<String>,
+    /// Simulations shrinking spent.
+    pub shrink_runs: usize,
+    /// SHA-256 of the shrunk instance's YAML.
+    pub instance_sha256: String,
+    /// `DIR/<scenario>/<property>/instance.yaml`, when written.
+    pub instance: Option<String>,
+    /// `DIR/<scenario>/<property>/trace.mcap`, when recorded.
+    pub trace: Option<String>,
+}
+
+/// A finite number, or nothing.
+pub fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+/// The worse of two outcome words: invalid > fault > violated > holds.
+pub fn worse<'a>(a: &'a str, b: &'a str) -> &'a str {
+    let rank = |s: &str| match s {
+        "invalid" => 3,
+        "fault" => 2,
+        "violated" => 1,
+        _ => 0,
+    };
+    if rank(b) > rank(a) { b } else { a }
+}
+
+/// Why results cannot be merged.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MergeError(pub String);
+
+impl std::fmt::Display for MergeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for MergeError {}
+
+/// Joins the results of shards of the same checks: sums the counts, keeps the smallest
+/// robustness, concatenates the counterexamples. Results of the same scenario must agree on
+/// method, seed and budget, and no shard may appear twice.
+pub fn merge(results: &[CheckResult]) -> Result<CheckResult, MergeError> {
+    let mut out: Vec<ScenarioResult> = Vec::new();
+    for r in results {
+        for s in &r.scenarios {
+            let Some(m) = out.iter_mut().find(|m| m.scenario == s.scenario && m.file == s.file) else {
+                out.push(s.clone());
+                continue;
+            };
+            if m.method != s.method || m.seed != s.seed || m.budget != s.budget {
+                return Err(MergeError(format!(
+                    "scenario `{}`: cannot merge a {} run (seed {}, budget {}) with a {} run (seed {}, budget {}); shards must share --method, --seed and --budget",
+                    s.scenario, m.method, m.seed, m.budget, s.method, s.seed, s.budget
+                )));
+            }
+            if let Some(dup) = s.shards.iter().find(|x| m.shards.contains(x)) {
+                return Err(MergeError(format!(
+                    "scenario `{}`: shard {dup} appears twice",
+                    s.scenario
+                )));
+            }
+            m.shards.extend(s.shards.iter().cloned());
+            m.runs += s.runs;
+            m.discarded += s.discarded;
+            m.invalid += s.invalid;
+            m.faults += s.faults;
+            m.wall_s = m.wall_s.max(s.wall_s);
+            m.run_s += s.run_s;
+            m.outcome = worse(&m.outcome, &s.outcome).to_string();
+            for p in &s.properties {
+                match m.properties.iter_mut().find(|q| q.name == p.name) {
+                    None => m.properties.push(p.clone()),
+                    Some(q) => {
+                        q.runs += p.runs;
+                        q.violations += p.violations;
+                        let better = match (p.min_robustness, q.min_robustness) {
+                            (Some(a), Some(b)) => a < b,
+                            (Some(_), None) => true,
+                            _ => false,
+                        };
+                        if better {
+                            q.min_robustness = p.min_robustness;
+                            q.min_at_s = p.min_at_s;
+                            q.min_run = p.min_run;
+                            q.min_values = p.min_values.clone();
+                        }
+                        q.first_violation_run = match (q.first_violation_run, p.first_violation_run) {
+                            (Some(a), Some(b)) => Some(a.min(b)),
+                            (a, b) => a.or(b),
+                        };
+                    }
+                }
+            }
+            for c in &s.coverage {
+                match m.coverage.iter_mut().find(|d| d.parameter == c.parameter) {
+                    None => m.coverage.push(c.clone()),
+                    Some(d) => {
+                        for (v, n) in &c.values {
+                            *d.values.entry(v.clone()).or_insert(0) += n;
+                        }
+                    }
+                }
+            }
+            m.counterexamples.extend(s.counterexamples.iter().cloned());
+        }
+    }
+    for m in &mut out {
+        m.shards.sort();
+        m.runs_per_s = if m.wall_s > 0.0 { m.runs as f64 / m.wall_s } else { 0.0 };
+    }
+    let outcome = out.iter().fold("holds", |a, s| worse(a, &s.outcome)).to_string();
+    Ok(CheckResult {
+        dyad_version: results.first().map(|r| r.dyad_version.clone()).unwrap_or_default(),
+        outcome,
+        scenarios: out,
+    })
+}

@@ -1,0 +1,58 @@
+//! `dyad merge RESULTS…`: join the `--json` results of `dyad check --shard K/N` runs.
+
+use super::Outcome;
+use super::check::{outcome_of, print_table};
+use dyad_properties::explore::report::{CheckResult, merge};
+use std::path::PathBuf;
+
+/// Arguments of `dyad merge`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Result files written by `dyad check --json` (one per shard).
+    #[arg(required = true)]
+    pub results: Vec<PathBuf>,
+    /// Print the merged result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `dyad merge`.
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let mut all = Vec::new();
+    for path in &args.results {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("error: cannot read {}: {e}", path.display());
+                return Ok(Outcome::Invalid);
+            }
+        };
+        match serde_json::from_str::<CheckResult>(&text) {
+            Ok(r) => all.push(r),
+            Err(e) => {
+                eprintln!(
+                    "error: {}:{}:{}: not a `dyad check --json` result: {e}",
+                    path.display(),
+                    e.line(),
+                    e.column()
+                );
+                return Ok(Outcome::Invalid);
+            }
+        }
+    }
+    let merged = match merge(&all) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(Outcome::Invalid);
+        }
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&merged)?);
+    } else {
+        for s in &merged.scenarios {
+            print_table(s);
+        }
+    }
+    Ok(outcome_of(&merged.outcome))
+}

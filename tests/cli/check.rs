@@ -1,0 +1,264 @@
+//! `dyad check` and `dyad merge` end to end, on real simulations.
+
+use super::util::{dyad, repo, tmp};
+use serde_json::Value;
+
+/// The planted family with a wider unsafe band (ξ up to 280 N/m: about 8 % of it breaks
+/// bounded force), so small budgets find it.
+fn wide_planted(dir: &std::path::Path) -> String {
+    let text = std::fs::read_to_string(repo().join("scenarios/explore/planted-apf-gain.yaml"))
+        .unwrap()
+        .replace("uniform(50 N/m, 265 N/m)", "uniform(50 N/m, 280 N/m)");
+    let p = dir.join("planted.yaml");
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+fn json(s: &str) -> Value {
+    serde_json::from_str(s).unwrap_or_else(|e| panic!("{e}: {s}"))
+}
+
+#[test]
+fn a_counterexample_is_found_shrunk_saved_reproduced_and_replayed() {
+    let d = tmp("check-cex");
+    let file = wide_planted(&d);
+    let out = d.join("cx");
+    let junit = d.join("junit.xml");
+    let r = dyad(&[
+        "check",
+        &file,
+        "--method",
+        "random",
+        "--budget",
+        "48",
+        "--seed",
+        "1",
+        "--jobs",
+        "2",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+        "--junit",
+        junit.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
+    let j = json(&r.stdout);
+    assert_eq!(j["outcome"], "violated");
+    let s = &j["scenarios"][0];
+    assert_eq!(s["method"], "random");
+    assert_eq!(s["runs"], 48);
+    let c = &s["counterexamples"][0];
+    assert_eq!(c["property"], "bounded-force");
+    let rho = c["robustness"].as_f64().unwrap();
+    assert!(rho < 0.0);
+    // Shrinking put the human back at nominal; only the gain stays off it.
+    assert_eq!(c["values"]["partners.human.stiffness"], "275");
+    assert_eq!(c["values"]["partners.human.reaction_delay"], "0.2");
+    let inst = c["instance"].as_str().unwrap();
+    let trace = c["trace"].as_str().unwrap();
+    assert!(inst.ends_with("planted-apf-gain/bounded-force/instance.yaml"), "{inst}");
+    let summary = json(&std::fs::read_to_string(out.join("planted-apf-gain/bounded-force/summary.json")).unwrap());
+    assert_eq!(summary["robustness"], c["robustness"]);
+    // The instance file is a concrete scenario that `dyad run` reproduces exactly.
+    let run = dyad(&["run", inst, "--json"]);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    let rj = json(&run.stdout);
+    let bf = rj["properties"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == "bounded-force")
+        .unwrap();
+    assert_eq!(bf["holds"], false);
+    assert_eq!(bf["robustness"].as_f64().unwrap(), rho);
+    assert_eq!(rj["instance_sha256"], c["instance_sha256"]);
+    // The trace replays bit for bit and its verdicts say the same.
+    let rep = dyad(&["replay", trace]);
+    assert_eq!(rep.code, 0, "{}{}", rep.stdout, rep.stderr);
+    assert!(rep.stdout.contains("identical"));
+    let x = std::fs::read_to_string(&junit).unwrap();
+    assert!(x.contains("<testcase classname=\"planted-apf-gain\" name=\"bounded-force\">"));
+    assert!(x.contains("<failure message=\"violated"));
+    assert!(x.contains("name=\"collision-free\">\n    </testcase>"));
+}
+
+#[test]
+fn the_default_family_is_checked_with_no_file() {
+    let d = tmp("check-default");
+    let r = dyad(&["check", "--budget", "8", "--jobs", "1", "--out", d.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(r.stdout.contains("scenario  default-es2-apf (<embedded default>)"));
+    assert!(r.stdout.contains("method    search"));
+    assert!(r.stdout.contains("explored  8 runs"));
+    assert!(r.stdout.contains("outcome   holds"));
+    // Not a terminal: progress comes as plain lines.
+    assert!(r.stderr.contains("check default-es2-apf: 8/8 runs"), "{}", r.stderr);
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_result() {
+    let d = tmp("check-shards");
+    let file = wide_planted(&d);
+    let out = d.join("cx");
+    let go = |extra: &[&str]| {
+        let mut a = vec![
+            "check",
+            file.as_str(),
+            "--method",
+            "random",
+            "--budget",
+            "24",
+            "--seed",
+            "5",
+            "--shrink-budget",
+            "2",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        a.extend_from_slice(extra);
+        dyad(&a)
+    };
+    let whole = json(&go(&["--jobs", "2"]).stdout);
+    let mut paths = Vec::new();
+    for k in ["1/2", "2/2"] {
+        let r = go(&["--shard", k, "--jobs", "1"]);
+        let p = d.join(format!("shard-{}.json", &k[..1]));
+        std::fs::write(&p, &r.stdout).unwrap();
+        paths.push(p.display().to_string());
+    }
+    let m = dyad(&["merge", &paths[0], &paths[1], "--json"]);
+    let mj = json(&m.stdout);
+    let (w, s) = (&whole["scenarios"][0], &mj["scenarios"][0]);
+    assert_eq!(s["runs"], 24);
+    assert_eq!(s["shards"], serde_json::json!(["1/2", "2/2"]));
+    for i in 0..2 {
+        assert_eq!(s["properties"][i]["violations"], w["properties"][i]["violations"]);
+        assert_eq!(
+            s["properties"][i]["min_robustness"],
+            w["properties"][i]["min_robustness"]
+        );
+    }
+    assert_eq!(m.code, if w["outcome"] == "violated" { 1 } else { 0 });
+    // The same shard twice is refused.
+    let twice = dyad(&["merge", &paths[0], &paths[0]]);
+    assert_eq!(twice.code, 2);
+    assert!(twice.stderr.contains("appears twice"), "{}", twice.stderr);
+}
+
+#[test]
+fn bad_arguments_and_unsuitable_methods_exit_2_with_the_fix() {
+    let d = tmp("check-bad");
+    let o = d.to_str().unwrap();
+    let r = dyad(&["check", "--shard", "3/2", "--out", o]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("K/N with 1 <= K <= N"), "{}", r.stderr);
+    let r = dyad(&["check", "--method", "annealing", "--out", o]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("use auto, sweep, random or search"), "{}", r.stderr);
+    let r = dyad(&["check", "--method", "sweep", "--out", o]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("nothing to sweep"), "{}", r.stderr);
+    let r = dyad(&["check", "no/such/file.yaml", "--out", o]);
+    assert_eq!(r.code, 2);
+    let junk = d.join("junk.json");
+    std::fs::write(&junk, "{\"outcome\": 3}").unwrap();
+    let r = dyad(&["merge", junk.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("not a `dyad check --json` result"), "{}", r.stderr);
+}
+
+#[test]
+fn shipped_families_report_their_nominal_violations_as_counterexamples() {
+    let d = tmp("check-shipped");
+    let r = dyad(&[
+        "check",
+        "scenarios",
+        "--budget",
+        "3",
+        "--shrink-budget",
+        "2",
+        "--jobs",
+        "2",
+        "--json",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    let j = json(&r.stdout);
+    let scenarios = j["scenarios"].as_array().unwrap();
+    assert_eq!(scenarios.len(), super::util::shipped().len());
+    for s in scenarios {
+        let file = s["file"].as_str().unwrap();
+        let text = std::fs::read_to_string(repo().join(file)).unwrap();
+        let expect = text.lines().find_map(|l| l.strip_prefix("# expect: ")).unwrap();
+        for item in expect.split_whitespace().skip(1) {
+            let prop = item.strip_suffix("=violated").unwrap();
+            let c = s["counterexamples"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|c| c["property"] == prop)
+                .unwrap_or_else(|| panic!("{file}: no counterexample for {prop}"));
+            assert_eq!(
+                c["found_at_run"], 0,
+                "{file}: {prop} is violated by the nominal instance"
+            );
+            assert!(std::path::Path::new(c["trace"].as_str().unwrap()).exists());
+        }
+        if expect.starts_with("outcome=violated") {
+            assert_eq!(s["outcome"], "violated", "{file}");
+        }
+    }
+}
+
+#[test]
+fn the_cargo_test_facade_names_the_counterexample_files() {
+    let d = tmp("check-facade");
+    let file = wide_planted(&d);
+    let cfg = dyad::CheckConfig {
+        budget: 48,
+        method: dyad::Method::Random,
+        seed: 1,
+        jobs: 2,
+        ..dyad::CheckConfig::default()
+    };
+    let e = dyad::check_file_with(&file, &cfg, &d.join("cx")).unwrap_err();
+    let cex = d.join("cx/planted-apf-gain/bounded-force/instance.yaml");
+    assert!(
+        e.message
+            .contains(&format!("bounded-force (violation): {}", cex.display())),
+        "{e:?}"
+    );
+    assert!(cex.exists());
+    let small = dyad::CheckConfig {
+        budget: 4,
+        ..dyad::CheckConfig::default()
+    };
+    let r = dyad::check_file_with(repo().join("scenarios/conflict/es1-c1.yaml"), &small, &d.join("cx")).unwrap();
+    assert_eq!(r.runs, 4);
+}
+
+#[test]
+fn the_model_check_takes_the_files_timers_and_reports_completion() {
+    let d = tmp("check-model");
+    let text = dyad::dsl::DEFAULT_SCENARIO.replace(
+        "    controller: { kind: apf, target: B }",
+        "    sensor_rate: 20 Hz\n    controller: { kind: conflict-resolver, fade: 0.1 s }",
+    );
+    let f = d.join("resolver.yaml");
+    std::fs::write(&f, text).unwrap();
+    let r = dyad(&["check", f.to_str().unwrap(), "--model", "--json"]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let j = json(&r.stdout);
+    let m = &j[0];
+    // 0.1 s and 2 s at 20 Hz.
+    assert_eq!((m["fade_ticks"].as_u64(), m["rearm_ticks"].as_u64()), (Some(2), Some(40)));
+    assert_eq!(m["complete"], true);
+    assert!(m["properties"].as_array().unwrap().iter().all(|p| p["holds"] == true));
+    // A depth limit shorter than the re-arm leaves a witness unreachable: reported, exit 1.
+    let r = dyad(&["check", f.to_str().unwrap(), "--model", "--model-depth", "10"]);
+    assert_eq!(r.code, 1, "{}", r.stdout);
+    assert!(r.stdout.contains("NOT complete"), "{}", r.stdout);
+    assert!(r.stdout.contains("re-armed after a CP"), "{}", r.stdout);
+    assert!(r.stdout.contains("NOT REACHABLE"), "{}", r.stdout);
+}
