@@ -252,7 +252,10 @@ fn the_model_check_takes_the_files_timers_and_reports_completion() {
     let j = json(&r.stdout);
     let m = &j[0];
     // 0.1 s and 2 s at 20 Hz.
-    assert_eq!((m["fade_ticks"].as_u64(), m["rearm_ticks"].as_u64()), (Some(2), Some(40)));
+    assert_eq!(
+        (m["fade_ticks"].as_u64(), m["rearm_ticks"].as_u64()),
+        (Some(2), Some(40))
+    );
     assert_eq!(m["complete"], true);
     assert!(m["properties"].as_array().unwrap().iter().all(|p| p["holds"] == true));
     // A depth limit shorter than the re-arm leaves a witness unreachable: reported, exit 1.
