@@ -1,5 +1,5 @@
 //! Exhaustive model check of the conflict resolver's role machine
-//! ([`dyad_engine::controllers::roles`]) with stateright.
+//! ([`dyad_engine::controllers::resolver::roles`]) with stateright.
 //!
 //! # What is checked
 //! The model is the machine's own `step` function, ticked at the sensor rate, driven by
@@ -29,7 +29,7 @@
 //! `dyad check` on simulated runs (STL robustness over stated scenario families).
 
 use dyad_dsl::model::Role;
-use dyad_engine::controllers::roles::{RoleInputs, RoleParams, RoleState, Vote, scale, step};
+use dyad_engine::controllers::resolver::roles::{RoleInputs, RoleParams, RoleState, Vote, scale, step};
 use stateright::{Checker, Model, Property};
 
 /// The latency bound checked: the machine is follower on the tick of the emission.
@@ -275,7 +275,7 @@ pub fn check_model(model: RoleModel, depth_limit: Option<usize>, threads: usize)
         })
         .collect();
     ModelReport {
-        machine: "conflict-resolver roles (engine/src/controllers/roles.rs)".into(),
+        machine: "conflict-resolver roles (engine/src/controllers/resolver/roles.rs)".into(),
         fade_ticks: params.fade_ticks,
         rearm_ticks: params.rearm_ticks,
         latency_ticks,

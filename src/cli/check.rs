@@ -2,7 +2,7 @@
 //! save each as a concrete scenario and an MCAP trace.
 
 use super::{Outcome, exec, load, report_load_error};
-use dyad_engine::controllers::roles::RoleParams;
+use dyad_engine::controllers::resolver::roles::RoleParams;
 use dyad_properties::explore::report::{CheckResult, ScenarioResult, worse};
 use dyad_properties::explore::{self, Config, Method, Progress, Shard, family, files};
 use std::io::IsTerminal;

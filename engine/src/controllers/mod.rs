@@ -12,7 +12,7 @@
 
 pub mod apf;
 pub mod passive;
-pub mod roles;
+pub mod resolver;
 
 use crate::math::V3;
 use crate::trace::Layout;

@@ -2,7 +2,7 @@
 //! machines the check must catch.
 
 use dyad_dsl::model::Role;
-use dyad_engine::controllers::roles::{RoleInputs, RoleParams, RoleState, Vote, scale, step};
+use dyad_engine::controllers::resolver::roles::{RoleInputs, RoleParams, RoleState, Vote, scale, step};
 use dyad_properties::model::{RoleModel, check_model, check_roles};
 
 const QUIET: RoleInputs = RoleInputs {
