@@ -30,6 +30,7 @@ pub mod coupling;
 pub mod humans;
 pub mod math;
 pub mod metrics;
+pub mod planning;
 pub mod plant;
 pub mod record;
 pub mod robots;

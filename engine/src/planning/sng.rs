@@ -1,0 +1,339 @@
+//! The sampling-based neighborhood graph (ALGORITHMS.md §1; S0 §II-B; LaValle §8.5.1).
+//!
+//! A cover of free space by open balls, grown from uniform samples until `m` consecutive
+//! samples land in already covered space (m = ⌈ln(1 − Pc)/ln α − 1⌉: then the covered
+//! fraction is ≥ α with probability ≥ Pc under a uniform prior); a graph of overlapping
+//! balls; Dijkstra from the goal for the cost-to-go of every ball; and the feedback
+//! direction k(x) toward the portal into the next ball, which makes progress monotone in
+//! the cost-to-go. The control law is S0 eq. 2 with the gain and saturation ALGORITHMS.md
+//! §1.4 decides.
+//!
+//! Points are slices of any length (2-D point object, planar pose, 6-D pose with a weighted
+//! metric); `dist(q)` is the distance from `q` to the obstacles (≤ 0 inside one).
+
+use petgraph::graph::{NodeIndex, UnGraph};
+use petgraph::visit::EdgeRef;
+use rand::Rng;
+
+/// An open ball of the cover.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ball {
+    /// Centre.
+    pub c: Vec<f64>,
+    /// Radius.
+    pub r: f64,
+}
+
+/// Why a plan could not be made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SngError {
+    /// No free sample in this many draws.
+    NoFreeSpace(usize),
+    /// The goal lies inside an obstacle.
+    GoalInObstacle,
+    /// The sampling box and the points disagree in dimension.
+    Dimension,
+}
+
+impl std::fmt::Display for SngError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SngError::NoFreeSpace(n) => write!(
+                f,
+                "no free configuration in {n} samples: the obstacles fill the sampling box"
+            ),
+            SngError::GoalInObstacle => f.write_str("the goal lies inside an obstacle"),
+            SngError::Dimension => f.write_str("the sampling box and the goal have different dimensions"),
+        }
+    }
+}
+
+impl std::error::Error for SngError {}
+
+/// Consecutive covered samples that stop the cover: ⌈ln(1 − Pc)/ln α − 1⌉.
+pub fn termination_count(alpha: f64, pc: f64) -> usize {
+    ((1.0 - pc).ln() / alpha.ln() - 1.0).ceil().max(1.0) as usize
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+}
+
+/// Most draws without a single free sample before the space is declared full.
+pub const MAX_EMPTY_DRAWS: usize = 1_000_000;
+
+/// Grows a cover of the free part of the box `[lo, hi]` (ALGORITHMS.md §1.1).
+pub fn cover(
+    dist: &dyn Fn(&[f64]) -> f64,
+    lo: &[f64],
+    hi: &[f64],
+    alpha: f64,
+    pc: f64,
+    r_max: f64,
+    rng: &mut impl Rng,
+) -> Result<Vec<Ball>, SngError> {
+    if lo.len() != hi.len() {
+        return Err(SngError::Dimension);
+    }
+    let m = termination_count(alpha, pc);
+    let mut balls: Vec<Ball> = Vec::new();
+    let (mut fails, mut empty) = (0usize, 0usize);
+    let mut q = vec![0.0; lo.len()];
+    while fails < m {
+        for (k, x) in q.iter_mut().enumerate() {
+            *x = lo[k] + (hi[k] - lo[k]) * rng.random::<f64>();
+        }
+        let d = dist(&q);
+        if d <= 0.0 {
+            if balls.is_empty() {
+                empty += 1;
+                if empty >= MAX_EMPTY_DRAWS {
+                    return Err(SngError::NoFreeSpace(empty));
+                }
+            }
+            continue;
+        }
+        if balls.iter().any(|b| distance(&q, &b.c) < b.r) {
+            fails += 1;
+            continue;
+        }
+        balls.push(Ball {
+            c: q.clone(),
+            r: d.min(r_max),
+        });
+        fails = 0;
+    }
+    Ok(balls)
+}
+
+/// Where a ball's plan goes next.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Next {
+    /// Into this ball.
+    Ball(usize),
+    /// Straight to the goal (the ball contains it).
+    Goal,
+    /// Nowhere: the ball is not connected to the goal.
+    None,
+}
+
+/// A feedback plan: the cover, the goal, each ball's cost-to-go and successor.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// The balls.
+    pub balls: Vec<Ball>,
+    /// The goal.
+    pub goal: Vec<f64>,
+    /// Cost-to-go of each ball (∞: disconnected).
+    pub cost: Vec<f64>,
+    /// Successor of each ball.
+    pub next: Vec<Next>,
+}
+
+impl Plan {
+    /// The navigation function over `balls` toward `goal` (ALGORITHMS.md §1.2): a goal ball is
+    /// added when no ball contains the goal.
+    pub fn new(mut balls: Vec<Ball>, goal: &[f64], dist: &dyn Fn(&[f64]) -> f64) -> Result<Plan, SngError> {
+        if balls.iter().any(|b| b.c.len() != goal.len()) {
+            return Err(SngError::Dimension);
+        }
+        if !balls.iter().any(|b| distance(goal, &b.c) < b.r) {
+            let d = dist(goal);
+            if d <= 0.0 {
+                return Err(SngError::GoalInObstacle);
+            }
+            balls.push(Ball { c: goal.to_vec(), r: d });
+        }
+        let n = balls.len();
+        let mut g: UnGraph<(), f64> = UnGraph::with_capacity(n + 1, 4 * n);
+        let nodes: Vec<NodeIndex> = (0..=n).map(|_| g.add_node(())).collect();
+        let goal_node = nodes[n];
+        for i in 0..n {
+            for j in i + 1..n {
+                let d = distance(&balls[i].c, &balls[j].c);
+                if d < balls[i].r + balls[j].r {
+                    g.add_edge(nodes[i], nodes[j], d);
+                }
+            }
+            let dg = distance(&balls[i].c, goal);
+            if dg < balls[i].r {
+                g.add_edge(nodes[i], goal_node, dg);
+            }
+        }
+        let costs = petgraph::algo::dijkstra(&g, goal_node, None, |e| *e.weight());
+        let cost: Vec<f64> = (0..n)
+            .map(|i| costs.get(&nodes[i]).copied().unwrap_or(f64::INFINITY))
+            .collect();
+        // Successor: the neighbour minimising w + V (the goal counts with V = 0); ties to the
+        // smallest index, the goal last.
+        let next = (0..n)
+            .map(|i| {
+                if !cost[i].is_finite() {
+                    return Next::None;
+                }
+                let mut best = (f64::INFINITY, Next::None);
+                let mut nbrs: Vec<(usize, f64)> = g
+                    .edges(nodes[i])
+                    .map(|e| {
+                        let other = if e.source() == nodes[i] { e.target() } else { e.source() };
+                        (other.index(), *e.weight())
+                    })
+                    .collect();
+                nbrs.sort_by_key(|(j, _)| *j);
+                for (j, w) in nbrs {
+                    let (total, to) = if j == n {
+                        (w, Next::Goal)
+                    } else {
+                        (w + cost[j], Next::Ball(j))
+                    };
+                    if total < best.0 {
+                        best = (total, to);
+                    }
+                }
+                best.1
+            })
+            .collect();
+        Ok(Plan {
+            balls,
+            goal: goal.to_vec(),
+            cost,
+            next,
+        })
+    }
+
+    /// The feedback direction k(x) (ALGORITHMS.md §1.3; not normalised; zero at the goal or
+    /// where the plan cannot reach it).
+    pub fn direction(&self, x: &[f64]) -> Vec<f64> {
+        let toward = |p: &[f64]| -> Vec<f64> { p.iter().zip(x).map(|(a, b)| a - b).collect() };
+        let mut best: Option<usize> = None;
+        for (i, b) in self.balls.iter().enumerate() {
+            if distance(x, &b.c) < b.r && best.is_none_or(|k| self.cost[i] < self.cost[k]) {
+                best = Some(i);
+            }
+        }
+        let Some(i) = best else {
+            // Uncovered: head for the nearest ball.
+            let near = (0..self.balls.len()).min_by(|a, b| {
+                let da = distance(x, &self.balls[*a].c) - self.balls[*a].r;
+                let db = distance(x, &self.balls[*b].c) - self.balls[*b].r;
+                da.total_cmp(&db)
+            });
+            return near.map_or(vec![0.0; x.len()], |k| toward(&self.balls[k].c));
+        };
+        match self.next[i] {
+            Next::None => vec![0.0; x.len()],
+            Next::Goal => {
+                let k = toward(&self.goal);
+                if k.iter().map(|v| v * v).sum::<f64>().sqrt() < 1e-9 {
+                    vec![0.0; x.len()]
+                } else {
+                    k
+                }
+            }
+            Next::Ball(j) => {
+                let (bi, bj) = (&self.balls[i], &self.balls[j]);
+                let d = distance(&bi.c, &bj.c);
+                let lo = (-bi.r).max(d - bj.r);
+                let hi = bi.r.min(d + bj.r);
+                let s = 0.5 * (lo + hi) / d;
+                let portal: Vec<f64> = bi.c.iter().zip(&bj.c).map(|(a, b)| a + s * (b - a)).collect();
+                toward(&portal)
+            }
+        }
+    }
+}
+
+/// S0 eq. 2 with gain `kv` and saturation `u_max`: u = K_v(ẋ_d k/|k| − ẋ), clipped; −K_v ẋ
+/// when k = 0.
+pub fn control(k: &[f64], xdot: &[f64], kv: f64, speed: f64, u_max: f64) -> Vec<f64> {
+    let nk = k.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut u: Vec<f64> = k
+        .iter()
+        .zip(xdot)
+        .map(|(ki, vi)| {
+            if nk > 0.0 {
+                kv * (speed * ki / nk - vi)
+            } else {
+                -kv * vi
+            }
+        })
+        .collect();
+    let nu = u.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if nu > u_max {
+        for v in &mut u {
+            *v *= u_max / nu;
+        }
+    }
+    u
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn unit(v: &[f64]) -> Vec<f64> {
+        let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        v.iter().map(|x| x / n).collect()
+    }
+
+    fn close(a: &[f64], b: &[f64], tol: f64) {
+        assert!(a.iter().zip(b).all(|(x, y)| (x - y).abs() < tol), "{a:?} vs {b:?}");
+    }
+
+    // ALGORITHMS.md §1's sanity numbers.
+    #[test]
+    fn termination_counts() {
+        assert_eq!(termination_count(0.99, 0.99), 458);
+        assert_eq!(termination_count(0.985, 0.985), 277);
+        assert_eq!(termination_count(0.98, 0.95), 148);
+    }
+
+    #[test]
+    fn the_hand_made_cover() {
+        let balls: Vec<Ball> = [1.0, 2.5, 4.0]
+            .iter()
+            .map(|x| Ball {
+                c: vec![*x, 1.0],
+                r: 1.0,
+            })
+            .collect();
+        let free = |_: &[f64]| 10.0;
+        let p = Plan::new(balls, &[4.2, 1.0], &free).unwrap();
+        close(&p.cost, &[3.2, 1.7, 0.2], 1e-12);
+        assert_eq!(p.next, vec![Next::Ball(1), Next::Ball(2), Next::Goal]);
+        close(&unit(&p.direction(&[0.5, 1.2])), &[0.987441, -0.157991], 1e-6);
+        close(&unit(&p.direction(&[1.8, 1.0])), &[1.0, 0.0], 1e-12);
+        close(&unit(&p.direction(&[4.0, 1.5])), &[0.371391, -0.928477], 1e-6);
+        close(&unit(&p.direction(&[8.0, 1.0])), &[-1.0, 0.0], 1e-12);
+        let u = control(&p.direction(&[0.5, 1.2]), &[0.01, 0.0], 400.0, 0.025, 20.0);
+        close(&u, &[5.874406, -1.579905], 1e-6);
+    }
+
+    #[test]
+    fn a_cover_around_a_disc_stays_free_and_reaches_the_goal() {
+        // Disc obstacle radius 1 at (5, 5) in the box [0, 10]²; the walls count as obstacles.
+        let disc = |q: &[f64]| ((q[0] - 5.0).powi(2) + (q[1] - 5.0).powi(2)).sqrt() - 1.0;
+        assert!((disc(&[2.0, 2.0]) - 3.242641).abs() < 1e-6); // ALGORITHMS.md: √18 − 1
+        let dist = |q: &[f64]| disc(q).min(q[0]).min(q[1]).min(10.0 - q[0]).min(10.0 - q[1]);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let balls = cover(&dist, &[0.0, 0.0], &[10.0, 10.0], 0.99, 0.99, f64::INFINITY, &mut rng).unwrap();
+        for b in &balls {
+            assert!(b.r <= dist(&b.c) + 1e-12, "a ball reaches into an obstacle");
+        }
+        let p = Plan::new(balls, &[9.0, 9.0], &dist).unwrap();
+        // Follow k(x) from (1, 1) with small steps: never enters the disc, ends at the goal.
+        let mut x = vec![1.0, 1.0];
+        for _ in 0..20_000 {
+            let k = p.direction(&x);
+            let n = k.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if n < 1e-3 {
+                break;
+            }
+            let step = 0.01f64.min(n);
+            x = x.iter().zip(&k).map(|(a, b)| a + step * b / n).collect();
+            assert!(dist(&x) > 0.0, "the path left free space at {x:?}");
+        }
+        assert!(distance(&x, &[9.0, 9.0]) < 1e-2, "ended at {x:?}");
+    }
+}
