@@ -28,6 +28,7 @@ pub mod condition;
 pub mod controllers;
 pub mod coupling;
 pub mod humans;
+pub mod learning;
 pub mod math;
 pub mod metrics;
 pub mod planning;
