@@ -1,7 +1,8 @@
-//! Feedback motion planning (S0 §II-B): [`sng`], the sampling-based neighborhood graph.
+//! Feedback motion planning (S0 §II-B): [`sng`], the sampling-based neighborhood graph, on
+//! the free-space distance oracles of [`cspace`] (parry queries on a scenario's obstacles).
 //!
-//! The planner works in any dimension on a free-space distance oracle; building that oracle
-//! from a scenario's obstacles (parry distance queries) and the `sng` controller that uses
-//! the plan are the next steps of the S0 issue.
+//! The 6-D pose oracle, the on-disk map cache and the `sng` controller that uses the plan
+//! are the next steps of the S0 issue.
 
+pub mod cspace;
 pub mod sng;
