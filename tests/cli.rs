@@ -3,6 +3,7 @@
 mod cli {
     pub mod check;
     pub mod monitor;
+    pub mod robot;
     pub mod run;
     pub mod scenarios;
     pub mod tidy;

@@ -10,6 +10,7 @@ mod inspect;
 mod merge;
 mod monitor;
 mod replay;
+mod robot;
 mod run;
 mod schema;
 mod validate;
@@ -69,6 +70,8 @@ pub enum Command {
     Check(check::Args),
     /// Join the `--json` results of sharded `dyad check` runs.
     Merge(merge::Args),
+    /// Inspect a robot model: `show` its joints and masses, `fk` its end-effector pose.
+    Robot(robot::Args),
 }
 
 /// Runs a parsed command line.
@@ -83,6 +86,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Replay(a) => replay::run(a),
         Command::Check(a) => check::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Robot(a) => robot::run(a),
     }
 }
 

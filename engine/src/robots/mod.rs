@@ -5,6 +5,7 @@
 //! Articulated models (joint chains, IK, torque limits) implement the same trait.
 
 mod cartesian;
+pub mod urdf;
 
 pub use cartesian::Cartesian;
 

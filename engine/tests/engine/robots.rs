@@ -1,0 +1,156 @@
+//! The shipped robot models against the published numbers they were written from:
+//! forward kinematics against the Denavit–Hartenberg products (notes/physics.md §9),
+//! limits and masses against the cited values.
+
+use dyad_engine::robots::urdf::Chain;
+use nalgebra::{Matrix4, Vector3};
+use std::f64::consts::PI;
+
+fn rz(q: f64) -> Matrix4<f64> {
+    let (s, c) = q.sin_cos();
+    Matrix4::new(c, -s, 0.0, 0.0, s, c, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+}
+fn rx(a: f64) -> Matrix4<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix4::new(1.0, 0.0, 0.0, 0.0, 0.0, c, -s, 0.0, 0.0, s, c, 0.0, 0.0, 0.0, 0.0, 1.0)
+}
+fn tr(x: f64, z: f64) -> Matrix4<f64> {
+    Matrix4::new_translation(&Vector3::new(x, 0.0, z))
+}
+
+/// Standard DH: Π Rz(q_i) Tz(d_i) Tx(a_i) Rx(α_i).
+fn dh(a: &[f64], d: &[f64], alpha: &[f64], q: &[f64]) -> Matrix4<f64> {
+    (0..q.len()).fold(Matrix4::<f64>::identity(), |t, i| {
+        t * rz(q[i]) * tr(0.0, d[i]) * tr(a[i], 0.0) * rx(alpha[i])
+    })
+}
+
+/// Modified (Craig) DH: Π Rx(α_{i−1}) Tx(a_{i−1}) Rz(q_i) Tz(d_i), then the flange Tz(f).
+fn mdh(a: &[f64], d: &[f64], alpha: &[f64], q: &[f64], flange: f64) -> Matrix4<f64> {
+    (0..q.len()).fold(Matrix4::<f64>::identity(), |t, i| {
+        t * rx(alpha[i]) * tr(a[i], 0.0) * rz(q[i]) * tr(0.0, d[i])
+    }) * tr(0.0, flange)
+}
+
+fn configs(n: usize) -> Vec<Vec<f64>> {
+    let mut out = vec![vec![0.0; n]];
+    let mut x = 0.377f64;
+    for _ in 0..6 {
+        out.push(
+            (0..n)
+                .map(|_| {
+                    x = (x * 7.31 + 0.113).fract();
+                    (x - 0.5) * 2.0 * 2.5
+                })
+                .collect(),
+        );
+    }
+    out
+}
+
+fn check(chain: &Chain, dh: &dyn Fn(&[f64]) -> Matrix4<f64>) {
+    for q in configs(chain.dof()) {
+        let got = chain.fk(&q).unwrap().to_homogeneous();
+        let want = dh(&q);
+        let err = (got - want).abs().max();
+        assert!(
+            err < 1e-9,
+            "{} at {q:?}: FK differs from DH by {err}\n{got}\n{want}",
+            chain.name
+        );
+    }
+}
+
+#[test]
+fn ur5_and_ur5e_match_their_dh_tables() {
+    let alpha = [PI / 2.0, 0.0, 0.0, PI / 2.0, -PI / 2.0, 0.0];
+    let a = [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0];
+    let d = [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823];
+    check(&Chain::builtin("ur5").unwrap().unwrap(), &|q| dh(&a, &d, &alpha, q));
+    let a = [0.0, -0.425, -0.3922, 0.0, 0.0, 0.0];
+    let d = [0.1625, 0.0, 0.0, 0.1333, 0.0997, 0.0996];
+    check(&Chain::builtin("ur5e").unwrap().unwrap(), &|q| dh(&a, &d, &alpha, q));
+    // At zero the UR5's flange is at x = a2 + a3, y = −(d4 + d6), z = d1 − d5 (by hand).
+    let p = Chain::builtin("ur5")
+        .unwrap()
+        .unwrap()
+        .fk(&[0.0; 6])
+        .unwrap()
+        .translation
+        .vector;
+    assert!(
+        (p - Vector3::new(-0.81725, -0.19145, -0.005491)).abs().max() < 1e-12,
+        "{p}"
+    );
+}
+
+#[test]
+fn panda_matches_its_modified_dh_table() {
+    let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
+    let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
+    let alpha = [0.0, -PI / 2.0, PI / 2.0, PI / 2.0, -PI / 2.0, PI / 2.0, PI / 2.0];
+    check(&Chain::builtin("panda").unwrap().unwrap(), &|q| {
+        mdh(&a, &d, &alpha, q, 0.107)
+    });
+}
+
+#[test]
+fn wam_matches_its_dh_table() {
+    let a = [0.0, 0.0, 0.045, -0.045, 0.0, 0.0, 0.0];
+    let d = [0.0, 0.0, 0.55, 0.0, 0.3, 0.0, 0.06];
+    let alpha = [-PI / 2.0, PI / 2.0, -PI / 2.0, PI / 2.0, -PI / 2.0, PI / 2.0, 0.0];
+    check(&Chain::builtin("wam").unwrap().unwrap(), &|q| dh(&a, &d, &alpha, q));
+}
+
+#[test]
+fn limits_and_masses_are_the_cited_ones() {
+    let limits = |name: &str| -> Vec<(f64, f64, f64, f64)> {
+        Chain::builtin(name)
+            .unwrap()
+            .unwrap()
+            .movable()
+            .map(|j| (j.lower, j.upper, j.velocity, j.effort))
+            .collect()
+    };
+    let masses = |name: &str| -> Vec<f64> {
+        let c = Chain::builtin(name).unwrap().unwrap();
+        c.masses
+            .iter()
+            .filter(|(n, _)| n != "flange")
+            .map(|(_, m)| *m)
+            .collect()
+    };
+    let panda = limits("panda");
+    assert_eq!(panda[3], (-3.0718, -0.0698, 2.175, 87.0));
+    assert_eq!(panda[5], (-0.0175, 3.7525, 2.61, 12.0));
+    assert_eq!(
+        masses("panda"),
+        vec![0.630, 4.971, 0.647, 3.229, 3.588, 1.226, 1.667, 0.736]
+    );
+    let ur5 = limits("ur5");
+    assert_eq!(ur5[2], (-PI, PI, PI, 150.0));
+    assert_eq!(ur5[4], (-2.0 * PI, 2.0 * PI, PI, 28.0));
+    assert_eq!(masses("ur5")[1..], [3.7, 8.393, 2.33, 1.219, 1.219, 0.1879]);
+    assert_eq!(masses("ur5e")[1..], [3.761, 8.058, 2.846, 1.37, 1.3, 0.365]);
+    let wam = limits("wam");
+    assert_eq!((wam[3].0, wam[3].1, wam[3].3), (-0.9, PI, 20.0));
+    assert_eq!(masses("wam")[1..], [5.0, 3.875, 1.802, 1.0, 1.124, 0.518, 0.083]);
+}
+
+#[test]
+fn bad_descriptions_are_refused_with_the_reason() {
+    let e = Chain::from_urdf("<robot name='x'><link name='a'/><link name='b'/></robot>", None).unwrap_err();
+    assert!(e.contains("2 root links"), "{e}");
+    let e = Chain::from_urdf("not xml", None).unwrap_err();
+    assert!(e.contains("not a URDF robot"), "{e}");
+    let two = "<robot name='y'><link name='a'/><link name='b'/><link name='c'/>\
+               <joint name='j1' type='fixed'><parent link='a'/><child link='b'/></joint>\
+               <joint name='j2' type='fixed'><parent link='a'/><child link='c'/></joint></robot>";
+    let e = Chain::from_urdf(two, None).unwrap_err();
+    assert!(e.contains("name the end effector with ee_link"), "{e}");
+    assert_eq!(Chain::from_urdf(two, Some("c")).unwrap().joints.len(), 1);
+    let ur5 = Chain::builtin("ur5").unwrap().unwrap();
+    assert!(ur5.fk(&[0.0; 5]).unwrap_err().contains("6 joints but 5"));
+    assert!(ur5.fk(&[0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0]).is_err());
+    assert_eq!(ur5.out_of_limits(&[0.0, 0.0, 4.0, 0.0, 0.0, 0.0]).len(), 1);
+}

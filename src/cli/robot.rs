@@ -1,0 +1,166 @@
+//! `dyad robot show MODEL` and `dyad robot fk MODEL --q q1,q2,…`: inspect a robot model
+//! (built-in name or a URDF file) before writing a scenario with it.
+
+use super::Outcome;
+use dyad_engine::robots::urdf::{BUILTIN, Chain};
+use std::path::PathBuf;
+
+/// Arguments of `dyad robot`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: RobotCommand,
+}
+
+/// The `dyad robot` subcommands.
+#[derive(clap::Subcommand, Debug)]
+pub enum RobotCommand {
+    /// Joints, limits, masses and the end-effector link.
+    Show(Model),
+    /// The end-effector pose (x y z in m, quaternion w x y z) in the base frame.
+    Fk {
+        /// The model.
+        #[command(flatten)]
+        model: Model,
+        /// Joint positions (rad or m), comma-separated, root to end effector.
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
+        q: Vec<f64>,
+    },
+}
+
+/// Which model.
+#[derive(clap::Args, Debug)]
+pub struct Model {
+    /// A built-in model (panda, ur5, ur5e, wam) or a URDF file.
+    pub model: String,
+    /// The end-effector link (default: the single leaf link).
+    #[arg(long)]
+    pub ee_link: Option<String>,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn load(m: &Model) -> Result<Chain, String> {
+    if let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == m.model) {
+        return Chain::from_urdf(text, m.ee_link.as_deref()).map_err(|e| format!("built-in model `{}`: {e}", m.model));
+    }
+    let path = PathBuf::from(&m.model);
+    if path.extension().is_some_and(|e| e == "urdf") || path.exists() {
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        return Chain::from_urdf(&text, m.ee_link.as_deref()).map_err(|e| format!("{}: {e}", path.display()));
+    }
+    let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+    Err(format!(
+        "unknown robot `{}`: the built-in models are {}; or give the path of a .urdf file",
+        m.model,
+        names.join(", ")
+    ))
+}
+
+fn num(x: f64) -> serde_json::Value {
+    if x.is_finite() {
+        serde_json::json!(x)
+    } else {
+        serde_json::json!(x.to_string())
+    }
+}
+
+/// Runs `dyad robot`.
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let m = match &args.command {
+        RobotCommand::Show(m) | RobotCommand::Fk { model: m, .. } => m,
+    };
+    let chain = match load(m) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(Outcome::Invalid);
+        }
+    };
+    match &args.command {
+        RobotCommand::Show(_) => {
+            let total: f64 = chain.masses.iter().map(|(_, x)| x).sum();
+            if m.json {
+                let j = serde_json::json!({
+                    "name": chain.name, "root": chain.root, "ee_link": chain.ee_link, "dof": chain.dof(),
+                    "total_mass_kg": total,
+                    "joints": chain.joints.iter().map(|j| serde_json::json!({
+                        "name": j.name, "kind": j.kind.name(), "child": j.child,
+                        "axis": [j.axis.x, j.axis.y, j.axis.z],
+                        "lower": num(j.lower), "upper": num(j.upper), "velocity": j.velocity, "effort": j.effort,
+                    })).collect::<Vec<_>>(),
+                    "links": chain.masses.iter().map(|(n, x)| serde_json::json!({"name": n, "mass_kg": x})).collect::<Vec<_>>(),
+                });
+                println!("{}", serde_json::to_string_pretty(&j)?);
+            } else {
+                println!("robot     {} ({} DoF, {total:.3} kg)", chain.name, chain.dof());
+                println!("chain     {} → {}", chain.root, chain.ee_link);
+                println!(
+                    "  {:<14} {:<10} {:<16} {:>9} {:>9} {:>10} {:>9}",
+                    "joint", "kind", "child", "lower", "upper", "velocity", "effort"
+                );
+                for j in &chain.joints {
+                    if j.kind == dyad_engine::robots::urdf::JointKind::Fixed {
+                        println!("  {:<14} {:<10} {:<16}", j.name, j.kind.name(), j.child);
+                        continue;
+                    }
+                    let unit = if j.kind == dyad_engine::robots::urdf::JointKind::Prismatic {
+                        ("m", "m/s", "N")
+                    } else {
+                        ("rad", "rad/s", "N·m")
+                    };
+                    println!(
+                        "  {:<14} {:<10} {:<16} {:>9.4} {:>9.4} {:>10} {:>9}",
+                        j.name,
+                        j.kind.name(),
+                        j.child,
+                        j.lower,
+                        j.upper,
+                        format!("{:.4} {}", j.velocity, unit.1),
+                        format!("{:.1} {}", j.effort, unit.2)
+                    );
+                }
+                println!(
+                    "  positions in {}",
+                    if chain
+                        .movable()
+                        .any(|j| j.kind == dyad_engine::robots::urdf::JointKind::Prismatic)
+                    {
+                        "rad or m"
+                    } else {
+                        "rad"
+                    }
+                );
+                for (n, x) in &chain.masses {
+                    println!("  link {n:<14} {x:>8.4} kg");
+                }
+            }
+        }
+        RobotCommand::Fk { q, .. } => {
+            let pose = match chain.fk(q) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return Ok(Outcome::Invalid);
+                }
+            };
+            for (name, x, lo, hi) in chain.out_of_limits(q) {
+                eprintln!("warning: {name} = {x} is outside its limits [{lo}, {hi}]");
+            }
+            let t = pose.translation.vector;
+            let r = pose.rotation.quaternion();
+            if m.json {
+                let j = serde_json::json!({
+                    "robot": chain.name, "ee_link": chain.ee_link, "q": q,
+                    "position_m": [t.x, t.y, t.z], "quaternion_wxyz": [r.w, r.i, r.j, r.k],
+                });
+                println!("{}", serde_json::to_string_pretty(&j)?);
+            } else {
+                println!("{} {} {} {} {} {} {}", t.x, t.y, t.z, r.w, r.i, r.j, r.k);
+            }
+        }
+    }
+    Ok(Outcome::Ok)
+}

@@ -1,0 +1,70 @@
+//! `dyad robot show` and `dyad robot fk`.
+
+use super::util::{dyad, tmp};
+
+#[test]
+fn show_lists_joints_limits_and_masses() {
+    let r = dyad(&["robot", "show", "panda", "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(j["dof"], 7);
+    assert_eq!(j["ee_link"], "flange");
+    assert_eq!(j["joints"][3]["upper"], -0.0698);
+    assert_eq!(j["joints"][6]["effort"], 12.0);
+    let text = dyad(&["robot", "show", "ur5"]).stdout;
+    assert!(text.contains("robot     ur5 (6 DoF, 21.049 kg)"), "{text}");
+}
+
+#[test]
+fn fk_prints_the_flange_pose() {
+    // UR5 at zero: x = a2 + a3, y = −(d4 + d6), z = d1 − d5, flange rotated +90° about x.
+    let r = dyad(&["robot", "fk", "ur5", "--q", "0,0,0,0,0,0"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: Vec<f64> = r.stdout.split_whitespace().map(|s| s.parse().unwrap()).collect();
+    let want = [-0.81725, -0.19145, -0.005491, 0.5f64.sqrt(), 0.5f64.sqrt(), 0.0, 0.0];
+    assert!(v.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12), "{v:?}");
+    // A user URDF: two prismatic axes (a planar haptic device); the flange follows q exactly.
+    let d = tmp("robot-urdf");
+    let f = d.join("xy.urdf");
+    std::fs::write(
+        &f,
+        "<robot name='xy'><link name='base'/><link name='cart'/><link name='handle'/>\
+         <joint name='x' type='prismatic'><parent link='base'/><child link='cart'/><axis xyz='1 0 0'/>\
+         <limit lower='-0.2' upper='0.2' velocity='1' effort='100'/></joint>\
+         <joint name='y' type='prismatic'><parent link='cart'/><child link='handle'/><axis xyz='0 1 0'/>\
+         <origin xyz='0 0 0.1'/><limit lower='-0.2' upper='0.2' velocity='1' effort='100'/></joint></robot>",
+    )
+    .unwrap();
+    let r = dyad(&["robot", "fk", f.to_str().unwrap(), "--q", "0.05,-0.1", "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(j["position_m"], serde_json::json!([0.05, -0.1, 0.1]));
+    // Outside the limits: computed, with a warning naming the joint.
+    let r = dyad(&["robot", "fk", f.to_str().unwrap(), "--q", "0.5,0"]);
+    assert_eq!(r.code, 0);
+    assert!(
+        r.stderr.contains("x = 0.5 is outside its limits [-0.2, 0.2]"),
+        "{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn bad_models_and_positions_exit_2_with_the_fix() {
+    let r = dyad(&["robot", "fk", "ur10", "--q", "0"]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("built-in models are panda, ur5, ur5e, wam"),
+        "{}",
+        r.stderr
+    );
+    let r = dyad(&["robot", "fk", "wam", "--q", "0,0,0"]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("7 joints but 3 positions"), "{}", r.stderr);
+    let d = tmp("robot-bad");
+    let f = d.join("broken.urdf");
+    std::fs::write(&f, "<robot name='b'><link name='a'/><link name='b'/></robot>").unwrap();
+    let r = dyad(&["robot", "show", f.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("2 root links"), "{}", r.stderr);
+}
