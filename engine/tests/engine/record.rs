@@ -197,9 +197,12 @@ fn damaged_files_are_read_as_far_as_they_go_and_never_panic() {
     let inst = instance();
     let (_, bytes) = record(&inst);
     let whole = inspect(&bytes).messages.len();
-    // A flipped byte inside the first chunk's compressed data fails its CRC.
+    // A flipped byte in the middle of the first chunk (its compressed records: the header
+    // is ~50 bytes of a ~1 MiB record) fails decompression or its CRC.
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let first = &summary.chunk_indexes[0];
     let mut bad = bytes.clone();
-    let mid = bytes.len() / 3;
+    let mid = (first.chunk_start_offset + first.chunk_length / 2) as usize;
     bad[mid] ^= 0xff;
     let i = inspect(&bad);
     assert!(i.error.is_some(), "a corrupt chunk is reported");
