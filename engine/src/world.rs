@@ -44,6 +44,24 @@ pub struct ObstacleShape {
     pub pose: Pose,
 }
 
+/// The instance's obstacles as parry shapes at their world poses (the world's colliders and
+/// the planner's free-space oracles are built from the same list).
+pub fn obstacle_shapes(inst: &Instance) -> Vec<ObstacleShape> {
+    inst.environment
+        .obstacles
+        .iter()
+        .map(|o| {
+            let (shape, local) = parry_shape(&o.shape);
+            let pose = Pose::from_parts(v3(values(&o.at)), quat_from_rpy(values(&o.rotation))) * local;
+            ObstacleShape {
+                name: o.name.clone(),
+                shape,
+                pose,
+            }
+        })
+        .collect()
+}
+
 /// The physics world of a run.
 pub struct World {
     /// rapier's bundle.
@@ -65,16 +83,12 @@ impl World {
         physics.gravity = v3(values(&inst.environment.gravity));
         physics.integration_parameters.dt = dt;
         physics.integration_parameters.length_unit = 0.1;
-        let mut obstacles = Vec::new();
-        for o in &inst.environment.obstacles {
-            let (shape, local) = parry_shape(&o.shape);
-            let pose = Pose::from_parts(v3(values(&o.at)), quat_from_rpy(values(&o.rotation))) * local;
-            physics.insert_collider(ColliderBuilder::new(shape.clone()).position(pose).friction(0.5), None);
-            obstacles.push(ObstacleShape {
-                name: o.name.clone(),
-                shape,
-                pose,
-            });
+        let obstacles = obstacle_shapes(inst);
+        for o in &obstacles {
+            physics.insert_collider(
+                ColliderBuilder::new(o.shape.clone()).position(o.pose).friction(0.5),
+                None,
+            );
         }
         let ob = &inst.object;
         let body = RigidBodyBuilder::dynamic()

@@ -11,30 +11,10 @@
 //!   in a ball of that radius is collision-free.
 
 use crate::math::{Pose, Quat, V3};
-use crate::world::{ObstacleShape, parry_shape};
+use crate::world::{ObstacleShape, obstacle_shapes, parry_shape};
 use dyad_dsl::Instance;
-use dyad_dsl::model::values;
 use rapier3d_f64::parry::query;
 use rapier3d_f64::prelude::SharedShape;
-
-fn obstacles(inst: &Instance) -> Vec<ObstacleShape> {
-    inst.environment
-        .obstacles
-        .iter()
-        .map(|o| {
-            let (shape, local) = parry_shape(&o.shape);
-            let pose = Pose::from_parts(
-                crate::math::v3(values(&o.at)),
-                crate::math::quat_from_rpy(values(&o.rotation)),
-            ) * local;
-            ObstacleShape {
-                name: o.name.clone(),
-                shape,
-                pose,
-            }
-        })
-        .collect()
-}
 
 fn walls(q: &[f64], lo: [f64; 2], hi: [f64; 2]) -> f64 {
     (q[0] - lo[0]).min(hi[0] - q[0]).min(q[1] - lo[1]).min(hi[1] - q[1])
@@ -55,7 +35,7 @@ impl PointSpace {
     /// The plane at the object's starting height, obstacles from the instance.
     pub fn new(inst: &Instance, lo: [f64; 2], hi: [f64; 2]) -> PointSpace {
         PointSpace {
-            obstacles: obstacles(inst),
+            obstacles: obstacle_shapes(inst),
             z: inst.object.at[2].value(),
             lo,
             hi,
@@ -96,7 +76,7 @@ impl PlanarBodySpace {
         let aabb = shape.0.compute_local_aabb();
         let radius = aabb.half_extents().length();
         PlanarBodySpace {
-            obstacles: obstacles(inst),
+            obstacles: obstacle_shapes(inst),
             shape,
             z: inst.object.at[2].value(),
             radius,
