@@ -8,6 +8,7 @@ mod cli {
     pub mod scenarios;
     pub mod tidy;
     pub mod trace;
+    pub mod train;
     pub mod util;
     pub mod validate;
 }

@@ -115,8 +115,27 @@ fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>) -> Result<
         }
     };
     match crate::validate::validate(&raw, &spans, &sources) {
-        Ok(scenario) => Ok(Loaded { scenario, sources, dir }),
+        Ok(mut scenario) => {
+            resolve_paths(&mut scenario, dir.as_deref());
+            Ok(Loaded { scenario, sources, dir })
+        }
         Err(diagnostics) => Err(Error { sources, diagnostics }),
+    }
+}
+
+/// Files a scenario names (the conflict resolver's `model:`) are relative to the scenario's
+/// folder; they are made absolute here, so the engine can open them and an instance written
+/// elsewhere (a counterexample folder) still names the same file.
+fn resolve_paths(s: &mut crate::model::Scenario, dir: Option<&Path>) {
+    if let (crate::controllers::Controller::ConflictResolver(r), Some(dir)) = (&mut s.robot.controller, dir)
+        && let Some(m) = &mut r.model
+        && Path::new(m.as_str()).is_relative()
+    {
+        let joined = dir.join(m.as_str());
+        *m = std::path::absolute(&joined)
+            .unwrap_or(joined)
+            .to_string_lossy()
+            .into_owned();
     }
 }
 

@@ -49,6 +49,49 @@ fn bench(c: &mut Criterion) {
         b.iter(|| dyad_engine::Sim::new(&twenty).unwrap().run())
     });
     g.finish();
+    resolver(c);
+}
+
+/// S3's conflict resolver: one F/T sample's work (features, 100-tree forest, voting) and a
+/// whole ES2 run under C3 against the same run under C2 (the per-tick cost of the resolver
+/// is the difference divided by the ticks).
+fn resolver(c: &mut Criterion) {
+    use dyad_engine::controllers::resolver::{features, model, roles::Vote, voting::VotingBuffer};
+    let forest = model::builtin().unwrap();
+    let human = features::at_origin([3.1, 1.2, 0.4, 0.0, 0.0, 0.0], [0.15, 0.0, 0.0]);
+    let robot = features::at_origin([2.2, 0.3, -0.2, 0.01, 0.02, 0.05], [-0.15, 0.0, 0.0]);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let load = |f: &str| dyad_dsl::load_file(&root.join(f)).unwrap().scenario.nominal();
+    // Real samples: every F/T sample of training trial TS11 (CD, WH and CP phases), cycled.
+    let (rows, _) =
+        dyad_engine::controllers::resolver::train::samples(&load("scenarios/conflict/training/ts11.yaml")).unwrap();
+    let mut vb = VotingBuffer::new(20, 10);
+    let mut i = 0;
+    c.bench_function("resolver/sample (features + forest + voting, TS11 samples)", |b| {
+        b.iter(|| {
+            i = (i + 1) % rows.len();
+            let _ = features::features(std::hint::black_box(human), std::hint::black_box(robot));
+            let v = match forest.predict(&rows[i]) {
+                2 => Vote::Direction,
+                3 => Vote::Parking,
+                _ => Vote::Harmony,
+            };
+            vb.push(v)
+        })
+    });
+    let (c2, c3) = (
+        load("scenarios/conflict/es2-c2.yaml"),
+        load("scenarios/conflict/es2-c3.yaml"),
+    );
+    let mut g = c.benchmark_group("resolver");
+    g.sample_size(10);
+    g.bench_function("es2_c2_15s (15001 ticks)", |b| {
+        b.iter(|| dyad_engine::Sim::new(&c2).unwrap().run())
+    });
+    g.bench_function("es2_c3_15s (15001 ticks)", |b| {
+        b.iter(|| dyad_engine::Sim::new(&c3).unwrap().run())
+    });
+    g.finish();
 }
 
 criterion_group!(benches, bench);

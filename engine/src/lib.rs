@@ -27,6 +27,7 @@
 pub mod condition;
 pub mod controllers;
 pub mod coupling;
+pub mod experiment;
 pub mod humans;
 pub mod learning;
 pub mod math;

@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
-# expect: outcome=refused
-# why: the conflict resolver is not in this build of the engine.
+# expect: outcome=holds
+# why: the resolver starts as a follower, settles on the human's direction within a second and pulls toward B (the estimate on the workspace circle is B itself).
 # S3 experimental scenario ES1 under condition C3: harmony: the human and the robot both head for B.
 #
 # S3's target layout (its Figure 5) is not in the paper's text, so Dyad fixes one

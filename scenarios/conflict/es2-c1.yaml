@@ -44,6 +44,7 @@ partners:
     controller: { kind: passive }
 assume:
   - { name: human-force-sane, formula: "always norm(human.force) <= 60 N" }
+  - { name: human-changes-mind, formula: "eventually human.intent_changed" }
 properties:
   - { name: bounded-force, formula: "always norm(robot.wrench.force) <= 40 N" }
   - { name: collision-free, formula: "always clearance(object) > 0 m" }

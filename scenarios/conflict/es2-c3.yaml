@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
-# expect: outcome=refused
-# why: the conflict resolver is not in this build of the engine.
+# expect: outcome=violated parks-at-E=violated
+# why: the robot yields 0.36 s after the turn (CD voted), re-estimates twice while the human reverses, and settles on a target on the workspace circle at (0.14, -0.48) m, 18 cm from E, because the human's force direction settled 14 degrees off the line to E; the classifier votes harmony on the standoff that follows and the object rests 3.6 cm from E. All 12 simulated subjects of `dyad report conflict` park at E; this nominal one does not.
 # S3 experimental scenario ES2 under condition C3: direction conflict: 25 cm short of B the human turns toward E.
 #
 # S3's target layout (its Figure 5) is not in the paper's text, so Dyad fixes one
@@ -44,6 +44,7 @@ partners:
     controller: { kind: conflict-resolver }
 assume:
   - { name: human-force-sane, formula: "always norm(human.force) <= 60 N" }
+  - { name: human-changes-mind, formula: "eventually human.intent_changed" }
 properties:
   - { name: bounded-force, formula: "always norm(robot.wrench.force) <= 40 N" }
   - { name: collision-free, formula: "always clearance(object) > 0 m" }

@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
-# expect: outcome=refused
-# why: the conflict resolver is not in this build of the engine.
+# expect: outcome=holds
+# why: the classifier votes CP 1.07 s after the human decides to park short of B; the robot follows (estimation re-arms only after 2 s still) and the human parks at C.
 # S3 experimental scenario ES3 under condition C3: parking conflict: 10 cm after the start the human decides to park at C, short of B.
 #
 # S3's target layout (its Figure 5) is not in the paper's text, so Dyad fixes one
@@ -44,6 +44,7 @@ partners:
     controller: { kind: conflict-resolver }
 assume:
   - { name: human-force-sane, formula: "always norm(human.force) <= 60 N" }
+  - { name: human-changes-mind, formula: "eventually human.intent_changed" }
 properties:
   - { name: bounded-force, formula: "always norm(robot.wrench.force) <= 40 N" }
   - { name: collision-free, formula: "always clearance(object) > 0 m" }

@@ -10,9 +10,11 @@ mod inspect;
 mod merge;
 mod monitor;
 mod replay;
+mod report;
 mod robot;
 mod run;
 mod schema;
+mod train;
 mod validate;
 
 /// How a command ended (DESIGN.md "Results and exit codes").
@@ -72,6 +74,10 @@ pub enum Command {
     Merge(merge::Args),
     /// Inspect a robot model: `show` its joints and masses, `fk` its end-effector pose.
     Robot(robot::Args),
+    /// Run a seed paper's evaluation experiment over simulated subjects and print its table.
+    Report(report::Args),
+    /// Train a learner from simulated training experiments (S3's interaction classifier).
+    Train(train::Args),
 }
 
 /// Runs a parsed command line.
@@ -87,6 +93,8 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Check(a) => check::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Robot(a) => robot::run(a),
+        Command::Train(a) => train::run(a),
+        Command::Report(a) => report::run(a),
     }
 }
 

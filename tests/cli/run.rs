@@ -36,10 +36,14 @@ fn run_prints_metrics_and_json_with_the_documented_fields() {
 
 #[test]
 fn a_controller_this_build_lacks_is_refused_with_exit_2_and_a_position() {
-    let r = dyad(&["run", "scenarios/conflict/es2-c3.yaml"]);
-    assert_eq!(r.code, 2);
-    assert!(r.stderr.contains("es2-c3.yaml:"), "{}", r.stderr);
-    assert!(r.stderr.contains("conflict-resolver"), "{}", r.stderr);
+    let d = super::util::tmp("lacks");
+    let text = std::fs::read_to_string(super::util::repo().join("scenarios/conflict/es1-c1.yaml")).unwrap();
+    let f = d.join("es1-thmm.yaml");
+    std::fs::write(&f, text.replace("{ kind: passive }", "{ kind: thmm }")).unwrap();
+    let r = dyad(&["run", f.to_str().unwrap()]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("es1-thmm.yaml:"), "{}", r.stderr);
+    assert!(r.stderr.contains("thmm"), "{}", r.stderr);
 }
 
 #[test]

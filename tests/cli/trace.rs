@@ -29,7 +29,7 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         );
         replayed += 1;
     }
-    assert_eq!(replayed, 7, "C1 and C2 for ES1-ES3, and the planted family");
+    assert_eq!(replayed, 26, "C1-C3 for ES1-ES3, the planted family, TS1-TS16");
 }
 
 #[test]

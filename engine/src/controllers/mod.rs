@@ -6,9 +6,9 @@
 //! ([`Command`]) that the plant adds to the human force (admittance: F_T = F_H + F; virtual
 //! admittance: u_r = F). Scripted `roles:` override the role the controller would choose.
 //!
-//! Registry (alphabetical): [`apf`] (S3 C2), [`passive`] (S3 C1). The conflict resolver and
-//! the S0 planners and learners are kinds of the scenario language that this build refuses
-//! to run with a clear error, until their modules land.
+//! Registry (alphabetical): [`apf`] (S3 C2), [`resolver`] (`conflict-resolver`, S3 C3),
+//! [`passive`] (S3 C1). The S0 planners and learners are kinds of the scenario language that
+//! this build refuses to run with a clear error, until their modules land.
 
 pub mod apf;
 pub mod passive;
@@ -69,6 +69,14 @@ pub fn build(inst: &Instance, layout: &Layout) -> Result<Box<dyn Controller>, St
     match &inst.robot.controller {
         Spec::Passive => Ok(Box::new(passive::Passive)),
         Spec::Apf(p) => Ok(Box::new(apf::Apf::new(inst, p, layout)?)),
+        Spec::ConflictResolver(p) => {
+            let forest = match &p.model {
+                None => resolver::model::builtin(),
+                Some(path) => resolver::model::load(std::path::Path::new(path)),
+            }
+            .map_err(|e| e.0)?;
+            Ok(Box::new(resolver::ConflictResolver::new(inst, p, forest, layout)?))
+        }
         other => Err(format!(
             "controller `{}` is part of the scenario language but not implemented in this build of the engine",
             other.kind()

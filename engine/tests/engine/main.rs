@@ -4,6 +4,7 @@
 mod determinism;
 mod physics;
 mod record;
+mod resolver;
 mod robots;
 mod scenarios;
 mod timeline;

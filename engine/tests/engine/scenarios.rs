@@ -29,5 +29,8 @@ fn every_shipped_scenario_runs_or_is_refused_with_a_reason() {
             }
         }
     }
-    assert!(ran >= 18, "C1 and C2 run: {ran}");
+    assert!(
+        ran >= 78,
+        "C1-C3 of ES1-ES3, the planted family and TS1-TS16 run: {ran}"
+    );
 }

@@ -6,10 +6,18 @@
 //! - [`voting`]: the voting buffer over raw classifier predictions (§8.4);
 //! - [`estimate`]: the human's target from the settling direction of their force (§8.2).
 //!
-//! The controller that joins them with the random-forest classifier is not in this build
-//! yet: `kind: conflict-resolver` is refused with a clear error until it lands.
+//! - [`forest`]: the random-forest classifier (smartcore-grown, flat copy, model files);
+//! - [`model`]: the shipped model and user model files, loaded once per process;
+//! - [`train`]: the training experiment TS1–TS16 that produces the model;
+//! - [`controller`]: [`ConflictResolver`], the `conflict-resolver` controller joining them.
 
+pub mod controller;
 pub mod estimate;
 pub mod features;
+pub mod forest;
+pub mod model;
 pub mod roles;
+pub mod train;
 pub mod voting;
+
+pub use controller::ConflictResolver;

@@ -1,0 +1,125 @@
+//! S3's evaluation experiment (§3.2): conditions C1 (passive), C2 (fixed-target APF), C3
+//! (conflict resolver) × scenarios ES1–ES3, run by simulated subjects, with S3's measures
+//! (V_AVE, F_H_AVE, P_AVE, TCT; [`crate::metrics`]) and the conflict-resolution latency.
+//!
+//! Subject `s` is one draw of each file's family parameters from the stream seeded by
+//! `(seed, s)` ([`train::subject_values`]): since the nine files share the human's
+//! parameter paths, subject `s` is the same person in every condition and scenario, as in
+//! S3's within-subject design (6 subjects, each condition × scenario twice).
+//!
+//! Latency: from the first tick `human.intent_changed` fires to the first tick at or after it
+//! with `robot.role == follower`; `None` when the robot never follows after the change (C2).
+
+use crate::Sim;
+use crate::controllers::resolver::train;
+use crate::metrics::{final_goal, metrics};
+use crate::trace::Trace;
+use dyad_dsl::model::Scenario;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// One simulated trial.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrialResult {
+    /// Scenario id (e.g. `es2-c3`).
+    pub scenario: String,
+    /// Subject.
+    pub subject: usize,
+    /// Repetition.
+    pub repetition: usize,
+    /// S3's measures (and S0's, which the metrics module computes for every run).
+    pub metrics: BTreeMap<String, f64>,
+    /// Intent change to follower (s).
+    pub latency_s: Option<f64>,
+}
+
+/// The conflict-resolution latency of a trace (see the module docs).
+pub fn latency(trace: &Trace) -> Option<f64> {
+    let changed = trace.column("human.intent_changed")?;
+    let role = trace.column("robot.role")?;
+    let k0 = changed.iter().position(|c| *c > 0.5)?;
+    let k1 = (k0..role.len()).find(|&k| role[k] < 0.5)?;
+    Some((k1 - k0) as f64 * trace.dt)
+}
+
+/// Runs every file × subject × repetition (in parallel, in a fixed order).
+pub fn run(
+    scenarios: &[Scenario],
+    subjects: usize,
+    repetitions: usize,
+    seed: u64,
+    threads: usize,
+) -> Result<Vec<TrialResult>, String> {
+    let mut plan = Vec::new();
+    for sc in scenarios {
+        for s in 0..subjects {
+            for r in 0..repetitions {
+                plan.push((sc, s, r));
+            }
+        }
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| format!("cannot start the simulation threads: {e}"))?;
+    let out: Vec<Result<TrialResult, String>> = pool.install(|| {
+        use rayon::prelude::*;
+        plan.par_iter()
+            .map(|(sc, s, r)| {
+                let vals = train::subject_values(sc, seed, *s);
+                let inst = sc.instantiate_with(sc.seed.wrapping_add(1000 * *s as u64 + *r as u64), &vals);
+                let sim = Sim::new(&inst).map_err(|e| format!("{}: {}", sc.id, e.message))?;
+                let res = sim.run();
+                if !res.end.is_completed() {
+                    return Err(format!("{} subject {s}: {:?}", sc.id, res.end));
+                }
+                Ok(TrialResult {
+                    scenario: sc.id.clone(),
+                    subject: *s,
+                    repetition: *r,
+                    metrics: metrics(&res.trace, final_goal(&inst)),
+                    latency_s: latency(&res.trace),
+                })
+            })
+            .collect()
+    });
+    out.into_iter().collect()
+}
+
+/// Mean and standard error of the mean.
+pub fn mean_sem(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len() as f64;
+    if xs.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let m = xs.iter().sum::<f64>() / n;
+    if xs.len() < 2 {
+        return (m, 0.0);
+    }
+    let var = xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
+    (m, (var / n).sqrt())
+}
+
+/// The mean of a measure over the trials of one scenario id.
+pub fn mean_of(trials: &[TrialResult], scenario: &str, measure: &str) -> f64 {
+    let xs: Vec<f64> = trials
+        .iter()
+        .filter(|t| t.scenario == scenario)
+        .filter_map(|t| t.metrics.get(measure).copied())
+        .collect();
+    mean_sem(&xs).0
+}
+
+/// S3's summary percentage: the change of C3's mean over all scenarios relative to another
+/// condition's, in percent (negative = lower under C3).
+pub fn change_percent(trials: &[TrialResult], measure: &str, condition: &str) -> f64 {
+    let over = |c: &str| {
+        let xs: Vec<f64> = trials
+            .iter()
+            .filter(|t| t.scenario.ends_with(&format!("-{c}")))
+            .filter_map(|t| t.metrics.get(measure).copied())
+            .collect();
+        mean_sem(&xs).0
+    };
+    100.0 * (over("c3") - over(condition)) / over(condition)
+}

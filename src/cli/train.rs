@@ -1,0 +1,194 @@
+//! `dyad train conflict-classifier`: run S3's training experiment (TS1–TS16 × simulated
+//! subjects), grow the random forest, score it on the held-out trials, write the model and
+//! its report. The shipped model is this command's output with the defaults:
+//! `dyad train conflict-classifier --out engine/models/conflict-classifier.rf`.
+
+use super::Outcome;
+use dyad_engine::controllers::resolver::train::{self, LABEL_NAMES, TrainConfig, TrainReport};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `dyad train`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// What to train.
+    #[command(subcommand)]
+    pub command: TrainCommand,
+}
+
+/// The learners `dyad train` can train.
+#[derive(clap::Subcommand, Debug)]
+pub enum TrainCommand {
+    /// S3's random-forest interaction classifier (WH / CD / CP) for `conflict-resolver`.
+    ConflictClassifier(ClassifierArgs),
+}
+
+/// Options of `dyad train conflict-classifier`.
+#[derive(clap::Args, Debug)]
+pub struct ClassifierArgs {
+    /// Folder of training scenarios (S3 Table 1), each with a fixed-target `apf` robot.
+    #[arg(long, default_value = "scenarios/conflict/training")]
+    pub scenarios: PathBuf,
+    /// Training seed: subjects' parameters, the train/test split, the trees.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulated subjects (S3: 8).
+    #[arg(long, default_value_t = 8)]
+    pub subjects: usize,
+    /// Runs of each scenario per subject (S3: 2).
+    #[arg(long, default_value_t = 2)]
+    pub repetitions: usize,
+    /// Held-out trials per subject (S3: 8 of 32, i.e. 25 %).
+    #[arg(long, default_value_t = 8)]
+    pub test_per_subject: usize,
+    /// Trees in the forest (S3: 100).
+    #[arg(long, default_value_t = 100)]
+    pub trees: usize,
+    /// Grow the trees on every N-th training sample (all samples are scored).
+    #[arg(long, default_value_t = 8)]
+    pub stride: usize,
+    /// Worker threads (the model does not depend on it).
+    #[arg(long, default_value_t = default_jobs())]
+    pub jobs: usize,
+    /// The model file to write.
+    #[arg(long, default_value = "conflict-classifier.rf")]
+    pub out: PathBuf,
+    /// The report to write (default: the model's name with `.report.json`).
+    #[arg(long)]
+    pub report: Option<PathBuf>,
+    /// Print the report as JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn default_jobs() -> usize {
+    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+}
+
+fn report_path(out: &Path) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    out.with_file_name(format!("{stem}.report.json"))
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}
+
+/// The report as a Markdown table (the README shows this output).
+pub fn table(r: &TrainReport) -> String {
+    let mut s = String::new();
+    let t = &r.test;
+    s.push_str(&format!(
+        "trials {} ({} held out), samples: {} training ({} grown on), {} held out; nodes {}\n",
+        r.trials, r.test_trials, r.train_samples, r.fit_samples, r.test_samples, r.nodes
+    ));
+    s.push_str(&format!(
+        "held-out accuracy {:.2} %, balanced error rate {:.3} (S3: 88.82 %, 0.11)\n\n",
+        100.0 * t.accuracy,
+        t.balanced_error_rate
+    ));
+    s.push_str("| true \\ predicted | WH | CD | CP | recall |\n|---|---:|---:|---:|---:|\n");
+    for (i, row) in t.confusion.iter().enumerate() {
+        let n: u64 = row.iter().sum();
+        let recall = if n > 0 { row[i] as f64 / n as f64 } else { 0.0 };
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {:.1} % |\n",
+            LABEL_NAMES[i],
+            row[0],
+            row[1],
+            row[2],
+            100.0 * recall
+        ));
+    }
+    s
+}
+
+/// Runs `dyad train`.
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let TrainCommand::ConflictClassifier(a) = args.command;
+    let files = dyad_dsl::load::scenario_files(&a.scenarios);
+    if files.is_empty() {
+        eprintln!(
+            "error: no training scenarios in {} (expected S3's TS1–TS16 as YAML files, e.g. scenarios/conflict/training)",
+            a.scenarios.display()
+        );
+        return Ok(Outcome::Invalid);
+    }
+    let mut scenarios = Vec::new();
+    for f in &files {
+        match dyad_dsl::load_file(f) {
+            Ok(l) => scenarios.push(l.scenario),
+            Err(e) => {
+                super::report_load_error(&e);
+                return Ok(Outcome::Invalid);
+            }
+        }
+    }
+    if a.subjects == 0 || a.repetitions == 0 || a.trees == 0 || a.stride == 0 {
+        eprintln!("error: --subjects, --repetitions, --trees and --stride must be at least 1");
+        return Ok(Outcome::Invalid);
+    }
+    if a.test_per_subject >= scenarios.len() * a.repetitions {
+        eprintln!(
+            "error: --test-per-subject {} leaves no training trial ({} per subject)",
+            a.test_per_subject,
+            scenarios.len() * a.repetitions
+        );
+        return Ok(Outcome::Invalid);
+    }
+    let cfg = TrainConfig {
+        seed: a.seed,
+        subjects: a.subjects,
+        repetitions: a.repetitions,
+        test_per_subject: a.test_per_subject,
+        trees: a.trees,
+        stride: a.stride,
+        threads: a.jobs.max(1),
+    };
+    let tty = std::io::stderr().is_terminal();
+    let progress = move |done: usize, total: usize| {
+        if tty || done == total || done.is_multiple_of((total / 8).max(1)) {
+            eprint!(
+                "{}simulating trials: {done}/{total}{}",
+                if tty { "\r" } else { "" },
+                if tty { "" } else { "\n" }
+            );
+        }
+    };
+    let trials = match train::dataset(&scenarios, &cfg, &progress) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("\nerror: {e}");
+            return Ok(Outcome::Invalid);
+        }
+    };
+    if tty {
+        eprintln!();
+    }
+    eprintln!("growing {} trees…", cfg.trees);
+    let ids = scenarios.iter().map(|s| s.id.clone()).collect();
+    let (forest, report) = match train::fit(&trials, &cfg, ids) {
+        Ok(x) => x,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(Outcome::Invalid);
+        }
+    };
+    let report_file = a.report.clone().unwrap_or_else(|| report_path(&a.out));
+    write_atomic(&a.out, &forest.to_bytes())
+        .map_err(|e| anyhow::anyhow!("cannot write the model {}: {e}", a.out.display()))?;
+    write_atomic(&report_file, serde_json::to_string_pretty(&report)?.as_bytes())
+        .map_err(|e| anyhow::anyhow!("cannot write the report {}: {e}", report_file.display()))?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print!("{}", table(&report));
+        println!("\nmodel  {}\nreport {}", a.out.display(), report_file.display());
+    }
+    Ok(Outcome::Ok)
+}
