@@ -279,21 +279,26 @@ impl Scenario {
         })
     }
 
+    /// The values `seed` draws for the family's parameters: each site from its own stream
+    /// (ChaCha8 seeded by the seed and the site's path), so a parameter path shared by several
+    /// files gets the same value from the same seed in each (a simulated subject).
+    pub fn draw(&self, seed: u64) -> BTreeMap<String, Value> {
+        self.sites()
+            .into_iter()
+            .map(|site| {
+                let mut rng = param_rng(seed, site.path());
+                let v = match &site {
+                    Site::Num { dist, .. } => Value::Num(sample(dist, &mut rng)),
+                    Site::Name { choices, .. } => Value::Name(choices[rng.random_range(0..choices.len())].clone()),
+                };
+                (site.path().to_string(), v)
+            })
+            .collect()
+    }
+
     /// The instance drawn with `seed` (which also seeds the run's random streams).
     pub fn instantiate(&self, seed: u64) -> Instance {
-        self.fix(seed, &mut |path, slot| {
-            let mut rng = param_rng(seed, path);
-            match slot {
-                Slot::Num(n) => Value::Num(match &n.param {
-                    Param::Fixed(v) => *v,
-                    Param::Dist(d) => sample(d, &mut rng),
-                }),
-                Slot::Name(n) => Value::Name(match &n.param {
-                    NameParam::Fixed(s) => s.clone(),
-                    NameParam::Choice(c) => c[rng.random_range(0..c.len())].clone(),
-                }),
-            }
-        })
+        self.instantiate_with(seed, &self.draw(seed))
     }
 
     /// The instance with these values for the given paths (others nominal), run with `seed`.

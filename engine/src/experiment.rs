@@ -100,26 +100,26 @@ pub fn mean_sem(xs: &[f64]) -> (f64, f64) {
     (m, (var / n).sqrt())
 }
 
+/// A measure's values over the trials `keep` selects.
+pub fn values(trials: &[TrialResult], keep: impl Fn(&TrialResult) -> bool, measure: &str) -> Vec<f64> {
+    trials
+        .iter()
+        .filter(|t| keep(t))
+        .filter_map(|t| t.metrics.get(measure).copied())
+        .collect()
+}
+
 /// The mean of a measure over the trials of one scenario id.
 pub fn mean_of(trials: &[TrialResult], scenario: &str, measure: &str) -> f64 {
-    let xs: Vec<f64> = trials
-        .iter()
-        .filter(|t| t.scenario == scenario)
-        .filter_map(|t| t.metrics.get(measure).copied())
-        .collect();
-    mean_sem(&xs).0
+    mean_sem(&values(trials, |t| t.scenario == scenario, measure)).0
 }
 
 /// S3's summary percentage: the change of C3's mean over all scenarios relative to another
 /// condition's, in percent (negative = lower under C3).
 pub fn change_percent(trials: &[TrialResult], measure: &str, condition: &str) -> f64 {
     let over = |c: &str| {
-        let xs: Vec<f64> = trials
-            .iter()
-            .filter(|t| t.scenario.ends_with(&format!("-{c}")))
-            .filter_map(|t| t.metrics.get(measure).copied())
-            .collect();
-        mean_sem(&xs).0
+        let suffix = format!("-{c}");
+        mean_sem(&values(trials, |t| t.scenario.ends_with(&suffix), measure)).0
     };
     100.0 * (over("c3") - over(condition)) / over(condition)
 }

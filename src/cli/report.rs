@@ -52,12 +52,7 @@ const MEASURES: [(&str, &str, usize); 4] = [
 ];
 
 fn cell(trials: &[TrialResult], id: &str, m: &str, digits: usize) -> String {
-    let xs: Vec<f64> = trials
-        .iter()
-        .filter(|t| t.scenario == id)
-        .filter_map(|t| t.metrics.get(m).copied())
-        .collect();
-    let (mean, sem) = mean_sem(&xs);
+    let (mean, sem) = mean_sem(&experiment::values(trials, |t| t.scenario == id, m));
     format!("{mean:.digits$} ± {sem:.digits$}")
 }
 
@@ -115,12 +110,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             .file_stem()
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_default();
-        let b = name.as_bytes();
-        let is_cell = b.len() == 6
-            && name.starts_with("es")
-            && &name[3..5] == "-c"
-            && b[2].is_ascii_digit()
-            && b[5].is_ascii_digit();
+        let is_cell =
+            matches!(name.as_bytes(), [b'e', b's', k, b'-', b'c', j] if k.is_ascii_digit() && j.is_ascii_digit());
         if !is_cell || f.parent() != Some(a.dir.as_path()) {
             continue;
         }

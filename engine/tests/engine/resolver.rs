@@ -76,6 +76,19 @@ fn model_files_round_trip_and_damage_is_an_error() {
     let n = flipped.len();
     flipped[n - 30] ^= 0xff;
     assert!(Forest::from_bytes(&flipped).is_err());
+    // A damaged byte of the compressed trees never loads as another forest: it is an error
+    // (zstd's content checksum), or it decodes to the same trees (a bit the decoder ignores).
+    let trees_at = 16 + u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize + 8;
+    let mut caught = 0;
+    for i in (trees_at..n).step_by(7) {
+        let mut v = bytes.clone();
+        v[i] ^= 0x01;
+        match Forest::from_bytes(&v) {
+            Err(_) => caught += 1,
+            Ok(g) => assert_eq!(g, f, "byte {i} of {n} flipped loaded another forest"),
+        }
+    }
+    assert!(caught > 0);
     let e = model::load(std::path::Path::new("/nonexistent/m.rf")).unwrap_err();
     assert!(e.0.contains("dyad train conflict-classifier"), "{e}");
 }

@@ -18,9 +18,10 @@
 //! forest's label is the most voted, ties to the lowest label.
 //!
 //! File format (version [`FORMAT`]): the 8 bytes `DYADRF\0\n`, a little-endian u32 format
-//! version, a u32 length and that many bytes of JSON metadata ([`ModelInfo`]), then one zstd
-//! frame holding, per tree in depth-first preorder, a u32 node count and per node (16 bytes)
-//! the feature (u16, `u16::MAX` for a leaf), the leaf's class index (u16), the index of the
+//! version, a u32 length and that many bytes of JSON metadata ([`ModelInfo`]), the u64
+//! length of the uncompressed trees, then one zstd frame (with its content checksum)
+//! holding, per tree in depth-first preorder, a u32 node count and per node (16 bytes) the
+//! feature (u16, `u16::MAX` for a leaf), the leaf's class index (u16), the index of the
 //! false child (u32; the true child is the next node) and the threshold (f64 bits), all
 //! little-endian. Floats are stored as bits, so a loaded forest is bit-identical to the
 //! trained one.
@@ -337,7 +338,14 @@ impl Forest {
             }
         }
         let meta = serde_json::to_vec_pretty(&self.info).unwrap_or_default();
-        let packed = zstd::bulk::compress(&body, 19).unwrap_or_default();
+        // With the frame's content checksum, a damaged byte in the trees is an error when read,
+        // not a silently different classifier.
+        let packed = zstd::bulk::Compressor::new(19)
+            .and_then(|mut c| {
+                c.set_parameter(zstd::zstd_safe::CParameter::ChecksumFlag(true))?;
+                c.compress(&body)
+            })
+            .unwrap_or_default();
         let mut out = Vec::with_capacity(16 + meta.len() + packed.len());
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&FORMAT.to_le_bytes());

@@ -35,7 +35,7 @@ use crate::math::{V3, v3};
 use crate::sensors::SampleHold;
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::Controller as Spec;
-use dyad_dsl::instance::{Site, Value, param_rng, sample};
+use dyad_dsl::instance::Value;
 use dyad_dsl::model::{Scenario, values};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
@@ -122,7 +122,7 @@ pub struct TrainReport {
     pub trials: usize,
     /// Held-out trials.
     pub test_trials: usize,
-    /// Samples of the training trials, and those used to grow the trees.
+    /// Samples of the training trials.
     pub train_samples: usize,
     /// Samples the trees were grown on.
     pub fit_samples: usize,
@@ -155,24 +155,11 @@ pub fn label(human_goal: V3, robot_target: V3, start: V3, object: V3, catchment:
     if along >= nearer - catchment { 3 } else { 1 }
 }
 
-/// The parameter values of subject `s` of a family: each site drawn from its own stream
-/// seeded by the subject, so the same subject has the same values in every scenario that
-/// shares the parameter.
+/// The parameter values of subject `s` of a family ([`Scenario::draw`] with a seed derived
+/// from the training seed and the subject): the same subject has the same values in every
+/// scenario that shares the parameter.
 pub fn subject_values(scenario: &Scenario, seed: u64, s: usize) -> BTreeMap<String, Value> {
-    let sseed = seed.wrapping_mul(1_000_003).wrapping_add(s as u64 + 1);
-    let mut out = BTreeMap::new();
-    for site in scenario.sites() {
-        let mut rng = param_rng(sseed, site.path());
-        let v = match &site {
-            Site::Num { dist, .. } => Value::Num(sample(dist, &mut rng)),
-            Site::Name { choices, .. } => {
-                use rand::Rng;
-                Value::Name(choices[rng.random_range(0..choices.len())].clone())
-            }
-        };
-        out.insert(site.path().to_string(), v);
-    }
-    out
+    scenario.draw(seed.wrapping_mul(1_000_003).wrapping_add(s as u64 + 1))
 }
 
 /// The labelled samples of one simulated trial of a training instance (robot: `apf` with a
