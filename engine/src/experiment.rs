@@ -42,6 +42,23 @@ pub fn latency(trace: &Trace) -> Option<f64> {
     Some((k1 - k0) as f64 * trace.dt)
 }
 
+/// Why the experiment stopped.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExperimentError {
+    /// An instance cannot be set up (the scenario's fault: exit 2).
+    Setup(String),
+    /// A simulation did not complete (exit 3).
+    Fault(String),
+}
+
+impl std::fmt::Display for ExperimentError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ExperimentError::Setup(s) | ExperimentError::Fault(s) => f.write_str(s),
+        }
+    }
+}
+
 /// Runs every file × subject × repetition (in parallel, in a fixed order).
 pub fn run(
     scenarios: &[Scenario],
@@ -49,7 +66,7 @@ pub fn run(
     repetitions: usize,
     seed: u64,
     threads: usize,
-) -> Result<Vec<TrialResult>, String> {
+) -> Result<Vec<TrialResult>, ExperimentError> {
     let mut plan = Vec::new();
     for sc in scenarios {
         for s in 0..subjects {
@@ -61,17 +78,17 @@ pub fn run(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
-        .map_err(|e| format!("cannot start the simulation threads: {e}"))?;
-    let out: Vec<Result<TrialResult, String>> = pool.install(|| {
+        .map_err(|e| ExperimentError::Setup(format!("cannot start the simulation threads: {e}")))?;
+    let out: Vec<Result<TrialResult, ExperimentError>> = pool.install(|| {
         use rayon::prelude::*;
         plan.par_iter()
             .map(|(sc, s, r)| {
                 let vals = train::subject_values(sc, seed, *s);
                 let inst = sc.instantiate_with(sc.seed.wrapping_add(1000 * *s as u64 + *r as u64), &vals);
-                let sim = Sim::new(&inst).map_err(|e| format!("{}: {}", sc.id, e.message))?;
+                let sim = Sim::new(&inst).map_err(|e| ExperimentError::Setup(format!("{}: {}", sc.id, e.message)))?;
                 let res = sim.run();
                 if !res.end.is_completed() {
-                    return Err(format!("{} subject {s}: {:?}", sc.id, res.end));
+                    return Err(ExperimentError::Fault(format!("{} subject {s}: {:?}", sc.id, res.end)));
                 }
                 Ok(TrialResult {
                     scenario: sc.id.clone(),

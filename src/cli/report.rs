@@ -143,7 +143,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: {e}");
-            return Ok(Outcome::SimFault);
+            return Ok(match e {
+                experiment::ExperimentError::Setup(_) => Outcome::Invalid,
+                experiment::ExperimentError::Fault(_) => Outcome::SimFault,
+            });
         }
     };
     if a.json {

@@ -58,6 +58,23 @@ fn train_writes_a_model_that_a_scenario_can_name_and_report_prints_s3s_table() {
     assert_eq!(r.code, 2);
     assert!(r.stderr.contains("no training scenarios"), "{}", r.stderr);
 
+    // A cell that cannot be set up (its model is missing) is invalid input, exit 2.
+    let cells = d.join("cells");
+    std::fs::create_dir_all(&cells).unwrap();
+    std::fs::write(cells.join("es3-c3.yaml"), mine.replace("m.rf", "nope.rf")).unwrap();
+    let r = dyad(&[
+        "report",
+        "conflict",
+        "--dir",
+        cells.to_str().unwrap(),
+        "--subjects",
+        "1",
+        "--repetitions",
+        "1",
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("nope.rf"), "{}", r.stderr);
+
     let r = dyad(&["report", "conflict", "--subjects", "1", "--repetitions", "1"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     for row in ["| ES1 | C1 |", "| ES2 | C3 |", "| ES3 | C2 |", "F_H_AVE: vs C1"] {
