@@ -74,6 +74,15 @@ pub struct World {
     pub object_shape: (SharedShape, Pose),
     /// The obstacles, for clearance.
     pub obstacles: Vec<ObstacleShape>,
+    /// Their world bounding boxes (fixed), which bound the exact queries from below.
+    obstacle_boxes: Vec<rapier3d_f64::parry::bounding_volume::Aabb>,
+}
+
+/// Distance between two boxes (0 when they overlap): a lower bound of the distance between
+/// anything inside them.
+fn box_distance(a: &rapier3d_f64::parry::bounding_volume::Aabb, b: &rapier3d_f64::parry::bounding_volume::Aabb) -> f64 {
+    let gap = (a.mins - b.maxs).max(b.mins - a.maxs).max(V3::ZERO);
+    gap.length()
 }
 
 impl World {
@@ -104,12 +113,14 @@ impl World {
             .mass(ob.mass.value())
             .friction(0.5);
         let (object, object_collider) = physics.insert(body, collider);
+        let obstacle_boxes = obstacles.iter().map(|o| o.shape.compute_aabb(&o.pose)).collect();
         World {
             physics,
             object,
             object_collider,
             object_shape,
             obstacles,
+            obstacle_boxes,
         }
     }
 
@@ -119,12 +130,26 @@ impl World {
     }
 
     /// Signed distance from the object to the nearest obstacle (negative = penetration),
-    /// `+inf` when there are none.
+    /// `+inf` when there are none. Obstacles whose bounding box is farther than the nearest
+    /// distance found so far are skipped (the box distance bounds theirs from below), so
+    /// the result is the same as querying every one.
     pub fn clearance(&self) -> f64 {
         let pose = *self.body().position() * self.object_shape.1;
         let shape = self.object_shape.0.as_ref();
+        let own = shape.compute_aabb(&pose);
         let mut best = f64::INFINITY;
-        for o in &self.obstacles {
+        // The box-nearest obstacle first, so the bound prunes the rest.
+        let first = (0..self.obstacles.len()).min_by(|a, b| {
+            box_distance(&own, &self.obstacle_boxes[*a]).total_cmp(&box_distance(&own, &self.obstacle_boxes[*b]))
+        });
+        let order = first
+            .into_iter()
+            .chain((0..self.obstacles.len()).filter(move |i| Some(*i) != first));
+        for i in order {
+            let (o, b) = (&self.obstacles[i], &self.obstacle_boxes[i]);
+            if box_distance(&own, b) >= best {
+                continue;
+            }
             let d = match rapier3d_f64::parry::query::distance(&pose, shape, &o.pose, o.shape.as_ref()) {
                 Ok(d) => d.distance,
                 Err(_) => continue,

@@ -3,9 +3,9 @@
 //! Baum–Welch over all stored demonstrations (warm-started), Viterbi (batch and online), GMR
 //! on time for the short-term prediction, and the certainty γ the homotopy fusion uses.
 //!
-//! Densities are evaluated in the log domain through a Cholesky factor (nalgebra); the
-//! scaled forward pass subtracts each step's largest log density before exponentiating, so
-//! an observation far from every state does not underflow to a zero normaliser.
+//! Densities are evaluated in the log domain through a Cholesky factor (nalgebra), and so
+//! is the forward–backward pass, so an observation far from every state (or best explained
+//! by a state the chain cannot reach yet) neither underflows nor overflows.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -36,6 +36,9 @@ impl std::fmt::Display for HmmError {
 }
 
 impl std::error::Error for HmmError {}
+
+/// Largest dimension whose Mahalanobis distance is computed without allocating.
+const MAX_STACK_DIM: usize = 32;
 
 /// A Gaussian: mean, covariance and its Cholesky factor.
 #[derive(Clone, Debug)]
@@ -73,8 +76,26 @@ impl Gaussian {
 
     /// Squared Mahalanobis distance of `o`.
     pub fn mahalanobis2(&self, o: &DVector<f64>) -> f64 {
-        let e = o - &self.mu;
-        e.dot(&self.chol.solve(&e))
+        let d = o.len();
+        if d > MAX_STACK_DIM {
+            let e = o - &self.mu;
+            return e.dot(&self.chol.solve(&e));
+        }
+        // eᵀΣ⁻¹e = |L⁻¹e|², by forward substitution on the Cholesky factor in a stack
+        // buffer: this runs for every state at every tick and every EM sample.
+        let l = self.chol.l_dirty();
+        let mut y = [0.0f64; MAX_STACK_DIM];
+        let mut sum = 0.0;
+        for i in 0..d {
+            let mut v = o[i] - self.mu[i];
+            for k in 0..i {
+                v -= l[(i, k)] * y[k];
+            }
+            v /= l[(i, i)];
+            y[i] = v;
+            sum += v * v;
+        }
+        sum
     }
 
     /// log N(o | μ, Σ).
@@ -176,43 +197,73 @@ impl Hmm {
         DVector::from_iterator(self.n(), self.states.iter().map(|g| g.log_pdf(o)))
     }
 
-    /// Scaled forward–backward of one sequence.
+    /// Forward–backward of one sequence in the log domain (log-sum-exp at every step): the
+    /// state that explains an observation best may be one the left-to-right chain cannot be
+    /// in yet, and a scaled linear-domain pass then overflows its backward variables
+    /// (β/ĉ with ĉ ≈ 0), which the shipped maze hit after a plan-initialised demonstration.
     fn posteriors(&self, obs: &[DVector<f64>]) -> Posteriors {
         let (n, tn) = (self.n(), obs.len());
-        let mut alpha: Vec<DVector<f64>> = Vec::with_capacity(tn);
-        let mut bs: Vec<DVector<f64>> = Vec::with_capacity(tn);
-        // b̂_t = b(o_t)·e^{−m_t} (m_t its largest log density) and ĉ_t normalises α̂_t; the
-        // backward pass uses the same b̂ and ĉ, so the e^{−m_t} factors cancel in γ and ξ, and
-        // log P(O|λ) = Σ (ln ĉ_t + m_t).
-        let mut c_hat = Vec::with_capacity(tn);
-        let mut log_likelihood = 0.0;
-        for (t, o) in obs.iter().enumerate() {
-            let lb = self.log_b(o);
-            let m = lb.max();
-            let b = lb.map(|x| (x - m).exp());
-            let mut a_t = if t == 0 {
-                self.pi.component_mul(&b)
-            } else {
-                (self.a.transpose() * &alpha[t - 1]).component_mul(&b)
-            };
-            let c = a_t.sum();
-            a_t /= c;
-            log_likelihood += c.ln() + m;
-            c_hat.push(c);
-            alpha.push(a_t);
-            bs.push(b);
+        let log_a = self.a.map(|x| x.ln());
+        // Zeros of A stay zero, so each state has few predecessors and successors (two in a
+        // left-to-right chain): the sums run over those only.
+        let preds: Vec<Vec<usize>> = (0..n)
+            .map(|j| (0..n).filter(|&i| self.a[(i, j)] > 0.0).collect())
+            .collect();
+        let succs: Vec<Vec<usize>> = (0..n)
+            .map(|i| (0..n).filter(|&j| self.a[(i, j)] > 0.0).collect())
+            .collect();
+        fn lse(xs: impl Iterator<Item = f64> + Clone) -> f64 {
+            let m = xs.clone().fold(f64::NEG_INFINITY, f64::max);
+            if m == f64::NEG_INFINITY {
+                return m;
+            }
+            m + xs.map(|x| (x - m).exp()).sum::<f64>().ln()
         }
-        let mut beta = vec![DVector::from_element(n, 1.0); tn];
+        let lbs: Vec<DVector<f64>> = obs.iter().map(|o| self.log_b(o)).collect();
+        // Normalised log α̂_t (log-sum-exp over states = 0) and the normalisers c_t.
+        let mut la: Vec<DVector<f64>> = Vec::with_capacity(tn);
+        let mut c = Vec::with_capacity(tn);
+        for t in 0..tn {
+            let v = DVector::from_iterator(
+                n,
+                (0..n).map(|j| {
+                    let prior = if t == 0 {
+                        self.pi[j].ln()
+                    } else {
+                        lse(preds[j].iter().map(|&i| la[t - 1][i] + log_a[(i, j)]))
+                    };
+                    prior + lbs[t][j]
+                }),
+            );
+            let ct = lse(v.iter().copied());
+            la.push(v.map(|x| x - ct));
+            c.push(ct);
+        }
+        let log_likelihood = c.iter().sum();
+        let mut lbeta = vec![DVector::zeros(n); tn];
         for t in (0..tn.saturating_sub(1)).rev() {
-            beta[t] = (&self.a * bs[t + 1].component_mul(&beta[t + 1])) / c_hat[t + 1];
+            lbeta[t] = DVector::from_iterator(
+                n,
+                (0..n).map(|i| {
+                    lse(succs[i]
+                        .iter()
+                        .map(|&j| log_a[(i, j)] + lbs[t + 1][j] + lbeta[t + 1][j]))
+                        - c[t + 1]
+                }),
+            );
         }
-        let gamma: Vec<DVector<f64>> = (0..tn).map(|t| alpha[t].component_mul(&beta[t])).collect();
+        let gamma: Vec<DVector<f64>> = (0..tn).map(|t| (&la[t] + &lbeta[t]).map(|x| x.exp())).collect();
         let mut xi_sum = DMatrix::zeros(n, n);
         for t in 0..tn.saturating_sub(1) {
-            let right = bs[t + 1].component_mul(&beta[t + 1]) / c_hat[t + 1];
             for i in 0..n {
-                for j in 0..n {
-                    xi_sum[(i, j)] += alpha[t][i] * self.a[(i, j)] * right[j];
+                if la[t][i] == f64::NEG_INFINITY {
+                    continue;
+                }
+                for &j in &succs[i] {
+                    let l = la[t][i] + log_a[(i, j)] + lbs[t + 1][j] + lbeta[t + 1][j] - c[t + 1];
+                    if l > f64::NEG_INFINITY {
+                        xi_sum[(i, j)] += l.exp();
+                    }
                 }
             }
         }
@@ -263,7 +314,7 @@ impl Hmm {
                 for (o, p) in demos.iter().zip(&posts) {
                     for (t, g) in p.gamma.iter().enumerate() {
                         let e = &o[t] - &mu;
-                        s += (&e * e.transpose()) * g[i];
+                        s.ger(g[i], &e, &e, 1.0);
                     }
                 }
                 s /= occ[i];

@@ -128,6 +128,72 @@ pub struct Plan {
     pub cost: Vec<f64>,
     /// Successor of each ball.
     pub next: Vec<Next>,
+    grid: Grid,
+}
+
+/// A uniform grid over the first two coordinates listing, per cell, the balls whose
+/// projection reaches into it: the balls containing x are among those of x's cell, so the
+/// lookup reads a handful of balls instead of all of them (the budget is 1 µs per tick).
+#[derive(Clone, Debug)]
+struct Grid {
+    lo: [f64; 2],
+    cell: f64,
+    n: [usize; 2],
+    cells: Vec<Vec<u32>>,
+}
+
+/// Cells along the longer side of the grid.
+const GRID_CELLS: f64 = 64.0;
+
+impl Grid {
+    fn new(balls: &[Ball]) -> Grid {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for b in balls {
+            for k in 0..2.min(b.c.len()) {
+                lo[k] = lo[k].min(b.c[k] - b.r);
+                hi[k] = hi[k].max(b.c[k] + b.r);
+            }
+        }
+        if balls.is_empty() || balls[0].c.len() < 2 || !(lo[0].is_finite() && lo[1].is_finite()) {
+            return Grid {
+                lo: [0.0; 2],
+                cell: 1.0,
+                n: [0, 0],
+                cells: Vec::new(),
+            };
+        }
+        let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / GRID_CELLS).max(1e-9);
+        let n = [
+            ((hi[0] - lo[0]) / cell).ceil() as usize + 1,
+            ((hi[1] - lo[1]) / cell).ceil() as usize + 1,
+        ];
+        let mut cells = vec![Vec::new(); n[0] * n[1]];
+        for (i, b) in balls.iter().enumerate() {
+            let a0 = ((b.c[0] - b.r - lo[0]) / cell).floor().max(0.0) as usize;
+            let a1 = ((b.c[0] + b.r - lo[0]) / cell).floor() as usize;
+            let b0 = ((b.c[1] - b.r - lo[1]) / cell).floor().max(0.0) as usize;
+            let b1 = ((b.c[1] + b.r - lo[1]) / cell).floor() as usize;
+            for gx in a0..=a1.min(n[0] - 1) {
+                for gy in b0..=b1.min(n[1] - 1) {
+                    cells[gx * n[1] + gy].push(i as u32);
+                }
+            }
+        }
+        Grid { lo, cell, n, cells }
+    }
+
+    /// The candidate balls at x, or `None` when x lies outside the grid (or the grid is empty).
+    fn at(&self, x: &[f64]) -> Option<&[u32]> {
+        if self.cells.is_empty() || x.len() < 2 {
+            return None;
+        }
+        let gx = ((x[0] - self.lo[0]) / self.cell).floor();
+        let gy = ((x[1] - self.lo[1]) / self.cell).floor();
+        if !(gx >= 0.0 && gy >= 0.0) || gx as usize >= self.n[0] || gy as usize >= self.n[1] {
+            return None;
+        }
+        Some(&self.cells[gx as usize * self.n[1] + gy as usize])
+    }
 }
 
 impl Plan {
@@ -193,25 +259,47 @@ impl Plan {
                 best.1
             })
             .collect();
+        let grid = Grid::new(&balls);
         Ok(Plan {
             balls,
             goal: goal.to_vec(),
             cost,
             next,
+            grid,
         })
+    }
+
+    /// The ball whose plan applies at x: the containing ball of least cost-to-go (ties: the
+    /// smallest index); none where x is uncovered.
+    pub fn locate(&self, x: &[f64]) -> Option<usize> {
+        let mut best: Option<usize> = None;
+        let mut consider = |i: usize| {
+            let b = &self.balls[i];
+            if distance(x, &b.c) < b.r
+                && best.is_none_or(|k| self.cost[i] < self.cost[k] || (self.cost[i] == self.cost[k] && i < k))
+            {
+                best = Some(i);
+            }
+        };
+        match self.grid.at(x) {
+            Some(cands) => cands.iter().for_each(|i| consider(*i as usize)),
+            // Outside the grid no ball contains x; scanning keeps the rule in one place.
+            None => (0..self.balls.len()).for_each(consider),
+        }
+        best
     }
 
     /// The feedback direction k(x) (ALGORITHMS.md §1.3; not normalised; zero at the goal or
     /// where the plan cannot reach it).
     pub fn direction(&self, x: &[f64]) -> Vec<f64> {
+        self.direction_in(self.locate(x), x)
+    }
+
+    /// k(x) when [`Plan::locate`] gave `ball` (callers that also publish the ball look it up
+    /// once).
+    pub fn direction_in(&self, ball: Option<usize>, x: &[f64]) -> Vec<f64> {
         let toward = |p: &[f64]| -> Vec<f64> { p.iter().zip(x).map(|(a, b)| a - b).collect() };
-        let mut best: Option<usize> = None;
-        for (i, b) in self.balls.iter().enumerate() {
-            if distance(x, &b.c) < b.r && best.is_none_or(|k| self.cost[i] < self.cost[k]) {
-                best = Some(i);
-            }
-        }
-        let Some(i) = best else {
+        let Some(i) = ball else {
             // Uncovered: head for the nearest ball.
             let near = (0..self.balls.len()).min_by(|a, b| {
                 let da = distance(x, &self.balls[*a].c) - self.balls[*a].r;
