@@ -9,6 +9,7 @@ mod cli {
     pub mod tidy;
     pub mod trace;
     pub mod train;
+    pub mod trials;
     pub mod util;
     pub mod validate;
 }

@@ -585,6 +585,8 @@ impl Instance {
             duration: sc(&s.duration),
             rate: Some(sc(&s.rate)),
             seed: Some(s.seed),
+            trials: (s.trials.count != 1).then_some(s.trials.count),
+            training_trials: (s.trials.training != 0).then_some(s.trials.training),
             environment: raw::RawEnvironment {
                 gravity: Some(sv(&s.environment.gravity)),
                 obstacles,

@@ -474,6 +474,8 @@ pub struct Scenario {
     pub rate: Num,
     /// Seed of the run's random streams.
     pub seed: u64,
+    /// Trials in sequence (S0's repeated task).
+    pub trials: Trials,
     /// The world.
     pub environment: Environment,
     /// The object.
@@ -486,6 +488,31 @@ pub struct Scenario {
     pub assume: Vec<Property>,
     /// Properties.
     pub properties: Vec<Property>,
+}
+
+/// How often the task is repeated: `training` unassisted trials, then `count` trials under
+/// the controller (S0 §IV: five training trials, then five per condition).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Trials {
+    /// Trials under the controller (≥ 1).
+    pub count: u32,
+    /// Unassisted trials before them.
+    pub training: u32,
+}
+
+impl Trials {
+    /// One trial, no training: an ordinary run.
+    pub const SINGLE: Trials = Trials { count: 1, training: 0 };
+
+    /// All trials.
+    pub fn total(&self) -> u32 {
+        self.count + self.training
+    }
+
+    /// Whether this is more than one ordinary run.
+    pub fn is_multi(&self) -> bool {
+        self.total() > 1
+    }
 }
 
 impl Scenario {

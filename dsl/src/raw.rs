@@ -43,6 +43,14 @@ pub struct RawScenario {
     /// Seed of the run's random streams (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+    /// Trials the dyad repeats the task (default 1); a learning controller keeps what it
+    /// learned from one trial to the next, and every trial is checked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trials: Option<u32>,
+    /// Unassisted training trials before them (default 0): the robot only follows, and the
+    /// human's path in the last one is the reference of `x_RMS` (S0 §IV).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub training_trials: Option<u32>,
     /// The world.
     #[serde(default)]
     pub environment: RawEnvironment,

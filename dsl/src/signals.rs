@@ -203,6 +203,13 @@ pub const SIGNALS: &[SignalSpec] = &[
         "cost-to-go of the SNG ball in use",
     ),
     c(
+        "robot.sng.path_clearance",
+        Scalar,
+        Dim::LENGTH,
+        SNG_USERS,
+        "smallest clearance along the plan's own path from the start (k(x), u_h = 0)",
+    ),
+    c(
         "robot.thmm.certainty",
         Scalar,
         Dim::NONE,

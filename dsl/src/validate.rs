@@ -77,6 +77,8 @@ const fn int(default: f64, lo: f64, hi: f64) -> Field {
 pub const MAX_DURATION_S: f64 = 3600.0;
 /// Largest number of ticks in one run (duration × rate).
 pub const MAX_TICKS: f64 = 4.0e6;
+/// Most trials (training included) one scenario may repeat.
+pub const MAX_TRIALS: u32 = 50;
 /// Largest length of any list in a scenario.
 pub const MAX_LIST: usize = 1000;
 
@@ -736,6 +738,31 @@ pub(crate) fn validate(
         );
     }
 
+    let trials = Trials {
+        count: raw.trials.unwrap_or(1),
+        training: raw.training_trials.unwrap_or(0),
+    };
+    if trials.count == 0 {
+        cx.push(
+            Diagnostic::new(ErrorKind::OutOfRange, cx.span("trials"), "`trials: 0` runs nothing")
+                .expected("at least 1 trial")
+                .help("write `trials: 1` or remove the key"),
+        );
+    } else if trials.total() > MAX_TRIALS {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::Limit,
+                cx.span("trials"),
+                format!(
+                    "{} trials ({} training) are more than the limit of {MAX_TRIALS}",
+                    trials.total(),
+                    trials.training
+                ),
+            )
+            .help("repeat fewer trials"),
+        );
+    }
+
     // Environment.
     let env = &raw.environment;
     let gravity = cx.vec3(
@@ -1112,6 +1139,7 @@ pub(crate) fn validate(
         duration,
         rate,
         seed: raw.seed.unwrap_or(0),
+        trials,
         environment: Environment {
             gravity,
             obstacles,

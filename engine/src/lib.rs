@@ -37,9 +37,11 @@ pub mod plant;
 pub mod record;
 pub mod robots;
 pub mod sensors;
+pub mod session;
 mod sim;
+pub mod study;
 pub mod trace;
 pub mod world;
 
-pub use sim::{RunEnd, RunResult, SetupError, Sim};
+pub use sim::{RunEnd, RunResult, SetupError, Sim, Trial};
 pub use trace::{Layout, Trace};

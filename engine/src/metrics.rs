@@ -10,8 +10,12 @@
 //! S0 (assistance): u_D = mean over the run of the disagreement (−u_h/|u_h|)·u_r when
 //! u_h·u_r < 0 (else 0), with u_h the human force and u_r the robot's command; completion
 //! time = the first time the object is within 3 cm of the final goal; x_RMS = the RMS
-//! distance of the object path to the straight path from the start to the final goal (the
-//! human's reference path; S0 uses the fifth demonstration, which the learning issue adds).
+//! distance of the object path to the human's reference path τ_H over [0, completion] (the
+//! whole run when the goal is not reached): in a multi-trial scenario τ_H is the object's
+//! path in the last training trial (S0's τ_H5, [`metrics_with`]), otherwise the straight
+//! path from the start to the final goal. The path is sampled at 100 Hz for the integral and
+//! the reference thinned to at most 2000 points [DECISION: the measure changes by far less
+//! than its differences between conditions].
 
 use crate::trace::Trace;
 use std::collections::BTreeMap;
@@ -22,6 +26,37 @@ pub const GOAL_TOLERANCE: f64 = 0.03;
 /// The measures of one run, by name (V_AVE, F_H_AVE, P_AVE, TCT, u_D, completion_time,
 /// x_RMS, reached). Units: m/s, N, W, s, N, s, m, 0/1.
 pub fn metrics(trace: &Trace, final_goal: Option<[f64; 3]>) -> BTreeMap<String, f64> {
+    metrics_with(trace, final_goal, None)
+}
+
+/// Distance from p to the polyline `path` (a single point when it has one).
+pub fn distance_to_path(p: [f64; 2], path: &[[f64; 2]]) -> f64 {
+    if path.len() == 1 {
+        return (p[0] - path[0][0]).hypot(p[1] - path[0][1]);
+    }
+    let d2 = path
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let len2 = dx * dx + dy * dy;
+            let s = if len2 > 0.0 {
+                (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (p[0] - a[0] - s * dx).powi(2) + (p[1] - a[1] - s * dy).powi(2)
+        })
+        .fold(f64::INFINITY, f64::min);
+    d2.sqrt()
+}
+
+/// [`metrics`] with x_RMS against `reference` (τ_H) instead of the straight path.
+pub fn metrics_with(
+    trace: &Trace,
+    final_goal: Option<[f64; 3]>,
+    reference: Option<&[[f64; 2]]>,
+) -> BTreeMap<String, f64> {
     let mut m = BTreeMap::new();
     let n = trace.len();
     if n == 0 {
@@ -73,20 +108,23 @@ pub fn metrics(trace: &Trace, final_goal: Option<[f64; 3]>) -> BTreeMap<String, 
             "completion_time".into(),
             first.map_or(f64::NAN, |k| k as f64 * trace.dt),
         );
-        let (sx, sy) = (px[0], py[0]);
-        let (dx, dy) = (g[0] - sx, g[1] - sy);
-        let len2 = dx * dx + dy * dy;
-        let ms = (0..n)
-            .map(|k| {
-                let s = if len2 > 0.0 {
-                    (((px[k] - sx) * dx + (py[k] - sy) * dy) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                (px[k] - sx - s * dx).powi(2) + (py[k] - sy - s * dy).powi(2)
-            })
+        let path: Vec<[f64; 2]> = match reference {
+            Some(r) if !r.is_empty() => {
+                let step = r.len().div_ceil(2000).max(1);
+                let mut p: Vec<[f64; 2]> = r.iter().step_by(step).copied().collect();
+                p.push(r[r.len() - 1]);
+                p
+            }
+            _ => vec![[px[0], py[0]], [g[0], g[1]]],
+        };
+        let end = first.unwrap_or(n - 1);
+        let stride = ((0.01 / trace.dt).round() as usize).max(1);
+        let ks: Vec<usize> = (0..=end).step_by(stride).collect();
+        let ms = ks
+            .iter()
+            .map(|&k| distance_to_path([px[k], py[k]], &path).powi(2))
             .sum::<f64>()
-            / n as f64;
+            / ks.len() as f64;
         m.insert("x_RMS".into(), ms.sqrt());
     }
     m

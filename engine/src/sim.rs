@@ -13,7 +13,7 @@
 //! penetrating an obstacle by more than 5 cm — ends the run with [`RunEnd::Fault`] naming
 //! the signal, the tick and the time; the trace up to that tick is kept.
 
-use crate::controllers::{self, Controller, Observation};
+use crate::controllers::{self, Controller, Memory, Observation};
 use crate::coupling::{BodyState, Coupling, Payload};
 use crate::humans::IntentDriven;
 use crate::math::{V3, quat_from_rpy, rpy_from_quat, v3};
@@ -31,6 +31,41 @@ use rand_chacha::ChaCha8Rng;
 pub const MAX_SPEED: f64 = 50.0;
 /// Deepest penetration before the run is called diverged (m).
 pub const MAX_PENETRATION: f64 = 0.05;
+
+/// Which trial of a scenario a run is (1-based; `training` trials come first, unassisted).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Trial {
+    /// 1-based index among all trials, training included.
+    pub index: u32,
+    /// Whether the controller acts (false: a training trial, the robot follows).
+    pub assisted: bool,
+}
+
+impl Trial {
+    /// The only trial of an ordinary scenario.
+    pub const FIRST: Trial = Trial {
+        index: 1,
+        assisted: true,
+    };
+
+    /// Trial `index` (1-based) of an instance.
+    pub fn of(inst: &Instance, index: u32) -> Trial {
+        Trial {
+            index,
+            assisted: index > inst.trials.training,
+        }
+    }
+
+    /// The name of a random stream in this trial: the first trial keeps the stream's own name
+    /// (so single-trial runs are as before), later ones append `#k`.
+    pub fn stream(&self, name: &str) -> String {
+        if self.index <= 1 {
+            name.to_string()
+        } else {
+            format!("{name}#{}", self.index)
+        }
+    }
+}
 
 /// Why an instance cannot be simulated by this build.
 #[derive(Clone, Debug, PartialEq)]
@@ -137,11 +172,23 @@ fn write3(row: &mut [f64], i: usize, v: V3) {
 
 impl Sim {
     /// Builds the world of an instance, or explains why this build cannot run it.
+    /// For a multi-trial instance this is its first trial (a training trial, when it has
+    /// some, runs the passive follower); [`Sim::trial`] with [`Trial::FIRST`] builds the
+    /// controller itself, which is how setup errors are found before a session starts.
     pub fn new(inst: &Instance) -> Result<Sim, SetupError> {
+        Sim::trial(inst, &Trial::of(inst, 1), Memory::default())
+    }
+
+    /// Builds trial `trial` of a multi-trial instance, its controller starting from `memory`
+    /// (what the earlier trials taught it). The human's noise has a stream per trial, so the
+    /// same person repeats the task without repeating it exactly; trial 1 of a scenario
+    /// without training trials is [`Sim::new`].
+    pub fn trial(inst: &Instance, trial: &Trial, memory: Memory) -> Result<Sim, SetupError> {
         let fail = |message: String, span: Span| SetupError { message, span };
         let dt = 1.0 / inst.rate.value();
         let layout = Layout::for_instance(inst);
-        let controller = controllers::build(inst, &layout).map_err(|m| fail(m, inst.robot.controller_span))?;
+        let controller = controllers::build(inst, &layout, memory, trial.assisted)
+            .map_err(|m| fail(m, inst.robot.controller_span))?;
         let human = IntentDriven::new(inst, &layout, dt).map_err(|m| fail(m, inst.human.intent[0].span))?;
         let world = World::new(inst, dt);
         let start = world.clearance();
@@ -236,7 +283,7 @@ impl Sim {
         let mut roles: Vec<(f64, Role)> = inst.robot.roles.iter().map(|r| (r.at.value(), r.role)).collect();
         roles.sort_by(|a, b| a.0.total_cmp(&b.0));
         Ok(Sim {
-            rng: dyad_dsl::instance::param_rng(inst.seed, "partners.human"),
+            rng: dyad_dsl::instance::param_rng(inst.seed, &trial.stream("partners.human")),
             layout,
             world,
             robot,
@@ -275,6 +322,17 @@ impl Sim {
     /// Runs every tick, handing each recorded row to `sink` as it is produced (the MCAP
     /// recorder), and returns the trace.
     pub fn run_with(mut self, sink: &mut dyn FnMut(u64, &[f64])) -> RunResult {
+        self.run_loop(sink)
+    }
+
+    /// Runs the trial and returns its trace and what the controller learned in it.
+    pub fn run_trial(mut self, sink: &mut dyn FnMut(u64, &[f64])) -> (RunResult, Memory) {
+        let r = self.run_loop(sink);
+        let m = self.controller.end_trial();
+        (r, m)
+    }
+
+    fn run_loop(&mut self, sink: &mut dyn FnMut(u64, &[f64])) -> RunResult {
         let n = self.ticks;
         let mut trace = Trace::new(self.layout.clone(), self.dt, n as usize + 1);
         let mut row = vec![0.0; self.layout.width()];
@@ -420,7 +478,7 @@ impl Sim {
         }
     }
 
-    fn fault(self, trace: Trace, tick: u64, t: f64, what: String) -> RunResult {
+    fn fault(&self, trace: Trace, tick: u64, t: f64, what: String) -> RunResult {
         RunResult {
             trace,
             end: RunEnd::Fault { tick, t, what },

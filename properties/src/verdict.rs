@@ -58,6 +58,35 @@ pub struct Report {
 }
 
 impl Report {
+    /// The verdicts of several runs of one instance (the trials of a multi-trial scenario)
+    /// as one: each assumption and property by its worst run (smallest robustness; the
+    /// earliest of equals), so it holds only if it held in every run. `None` for no runs.
+    pub fn worst(reports: &[Report]) -> Option<Report> {
+        let first = reports.first()?;
+        let pick = |get: fn(&Report) -> &Vec<Verdict>| -> Vec<Verdict> {
+            (0..get(first).len())
+                .map(|i| {
+                    reports
+                        .iter()
+                        .filter_map(|r| get(r).get(i))
+                        .fold(None::<&Verdict>, |best, v| match best {
+                            Some(b) if (b.holds && !v.holds) || (b.holds == v.holds && v.robustness < b.robustness) => {
+                                Some(v)
+                            }
+                            None => Some(v),
+                            keep => keep,
+                        })
+                        .cloned()
+                        .unwrap_or_else(|| get(first)[i].clone())
+                })
+                .collect()
+        };
+        Some(Report {
+            assumptions: pick(|r| &r.assumptions),
+            properties: pick(|r| &r.properties),
+        })
+    }
+
     /// Discarded if an assumption broke, else violated if a property did, else holds.
     pub fn outcome(&self) -> Outcome {
         if self.assumptions.iter().any(|v| !v.holds) {

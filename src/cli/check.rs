@@ -153,8 +153,28 @@ pub(crate) fn check_one(
     reporter.done();
     let mut checked = checked.map_err(|e| e.to_string())?;
     let record = |inst: &dyad_dsl::Instance, path: &Path| -> Result<(), String> {
+        if inst.trials.is_multi() {
+            // The first assisted trial that breaks a property is the counterexample's trace.
+            let mut session = dyad_engine::session::Session::new(inst);
+            let mut k = 1;
+            while let Some(next) = session.run_next(&mut |_, _| {}) {
+                let run = next.map_err(|e| e.message)?;
+                let bad = run.trial.assisted
+                    && (!run.result.end.is_completed()
+                        || dyad_properties::check(inst, &run.result.trace)
+                            .map(|r| r.outcome() == dyad_properties::Outcome::Violated)
+                            .unwrap_or(true));
+                if bad {
+                    k = run.trial.index;
+                    break;
+                }
+            }
+            let mut session = dyad_engine::session::Session::new(inst);
+            session.skip_to(k)?;
+            return exec::record_file(inst, exec::next_trial(&mut session), path, k).map(|_| ());
+        }
         let sim = dyad_engine::Sim::new(inst).map_err(|e| e.message)?;
-        exec::record_file(inst, sim, path).map(|_| ())
+        exec::record_file(inst, exec::single(sim), path, 1).map(|_| ())
     };
     if !checked.result.counterexamples.is_empty() {
         files::write(out, &mut checked.result, &checked.instances, &record)?;

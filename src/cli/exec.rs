@@ -2,6 +2,7 @@
 
 use dyad_dsl::Instance;
 use dyad_engine::record::{Build, Recorder, RunSummary, VerdictRecord};
+use dyad_engine::session::Session;
 use dyad_engine::{RunEnd, RunResult, Sim};
 use dyad_properties::Report;
 
@@ -58,9 +59,26 @@ fn summarize(result: &RunResult, report: &Report) -> (RunSummary, Vec<VerdictRec
     (summary, verdicts)
 }
 
-/// Runs a built simulation of `inst` and checks it, handing every row to `sink`.
-pub(crate) fn execute(inst: &Instance, sim: Sim, sink: &mut dyn FnMut(u64, &[f64])) -> Result<Executed, String> {
-    let result = sim.run_with(sink);
+/// A run waiting for its per-tick sink (a built simulation, or the next trial of a session).
+pub(crate) type Run<'a> = Box<dyn FnOnce(&mut dyn FnMut(u64, &[f64])) -> Result<RunResult, String> + 'a>;
+
+/// The run of a built simulation.
+pub(crate) fn single(sim: Sim) -> Run<'static> {
+    Box::new(move |sink| Ok(sim.run_with(sink)))
+}
+
+/// The next trial of a session.
+pub(crate) fn next_trial<'a, 'b>(session: &'a mut Session<'b>) -> Run<'a> {
+    Box::new(move |sink| match session.run_next(sink) {
+        Some(Ok(t)) => Ok(t.result),
+        Some(Err(e)) => Err(e.message),
+        None => Err("no trial left to run".into()),
+    })
+}
+
+/// Runs `run` and checks it against `inst`, handing every row to `sink`.
+pub(crate) fn execute(inst: &Instance, run: Run<'_>, sink: &mut dyn FnMut(u64, &[f64])) -> Result<Executed, String> {
+    let result = run(sink)?;
     let report = dyad_properties::check(inst, &result.trace).map_err(|e| e.to_string())?;
     let (summary, verdicts) = summarize(&result, &report);
     Ok(Executed {
@@ -76,14 +94,21 @@ pub(crate) fn end_ns(inst: &Instance, result: &RunResult) -> u64 {
     result.trace.len().saturating_sub(1) as u64 * inst.dt_ns()
 }
 
-/// Simulates, checks and records an instance into an in-memory MCAP file.
-pub(crate) fn record_in_memory(inst: &Instance) -> Result<(Executed, Vec<u8>), String> {
+/// Simulates, checks and records trial `trial` of an instance (1 for an ordinary scenario)
+/// into an in-memory MCAP file; the trials before it are simulated first, unrecorded.
+pub(crate) fn record_in_memory(inst: &Instance, trial: u32) -> Result<(Executed, Vec<u8>), String> {
     let layout = dyad_engine::Layout::for_instance(inst);
-    let mut rec =
-        Recorder::new(std::io::Cursor::new(Vec::new()), inst, &layout, &build()).map_err(|e| e.to_string())?;
-    let sim = Sim::new(inst).map_err(|e| e.message)?;
+    let mut rec = Recorder::for_trial(std::io::Cursor::new(Vec::new()), inst, &layout, &build(), trial)
+        .map_err(|e| e.to_string())?;
+    let mut session = Session::new(inst);
+    let run: Run<'_> = if inst.trials.is_multi() {
+        session.skip_to(trial)?;
+        next_trial(&mut session)
+    } else {
+        single(Sim::new(inst).map_err(|e| e.message)?)
+    };
     let mut err = None;
-    let ex = execute(inst, sim, &mut |k, row| {
+    let ex = execute(inst, run, &mut |k, row| {
         if err.is_none()
             && let Err(e) = rec.tick(k, row)
         {
@@ -100,29 +125,37 @@ pub(crate) fn record_in_memory(inst: &Instance) -> Result<(Executed, Vec<u8>), S
     Ok((ex, bytes))
 }
 
-/// Simulates, checks and records an instance to `path` (through `path.tmp`).
-pub(crate) fn record_file(inst: &Instance, sim: Sim, path: &std::path::Path) -> Result<Executed, String> {
+/// Simulates, checks and records a run (trial `trial`) of an instance to `path` (through
+/// `path.tmp`).
+pub(crate) fn record_file(
+    inst: &Instance,
+    run: Run<'_>,
+    path: &std::path::Path,
+    trial: u32,
+) -> Result<Executed, String> {
     let layout = dyad_engine::Layout::for_instance(inst);
     let mut out = None;
     let recorded =
-        dyad_engine::record::record_to_file(path, inst, &layout, &build(), |sink| match execute(inst, sim, sink) {
-            Ok(ex) => {
-                let r = (ex.summary.clone(), ex.verdicts.clone(), end_ns(inst, &ex.result));
-                out = Some(ex);
-                r
-            }
-            Err(e) => {
-                out = None;
-                (
-                    RunSummary {
-                        outcome: format!("error: {e}"),
-                        ticks: 0,
-                        failed: vec![],
-                        first_failure_ns: None,
-                    },
-                    vec![],
-                    0,
-                )
+        dyad_engine::record::record_trial_to_file(path, inst, &layout, &build(), trial, |sink| {
+            match execute(inst, run, sink) {
+                Ok(ex) => {
+                    let r = (ex.summary.clone(), ex.verdicts.clone(), end_ns(inst, &ex.result));
+                    out = Some(ex);
+                    r
+                }
+                Err(e) => {
+                    out = None;
+                    (
+                        RunSummary {
+                            outcome: format!("error: {e}"),
+                            ticks: 0,
+                            failed: vec![],
+                            first_failure_ns: None,
+                        },
+                        vec![],
+                        0,
+                    )
+                }
             }
         });
     match (recorded, out) {

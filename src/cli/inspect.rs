@@ -68,6 +68,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             run.get("scenario_id").map_or("?", |s| s),
             run.get("seed").map_or("?", |s| s)
         );
+        if let (Some(k), Some(n)) = (run.get("trial"), run.get("trials")) {
+            println!("trial     {k} of {n}");
+        }
         println!(
             "recorded  by dyad {} ({})",
             run.get("dyad_version").map_or("?", |s| s),

@@ -15,6 +15,7 @@ mod robot;
 mod run;
 mod schema;
 mod train;
+mod trials;
 mod validate;
 
 /// How a command ended (DESIGN.md "Results and exit codes").

@@ -82,7 +82,21 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             here.version, here.commit
         ));
     }
-    let (_, replayed) = match exec::record_in_memory(&inst) {
+    let trial: u32 = match run.get("trial").map(|t| t.parse::<u32>()) {
+        None => 1,
+        Some(Ok(k)) if k >= 1 && k <= inst.trials.total() => k,
+        Some(_) => {
+            return bad(
+                args.json,
+                format!(
+                    "`dyad.run` names trial {} but the instance has {} trials",
+                    run.get("trial").map_or("", |s| s),
+                    inst.trials.total()
+                ),
+            );
+        }
+    };
+    let (_, replayed) = match exec::record_in_memory(&inst, trial) {
         Ok(r) => r,
         Err(e) => return bad(args.json, format!("cannot re-simulate the attached instance: {e}")),
     };

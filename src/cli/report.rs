@@ -1,8 +1,11 @@
 //! `dyad report conflict`: S3's evaluation (C1–C3 × ES1–ES3 × simulated subjects) as the
 //! table the README shows, with S3's summary percentages beside the simulated ones.
+//! `dyad report maze`: S0's study (conditions a–e × simulated participants × five assisted
+//! trials) as the README's table, per trial as S0's Figure 9 plots it.
 
 use super::Outcome;
 use dyad_engine::experiment::{self, TrialResult, mean_sem};
+use dyad_engine::study as experiment_s0;
 use std::path::PathBuf;
 
 /// Arguments of `dyad report`.
@@ -18,6 +21,151 @@ pub struct Args {
 pub enum ReportCommand {
     /// S3: conditions C1–C3 × scenarios ES1–ES3 (`es<k>-c<j>.yaml`) over simulated subjects.
     Conflict(ConflictArgs),
+    /// S0: the maze under conditions a)–e) (`sng`, `thmm`, `plan-init`, `homotopy`, `mcdm`
+    /// .yaml) over simulated participants, per assisted trial.
+    Maze(MazeArgs),
+}
+
+/// Options of `dyad report maze`.
+#[derive(clap::Args, Debug)]
+pub struct MazeArgs {
+    /// Folder holding the condition files.
+    #[arg(long, default_value = "scenarios/maze")]
+    pub dir: PathBuf,
+    /// Simulated participants (S0: 7).
+    #[arg(long, default_value_t = 7)]
+    pub subjects: usize,
+    /// Seed of the participants' draws.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Worker threads.
+    #[arg(long, default_value_t = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))]
+    pub jobs: usize,
+    /// Print every trial as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// S0's conditions in its order, with its letters.
+const CONDITIONS: [(&str, &str); 5] = [
+    ("sng", "a) planning"),
+    ("thmm", "b) learning"),
+    ("plan-init", "c) plan-initialised learning"),
+    ("homotopy", "d) homotopy"),
+    ("mcdm", "e) MCDM"),
+];
+
+/// The maze report as Markdown: per condition and assisted trial, the mean of x_RMS, u_D and
+/// completion time over the participants (completion over those who reached the goal).
+pub fn maze_table(trials: &[experiment_s0::StudyTrial], subjects: usize) -> String {
+    let mut s = format!(
+        "{subjects} simulated participants, mean ± s.e.m. per assisted trial (after 5 unassisted training trials); completion time over the trials that reached the goal, with their count\n\n"
+    );
+    let n = trials.iter().map(|t| t.trial).max().unwrap_or(0);
+    for (measure, unit) in [("x_RMS", "mm"), ("u_D", "N"), ("completion time", "s")] {
+        s.push_str(&format!("**{measure} ({unit})**\n\n| condition |"));
+        for k in 1..=n {
+            s.push_str(&format!(" trial {k} |"));
+        }
+        s.push_str("\n|---|");
+        for _ in 1..=n {
+            s.push_str("---:|");
+        }
+        s.push('\n');
+        for (kind, label) in CONDITIONS {
+            if !trials.iter().any(|t| t.condition == kind) {
+                continue;
+            }
+            s.push_str(&format!("| {label} |"));
+            for k in 1..=n {
+                let mine: Vec<&experiment_s0::StudyTrial> =
+                    trials.iter().filter(|t| t.condition == kind && t.trial == k).collect();
+                let cell = match measure {
+                    "x_RMS" => {
+                        let (m, e) = mean_sem(&mine.iter().map(|t| 1000.0 * t.x_rms).collect::<Vec<_>>());
+                        format!("{m:.1} ± {e:.1}")
+                    }
+                    "u_D" => {
+                        let (m, e) = mean_sem(&mine.iter().map(|t| t.u_d).collect::<Vec<_>>());
+                        format!("{m:.2} ± {e:.2}")
+                    }
+                    _ => {
+                        let done: Vec<f64> = mine.iter().filter_map(|t| t.completion_s).collect();
+                        if done.is_empty() {
+                            format!("never (0/{})", mine.len())
+                        } else {
+                            let (m, e) = mean_sem(&done);
+                            format!("{m:.2} ± {e:.2} ({}/{})", done.len(), mine.len())
+                        }
+                    }
+                };
+                s.push_str(&format!(" {cell} |"));
+            }
+            s.push('\n');
+        }
+        s.push('\n');
+    }
+    let broke: Vec<String> = CONDITIONS
+        .iter()
+        .map(|(kind, label)| {
+            let mine: Vec<&experiment_s0::StudyTrial> = trials.iter().filter(|t| t.condition == *kind).collect();
+            let bad = mine.iter().filter(|t| !t.properties_hold).count();
+            format!("{label} {bad}/{}", mine.len())
+        })
+        .collect();
+    s.push_str(&format!(
+        "Trials breaking a property of their file: {}\n",
+        broke.join(", ")
+    ));
+    s
+}
+
+fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
+    let mut scenarios = Vec::new();
+    for (kind, _) in CONDITIONS {
+        let f = a.dir.join(format!("{kind}.yaml"));
+        if !f.exists() {
+            continue;
+        }
+        match dyad_dsl::load_file(&f) {
+            Ok(l) => scenarios.push(l.scenario),
+            Err(e) => {
+                super::report_load_error(&e);
+                return Ok(Outcome::Invalid);
+            }
+        }
+    }
+    if scenarios.is_empty() {
+        eprintln!("error: no sng/thmm/plan-init/homotopy/mcdm.yaml in {}", a.dir.display());
+        return Ok(Outcome::Invalid);
+    }
+    if a.subjects == 0 {
+        eprintln!("error: --subjects must be at least 1");
+        return Ok(Outcome::Invalid);
+    }
+    eprintln!(
+        "simulating {} sessions ({} conditions × {} participants, {} trials each)…",
+        scenarios.len() * a.subjects,
+        scenarios.len(),
+        a.subjects,
+        scenarios[0].trials.total()
+    );
+    let check = |inst: &dyad_dsl::Instance, trace: &dyad_engine::Trace| {
+        dyad_properties::check(inst, trace).is_ok_and(|r| r.properties.iter().all(|v| v.holds))
+    };
+    let trials = match experiment_s0::run(&scenarios, a.subjects, a.seed, a.jobs, &check) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return Ok(Outcome::SimFault);
+        }
+    };
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&trials)?);
+    } else {
+        print!("{}", maze_table(&trials, a.subjects));
+    }
+    Ok(Outcome::Ok)
 }
 
 /// Options of `dyad report conflict`.
@@ -103,7 +251,10 @@ pub fn table(trials: &[TrialResult], ids: &[String], subjects: usize, repetition
 
 /// Runs `dyad report`.
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let ReportCommand::Conflict(a) = args.command;
+    let a = match args.command {
+        ReportCommand::Conflict(a) => a,
+        ReportCommand::Maze(m) => return run_maze(m),
+    };
     let mut scenarios = Vec::new();
     for f in dyad_dsl::load::scenario_files(&a.dir) {
         let name = f

@@ -41,17 +41,26 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         report_load_error(&dyad_dsl::Error::single(loaded.sources.clone(), d));
         return Ok(Outcome::Invalid);
     }
-    let sim = match dyad_engine::Sim::new(&inst) {
+    let setup = dyad_engine::Sim::trial(
+        &inst,
+        &dyad_engine::Trial::FIRST,
+        dyad_engine::controllers::Memory::default(),
+    );
+    let sim = match setup {
         Ok(s) => s,
         Err(e) => {
             report_setup_error(&loaded, &e);
             return Ok(Outcome::Invalid);
         }
     };
+    if inst.trials.is_multi() {
+        drop(sim);
+        return super::trials::run(&args, &loaded, &inst);
+    }
     let start = Instant::now();
     let executed: Result<Executed, String> = match &args.record {
-        None => exec::execute(&inst, sim, &mut |_, _| {}),
-        Some(path) => exec::record_file(&inst, sim, path),
+        None => exec::execute(&inst, exec::single(sim), &mut |_, _| {}),
+        Some(path) => exec::record_file(&inst, exec::single(sim), path, 1),
     };
     let ex = match executed {
         Ok(ex) => ex,
@@ -110,14 +119,6 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         if let Some(p) = &args.record {
             println!("trace     {}", p.display());
         }
-        let unit = |k: &str| match k {
-            "V_AVE" => "m/s",
-            "F_H_AVE" | "u_D" => "N",
-            "P_AVE" => "W",
-            "TCT" | "completion_time" => "s",
-            "x_RMS" => "m",
-            _ => "",
-        };
         for (k, v) in &metrics {
             println!("  {k:<16} {v:>10.4} {}", unit(k));
         }
@@ -151,7 +152,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     Ok(outcome)
 }
 
-fn num(v: f64) -> serde_json::Value {
+pub(crate) fn num(v: f64) -> serde_json::Value {
     if v.is_finite() {
         serde_json::json!(v)
     } else {
@@ -159,7 +160,7 @@ fn num(v: f64) -> serde_json::Value {
     }
 }
 
-fn verdict_json(kind: &str, v: &dyad_properties::Verdict) -> serde_json::Value {
+pub(crate) fn verdict_json(kind: &str, v: &dyad_properties::Verdict) -> serde_json::Value {
     serde_json::json!({
         "name": v.name,
         "kind": kind,
@@ -170,4 +171,16 @@ fn verdict_json(kind: &str, v: &dyad_properties::Verdict) -> serde_json::Value {
         "window_cut": v.window_cut,
         "latency_s": v.latency_s.map(num),
     })
+}
+
+/// The unit of a metric, for printing.
+pub(crate) fn unit(k: &str) -> &'static str {
+    match k {
+        "V_AVE" => "m/s",
+        "F_H_AVE" | "u_D" => "N",
+        "P_AVE" => "W",
+        "TCT" | "completion_time" => "s",
+        "x_RMS" => "m",
+        _ => "",
+    }
 }

@@ -35,15 +35,26 @@ fn run_prints_metrics_and_json_with_the_documented_fields() {
 }
 
 #[test]
-fn a_controller_this_build_lacks_is_refused_with_exit_2_and_a_position() {
+fn a_planner_without_walls_to_sample_is_refused_with_exit_2_and_a_position() {
+    // The SNG planner samples the obstacles' bounding box: with no obstacles there is no box.
     let d = super::util::tmp("lacks");
     let text = std::fs::read_to_string(super::util::repo().join("scenarios/conflict/es1-c1.yaml")).unwrap();
-    let f = d.join("es1-thmm.yaml");
-    std::fs::write(&f, text.replace("{ kind: passive }", "{ kind: thmm }")).unwrap();
+    let f = d.join("es1-sng.yaml");
+    let text = text
+        .replace("{ kind: passive }", "{ kind: sng, goal: B }")
+        .replace(
+            "  obstacles:\n    - { name: table, box: [1.2 m, 1.4 m, 0.05 m], at: [0.35 m, 0, -0.025 m] }\n",
+            "",
+        )
+        .replace(
+            "  - { name: collision-free, formula: \"always clearance(object) > 0 m\" }\n",
+            "",
+        );
+    std::fs::write(&f, text).unwrap();
     let r = dyad(&["run", f.to_str().unwrap()]);
     assert_eq!(r.code, 2, "{}", r.stderr);
-    assert!(r.stderr.contains("es1-thmm.yaml:"), "{}", r.stderr);
-    assert!(r.stderr.contains("thmm"), "{}", r.stderr);
+    assert!(r.stderr.contains("es1-sng.yaml:"), "{}", r.stderr);
+    assert!(r.stderr.contains("no obstacles"), "{}", r.stderr);
 }
 
 #[test]

@@ -16,6 +16,25 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         if r.code == 2 {
             continue; // refused by this build (its header says so; see scenarios.rs)
         }
+        // A multi-trial scenario records one file per trial. Replaying trial k re-runs the
+        // k − 1 before it, so one file replays trial 7 (the second assisted trial of the
+        // maze, the first whose controller starts from a learned model) and the others the
+        // first assisted one.
+        let multi = dyad::dsl::load_file(&super::util::repo().join(&f))
+            .unwrap()
+            .scenario
+            .trials
+            .is_multi();
+        let out = if multi {
+            for k in 1..=10 {
+                let p = d.join(format!("{}.trial-{k:02}.mcap", f.replace('/', "_")));
+                assert!(p.exists(), "{f}: no {}", p.display());
+            }
+            let k = if f.ends_with("mcdm.yaml") { 7 } else { 6 };
+            d.join(format!("{}.trial-{k:02}.mcap", f.replace('/', "_")))
+        } else {
+            out
+        };
         assert!(out.exists(), "{f}: {}", r.stderr);
         let p = dyad(&["replay", out.to_str().unwrap(), "--json"]);
         assert_eq!(p.code, 0, "{f}: {}{}", p.stdout, p.stderr);
@@ -29,7 +48,10 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         );
         replayed += 1;
     }
-    assert_eq!(replayed, 26, "C1-C3 for ES1-ES3, the planted family, TS1-TS16");
+    assert_eq!(
+        replayed, 31,
+        "C1-C3 for ES1-ES3, the planted family, TS1-TS16, the five maze conditions"
+    );
 }
 
 #[test]

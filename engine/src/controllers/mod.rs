@@ -7,12 +7,18 @@
 //! admittance: u_r = F). Scripted `roles:` override the role the controller would choose.
 //!
 //! Registry (alphabetical): [`apf`] (S3 C2), [`resolver`] (`conflict-resolver`, S3 C3),
-//! [`passive`] (S3 C1). The S0 planners and learners are kinds of the scenario language that
-//! this build refuses to run with a clear error, until their modules land.
+//! [`passive`] (S3 C1), [`s0`] (`sng`, `thmm`, `plan-init`, `homotopy`, `mcdm`: S0 a–e).
+//!
+//! A controller may learn: it starts a trial from a [`Memory`] and hands the updated one back
+//! at [`Controller::end_trial`], which is how a multi-trial scenario carries the learner from
+//! one trial to the next (`crate::session`).
 
 pub mod apf;
 pub mod passive;
 pub mod resolver;
+pub mod s0;
+
+pub use s0::Memory;
 
 use crate::math::V3;
 use crate::trace::Layout;
@@ -62,10 +68,26 @@ pub trait Controller {
     fn step(&mut self, obs: &Observation) -> Command;
     /// Writes the controller's own signals (`robot.<controller>.*`) into the row.
     fn publish(&self, row: &mut [f64]);
+    /// The end of a trial: what the controller learned, for the next one (nothing, unless it
+    /// learns).
+    fn end_trial(&mut self) -> Memory {
+        Memory::default()
+    }
 }
 
-/// Builds the controller of an instance, or says why this build cannot.
-pub fn build(inst: &Instance, layout: &Layout) -> Result<Box<dyn Controller>, String> {
+/// Builds the controller of an instance, or says why this build cannot. `memory` is what
+/// earlier trials taught a learning controller; `assisted: false` (a training trial) runs it
+/// only to publish its signals while the robot follows ([`passive::Unassisted`]).
+pub fn build(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -> Result<Box<dyn Controller>, String> {
+    let own = build_own(inst, layout, memory)?;
+    Ok(if assisted {
+        own
+    } else {
+        Box::new(passive::Unassisted(own))
+    })
+}
+
+fn build_own(inst: &Instance, layout: &Layout, memory: Memory) -> Result<Box<dyn Controller>, String> {
     match &inst.robot.controller {
         Spec::Passive => Ok(Box::new(passive::Passive)),
         Spec::Apf(p) => Ok(Box::new(apf::Apf::new(inst, p, layout)?)),
@@ -77,9 +99,8 @@ pub fn build(inst: &Instance, layout: &Layout) -> Result<Box<dyn Controller>, St
             .map_err(|e| e.0)?;
             Ok(Box::new(resolver::ConflictResolver::new(inst, p, forest, layout)?))
         }
-        other => Err(format!(
-            "controller `{}` is part of the scenario language but not implemented in this build of the engine",
-            other.kind()
-        )),
+        Spec::Sng(_) | Spec::Thmm(_) | Spec::PlanInit(_) | Spec::Homotopy(_) | Spec::Mcdm(_) => {
+            Ok(Box::new(s0::S0::new(inst, layout, memory)?))
+        }
     }
 }

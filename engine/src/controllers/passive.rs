@@ -22,3 +22,18 @@ impl Controller for Passive {
 
     fn publish(&self, _row: &mut [f64]) {}
 }
+
+/// A training trial: the scenario's controller runs and publishes its signals (so a formula
+/// over them reads the same in every trial), but the robot only follows and learns nothing.
+pub struct Unassisted(pub Box<dyn Controller>);
+
+impl Controller for Unassisted {
+    fn step(&mut self, obs: &Observation) -> Command {
+        let _ = self.0.step(obs);
+        Passive.step(obs)
+    }
+
+    fn publish(&self, row: &mut [f64]) {
+        self.0.publish(row);
+    }
+}

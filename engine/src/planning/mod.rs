@@ -1,8 +1,8 @@
 //! Feedback motion planning (S0 §II-B): [`sng`], the sampling-based neighborhood graph, on
 //! the free-space distance oracles of [`cspace`] (parry queries on a scenario's obstacles).
 //!
-//! [`cache`] keeps built covers on disk. The 6-D pose oracle and the `sng` controller that uses the plan
-//! are the next steps of the S0 issue.
+//! [`cache`] keeps built covers on disk. The controllers that use a plan are in
+//! `crate::controllers::s0`; the 6-D pose oracle (S0's door passage) is not built yet.
 
 pub mod cache;
 pub mod cspace;

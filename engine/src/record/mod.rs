@@ -180,6 +180,19 @@ impl<W: Write + Seek> Recorder<W> {
     /// Starts a recording of `inst` whose run has `layout`: writes `dyad.run`, the
     /// `instance.yaml` attachment, the schemas and the channels.
     pub fn new(w: W, inst: &Instance, layout: &Layout, build: &Build) -> Result<Recorder<W>, RecordError> {
+        Recorder::for_trial(w, inst, layout, build, 1)
+    }
+
+    /// [`Recorder::new`] for trial `trial` (1-based) of a multi-trial instance: `dyad.run`
+    /// then also says `trial` and `trials` (a single-trial recording does not, so its bytes
+    /// are what they were before multi-trial scenarios existed).
+    pub fn for_trial(
+        w: W,
+        inst: &Instance,
+        layout: &Layout,
+        build: &Build,
+        trial: u32,
+    ) -> Result<Recorder<W>, RecordError> {
         let mut writer = write_options().create(w)?;
         let yaml = inst.to_yaml();
         let dt_ns = inst.dt_ns();
@@ -192,6 +205,10 @@ impl<W: Write + Seek> Recorder<W> {
         meta.insert("git_commit".to_string(), build.commit.clone());
         meta.insert("rate_hz".to_string(), format!("{}", inst.rate.value()));
         meta.insert("dt_ns".to_string(), dt_ns.to_string());
+        if inst.trials.is_multi() {
+            meta.insert("trial".to_string(), trial.to_string());
+            meta.insert("trials".to_string(), inst.trials.total().to_string());
+        }
         meta.insert("mcap_crate".to_string(), mcap::VERSION.to_string());
         meta.insert(
             "sim_engine".to_string(),
@@ -665,9 +682,21 @@ pub fn record_to_file(
     build: &Build,
     run: impl FnOnce(&mut dyn FnMut(u64, &[f64])) -> (RunSummary, Vec<VerdictRecord>, u64),
 ) -> Result<(RunSummary, Vec<VerdictRecord>), RecordError> {
+    record_trial_to_file(path, inst, layout, build, 1, run)
+}
+
+/// [`record_to_file`] for trial `trial` of a multi-trial instance.
+pub fn record_trial_to_file(
+    path: &std::path::Path,
+    inst: &Instance,
+    layout: &Layout,
+    build: &Build,
+    trial: u32,
+    run: impl FnOnce(&mut dyn FnMut(u64, &[f64])) -> (RunSummary, Vec<VerdictRecord>, u64),
+) -> Result<(RunSummary, Vec<VerdictRecord>), RecordError> {
     let tmp = path.with_extension("mcap.tmp");
     let file = std::fs::File::create(&tmp).map_err(|e| RecordError(format!("cannot create {}: {e}", tmp.display())))?;
-    let mut rec = Recorder::new(std::io::BufWriter::new(file), inst, layout, build)?;
+    let mut rec = Recorder::for_trial(std::io::BufWriter::new(file), inst, layout, build, trial)?;
     let mut error: Option<RecordError> = None;
     let (summary, verdicts, end_ns) = run(&mut |k, row| {
         if error.is_none()

@@ -6,6 +6,7 @@ mod physics;
 mod record;
 mod resolver;
 mod robots;
+mod s0;
 mod scenarios;
 mod timeline;
 mod util;

@@ -167,7 +167,14 @@ pub type Runner<'a> = dyn Fn(&Instance) -> Evaluation + Sync + 'a;
 /// The engine's runner: simulate, then check assumptions and properties.
 pub fn simulate(inst: &Instance) -> Evaluation {
     let start = Instant::now();
-    let sim = match dyad_engine::Sim::new(inst) {
+    // The controller is built even when the first trial is a training trial, so a scenario
+    // it cannot run is refused before any trial.
+    let setup = dyad_engine::Sim::trial(
+        inst,
+        &dyad_engine::Trial::FIRST,
+        dyad_engine::controllers::Memory::default(),
+    );
+    let sim = match setup {
         Ok(s) => s,
         Err(e) => {
             return Evaluation {
@@ -177,8 +184,14 @@ pub fn simulate(inst: &Instance) -> Evaluation {
             };
         }
     };
-    let result = sim.run();
-    let (kind, margins) = match (&result.end, crate::check(inst, &result.trace)) {
+    let (end, checked) = if inst.trials.is_multi() {
+        check_trials(inst)
+    } else {
+        let result = sim.run();
+        let checked = crate::check(inst, &result.trace);
+        (result.end, checked)
+    };
+    let (kind, margins) = match (&end, checked) {
         (dyad_engine::RunEnd::Fault { tick, t, what }, _) => {
             (RunKind::Fault(format!("at tick {tick} (t = {t:.3} s): {what}")), vec![])
         }
@@ -201,6 +214,47 @@ pub fn simulate(inst: &Instance) -> Evaluation {
         margins,
         run_s: start.elapsed().as_secs_f64(),
     }
+}
+
+/// Every trial of a multi-trial instance, checked; the properties by their worst assisted
+/// trial (training trials show the human alone and do not test the robot), and how the
+/// session ended (a fault ends it).
+pub fn check_trials(inst: &Instance) -> (dyad_engine::RunEnd, Result<crate::Report, crate::verdict::CheckError>) {
+    let mut session = dyad_engine::session::Session::new(inst);
+    let mut reports = Vec::new();
+    while let Some(next) = session.run_next(&mut |_, _| {}) {
+        let run = match next {
+            Ok(r) => r,
+            Err(e) => {
+                return (
+                    dyad_engine::RunEnd::Fault {
+                        tick: 0,
+                        t: 0.0,
+                        what: e.message,
+                    },
+                    Ok(crate::Report {
+                        assumptions: vec![],
+                        properties: vec![],
+                    }),
+                );
+            }
+        };
+        if !run.result.end.is_completed() {
+            let checked = crate::check(inst, &run.result.trace);
+            return (run.result.end, checked);
+        }
+        if run.trial.assisted {
+            match crate::check(inst, &run.result.trace) {
+                Ok(r) => reports.push(r),
+                Err(e) => return (run.result.end, Err(e)),
+            }
+        }
+    }
+    let report = crate::Report::worst(&reports).unwrap_or(crate::Report {
+        assumptions: vec![],
+        properties: vec![],
+    });
+    (dyad_engine::RunEnd::Completed, Ok(report))
 }
 
 /// Where an exploration stands (for progress bars).

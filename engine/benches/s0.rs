@@ -1,0 +1,105 @@
+//! Criterion benchmarks of S0's pieces against the budgets of the S0 issue (and S0 Table II):
+//! SNG direction lookup ≤ 1 µs, the 2-D map ≤ 1 s, Viterbi + GMR per tick ≤ 20 µs, EM after
+//! a demonstration ≤ 1 s. On the shipped maze (scenarios/maze).
+
+// criterion's macros generate undocumented public functions.
+#![allow(missing_docs)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use dyad_engine::controllers::s0::learner::{Learner, Memory};
+use dyad_engine::controllers::s0::plan;
+use dyad_engine::session::Session;
+
+fn maze(condition: &str) -> dyad_dsl::Instance {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    dyad_dsl::load_file(&root.join(format!("scenarios/maze/{condition}.yaml")))
+        .unwrap()
+        .scenario
+        .nominal()
+}
+
+fn bench(c: &mut Criterion) {
+    let inst = maze("sng");
+    let space = plan::space(&inst).unwrap();
+    let key = plan::key(&inst, &space, 0.99, 0.99);
+    let mut g = c.benchmark_group("s0");
+    g.sample_size(10);
+    g.bench_function("sng/cover_2d (alpha = Pc = 0.99)", |b| {
+        b.iter(|| plan::build_cover(&space, &key, 0.99, 0.99).unwrap())
+    });
+    g.finish();
+    let (p, _) = plan::plan(&inst, [0.075, 0.40], 0.99, 0.99).unwrap();
+    // Lookups along the plan's own path from the start (where a run asks).
+    let demo = dyad_engine::controllers::s0::controller::simulated_plan(
+        &|x, v| {
+            let u = dyad_engine::planning::sng::control(&p.direction(&x), &v, 400.0, 0.025, 20.0);
+            [u[0], u[1]]
+        },
+        [0.525, 0.075],
+        [0.075, 0.40],
+        100.0,
+        400.0,
+        1e-3,
+        0.03,
+    );
+    let points: Vec<[f64; 2]> = demo.iter().map(|o| [o[1], o[2]]).collect();
+    // And points of the field, covered or not (inside the block a lookup scans every ball).
+    let field: Vec<[f64; 2]> = (0..256)
+        .map(|i| {
+            [
+                0.6 * ((i * 37) % 256) as f64 / 256.0,
+                0.45 * ((i * 91) % 256) as f64 / 256.0,
+            ]
+        })
+        .collect();
+    let mut j = 0;
+    c.bench_function("s0/sng/direction (anywhere in the field, one point)", |b| {
+        b.iter(|| {
+            j = (j + 1) % field.len();
+            p.direction(&field[j])
+        })
+    });
+    let mut i = 0;
+    c.bench_function("s0/sng/direction (along the plan's path, one point)", |b| {
+        b.iter(|| {
+            i = (i + 1) % points.len();
+            p.direction(&points[i])
+        })
+    });
+    // Five demonstrations of the participant (the trials of the thmm condition).
+    let thmm = maze("thmm");
+    let mut s = Session::new(&thmm);
+    while s.run_next(&mut |_, _| {}).is_some() {}
+    let memory: Memory = s.memory().clone();
+    let demos = memory.demos.clone();
+    let samples: usize = demos.iter().map(|d| d.len()).sum();
+    let mut g = c.benchmark_group("s0");
+    g.sample_size(10);
+    g.bench_function(
+        format!("thmm/em_after_5th_demo ({} demos, {samples} samples)", demos.len()),
+        |b| {
+            b.iter(|| {
+                let mut m = Memory {
+                    demos: demos[..4].to_vec(),
+                    model: memory.model.clone(),
+                };
+                m.learn(demos[4].clone(), 10).unwrap();
+                m
+            })
+        },
+    );
+    g.finish();
+    let mut learner = Learner::new(10, 0.1, 300.0, 60.0, 1e-3, memory);
+    let demo = &demos[0];
+    let mut k = 0;
+    c.bench_function("s0/thmm/tick (online Viterbi + GMR + certainty)", |b| {
+        b.iter(|| {
+            k = (k + 1) % demo.len();
+            let o = &demo[k];
+            learner.step(o[0], [o[1], o[2]], [o[3], o[4]], [o[5], o[6]])
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,314 @@
+//! The S0 controllers, conditions a)–e) of S0 §IV: `sng` (u_r = u_plan), `thmm`
+//! (u_r = u_learn), `plan-init` (the learner, its first demonstration a simulated plan),
+//! `homotopy` (γ-blend) and `mcdm` (cost-based fusion).
+//!
+//! Without a trained model the learner has no opinion: `thmm` and `plan-init` follow
+//! (u_r = 0, role follower), `homotopy` is the planner (γ = 0), and `mcdm` is the planner too
+//! [DECISION: ALGORITHMS.md §8.6's rule "u_learn = 0 → u_r = 0" is for a learner that asks to
+//! stay, not for one that has seen nothing].
+
+use super::fusion;
+use super::learner::{Learner, Memory};
+use super::plan;
+use crate::controllers::{Command, Controller, Observation};
+use crate::math::V3;
+use crate::planning::sng::{self, Plan};
+use crate::trace::Layout;
+use dyad_dsl::Instance;
+use dyad_dsl::controllers::{Controller as Spec, SngParams, ThmmParams};
+use dyad_dsl::model::{Plant, Role, values};
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// Which of S0's conditions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// a) planning.
+    Sng,
+    /// b) learning.
+    Thmm,
+    /// c) learning initialised with a simulated plan.
+    PlanInit,
+    /// d) homotopy blending.
+    Homotopy,
+    /// e) MCDM fusion.
+    Mcdm,
+}
+
+struct Planner {
+    plan: Arc<Plan>,
+    gain: f64,
+    speed: f64,
+    max_force: f64,
+}
+
+impl Planner {
+    fn new(inst: &Instance, p: &SngParams) -> Result<Planner, String> {
+        let goal = inst
+            .environment
+            .target(p.goal.value())
+            .ok_or_else(|| format!("undefined target `{}`", p.goal.value()))?;
+        let g = values(&goal.at);
+        let (plan, _) = plan::plan(inst, [g[0], g[1]], p.alpha.value(), p.confidence.value())?;
+        Ok(Planner {
+            plan,
+            gain: p.gain.value(),
+            speed: p.speed.value(),
+            max_force: p.max_force.value(),
+        })
+    }
+
+    fn force(&self, x: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+        self.force_in(self.plan.locate(&x), x, v)
+    }
+
+    fn force_in(&self, ball: Option<usize>, x: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+        let u = sng::control(
+            &self.plan.direction_in(ball, &x),
+            &v,
+            self.gain,
+            self.speed,
+            self.max_force,
+        );
+        [u[0], u[1]]
+    }
+}
+
+/// Simulates S0 eq. 1 with u_h = 0 and u_r = u_plan from `x0` (ALGORITHMS.md §2 plan-based
+/// initialisation) and records it as a demonstration at the learner's rate: until the object
+/// is within `tolerance` of the goal, or 120 s [deviation: ALGORITHMS.md stops at the goal
+/// ball; running on to the goal makes the simulated demonstration end where a human's does].
+pub fn simulated_plan(
+    planner_force: &dyn Fn([f64; 2], [f64; 2]) -> [f64; 2],
+    x0: [f64; 2],
+    goal: [f64; 2],
+    mass: f64,
+    damping: f64,
+    dt: f64,
+    tolerance: f64,
+) -> Vec<nalgebra::DVector<f64>> {
+    let stride = ((1.0 / (super::learner::DEMO_RATE * dt)).round() as u64).max(1);
+    let (mut x, mut v) = (x0, [0.0; 2]);
+    let mut demo = Vec::new();
+    let steps = (120.0 / dt).round() as u64;
+    for k in 0..=steps {
+        if k.is_multiple_of(stride) {
+            demo.push(nalgebra::DVector::from_column_slice(&[
+                k as f64 * dt,
+                x[0],
+                x[1],
+                v[0],
+                v[1],
+                0.0,
+                0.0,
+            ]));
+        }
+        if (x[0] - goal[0]).hypot(x[1] - goal[1]) < tolerance {
+            break;
+        }
+        let u = planner_force(x, v);
+        for i in 0..2 {
+            v[i] += dt / mass * (u[i] - damping * v[i]);
+            x[i] += dt * v[i];
+        }
+    }
+    demo
+}
+
+fn path_clearances() -> &'static Mutex<BTreeMap<String, f64>> {
+    static TABLE: OnceLock<Mutex<BTreeMap<String, f64>>> = OnceLock::new();
+    TABLE.get_or_init(|| Mutex::new(BTreeMap::new()))
+}
+
+/// An S0 controller.
+pub struct S0 {
+    mode: Mode,
+    planner: Option<Planner>,
+    learner: Option<Learner>,
+    target: V3,
+    cols: [usize; 5],
+    path_clearance: f64,
+    ball: f64,
+    cost: f64,
+}
+
+impl S0 {
+    /// The controller of an instance, starting from what earlier trials taught it.
+    pub fn new(inst: &Instance, layout: &Layout, memory: Memory) -> Result<S0, String> {
+        let (mode, sng, thmm): (Mode, Option<&SngParams>, Option<&ThmmParams>) = match &inst.robot.controller {
+            Spec::Sng(p) => (Mode::Sng, Some(p), None),
+            Spec::Thmm(p) => (Mode::Thmm, None, Some(p)),
+            Spec::PlanInit(p) => (Mode::PlanInit, Some(&p.sng), Some(&p.thmm)),
+            Spec::Homotopy(p) => (Mode::Homotopy, Some(&p.sng), Some(&p.thmm)),
+            Spec::Mcdm(p) => (Mode::Mcdm, Some(&p.sng), Some(&p.thmm)),
+            other => return Err(format!("`{}` is not an S0 controller", other.kind())),
+        };
+        let dt = 1.0 / inst.rate.value();
+        let planner = sng.map(|p| Planner::new(inst, p)).transpose()?;
+        let mut memory = memory;
+        let learner = match thmm {
+            None => None,
+            Some(t) => {
+                let states = t.states.value().round() as usize;
+                if mode == Mode::PlanInit
+                    && memory.demos.is_empty()
+                    && let Some(pl) = &planner
+                {
+                    let Plant::Virtual { mass, damping } = &inst.robot.plant else {
+                        return Err("plan-init simulates S0's virtual plant: set `plant: { mode: virtual }`".into());
+                    };
+                    let at = values(&inst.object.at);
+                    let g = &pl.plan.goal;
+                    let demo = simulated_plan(
+                        &|x, v| pl.force(x, v),
+                        [at[0], at[1]],
+                        [g[0], g[1]],
+                        mass.value(),
+                        damping.value(),
+                        dt,
+                        crate::metrics::GOAL_TOLERANCE,
+                    );
+                    memory
+                        .learn(demo, states)
+                        .map_err(|e| format!("the simulated plan cannot initialise the learner: {e}"))?;
+                }
+                Some(Learner::new(
+                    states,
+                    t.lookahead.value(),
+                    t.stiffness.value(),
+                    t.damping.value(),
+                    dt,
+                    memory,
+                ))
+            }
+        };
+        // The plan's own path from the start (u_h = 0) and its clearance, once per plan and
+        // plant (exploration builds this controller thousands of times).
+        let path_clearance = match (&planner, &inst.robot.plant) {
+            (Some(pl), Plant::Virtual { mass, damping }) => {
+                let key = format!(
+                    "{:p} {} {} {} {} {} {}",
+                    Arc::as_ptr(&pl.plan),
+                    mass.value(),
+                    damping.value(),
+                    dt,
+                    pl.gain,
+                    pl.speed,
+                    pl.max_force
+                );
+                let table = path_clearances();
+                let known = table.lock().ok().and_then(|t| t.get(&key).copied());
+                known.unwrap_or_else(|| {
+                    let at = values(&inst.object.at);
+                    let g = &pl.plan.goal;
+                    let demo = simulated_plan(
+                        &|x, v| pl.force(x, v),
+                        [at[0], at[1]],
+                        [g[0], g[1]],
+                        mass.value(),
+                        damping.value(),
+                        dt,
+                        crate::metrics::GOAL_TOLERANCE,
+                    );
+                    let path: Vec<[f64; 2]> = demo.iter().map(|o| [o[1], o[2]]).collect();
+                    let c = plan::path_clearance(inst, &path);
+                    if let Ok(mut t) = table.lock() {
+                        t.insert(key, c);
+                    }
+                    c
+                })
+            }
+            _ => f64::NAN,
+        };
+        let target = planner
+            .as_ref()
+            .map_or(V3::ZERO, |p| V3::new(p.plan.goal[0], p.plan.goal[1], 0.0));
+        let g = |n: &str| layout.get(n).unwrap_or(usize::MAX);
+        Ok(S0 {
+            mode,
+            planner,
+            learner,
+            target,
+            cols: [
+                g("robot.sng.ball"),
+                g("robot.sng.cost"),
+                g("robot.thmm.certainty"),
+                g("robot.thmm.state"),
+                g("robot.sng.path_clearance"),
+            ],
+            path_clearance,
+            ball: -1.0,
+            cost: f64::INFINITY,
+        })
+    }
+}
+
+impl Controller for S0 {
+    fn step(&mut self, obs: &Observation) -> Command {
+        let x = [obs.object.x, obs.object.y];
+        let v = [obs.ee_vel.x, obs.ee_vel.y];
+        let plan_u = self.planner.as_ref().map(|p| {
+            let i = p.plan.locate(&x);
+            self.ball = i.map_or(-1.0, |i| i as f64);
+            self.cost = i.map_or(f64::INFINITY, |i| p.plan.cost[i]);
+            p.force_in(i, x, v)
+        });
+        let advice = self
+            .learner
+            .as_mut()
+            .map(|l| l.step(obs.t, x, v, [obs.human[0], obs.human[1]]));
+        let learn = advice.map(|a| a.force);
+        let trained = advice.is_some_and(|a| a.trained);
+        let u: [f64; 2] = match (self.mode, plan_u, learn) {
+            (Mode::Sng, Some(p), _) => p,
+            (Mode::Thmm | Mode::PlanInit, _, Some(l)) => l,
+            (Mode::Homotopy, Some(p), Some(l)) => {
+                let gamma = advice.map_or(0.0, |a| a.certainty);
+                let h = fusion::homotopy(gamma, &l, &p);
+                [h[0], h[1]]
+            }
+            (Mode::Mcdm, Some(p), Some(l)) if trained => {
+                let m = fusion::mcdm(&l, &p, &v);
+                [m[0], m[1]]
+            }
+            (Mode::Mcdm, Some(p), _) => p,
+            _ => [0.0; 2],
+        };
+        let active = match self.mode {
+            Mode::Thmm | Mode::PlanInit => trained,
+            _ => true,
+        };
+        Command {
+            force: V3::new(u[0], u[1], 0.0),
+            role: obs
+                .scripted
+                .unwrap_or(if active { Role::Proactive } else { Role::Follower }),
+            has_target: self.planner.is_some(),
+            target: self.target,
+            prediction: 0,
+        }
+    }
+
+    fn publish(&self, row: &mut [f64]) {
+        let vals = [
+            self.ball,
+            if self.cost.is_finite() { self.cost } else { -1.0 },
+            self.learner.as_ref().map_or(0.0, |l| l.certainty),
+            self.learner.as_ref().map_or(0.0, |l| l.state as f64),
+            if self.path_clearance.is_finite() {
+                self.path_clearance
+            } else {
+                -1.0
+            },
+        ];
+        for (c, v) in self.cols.iter().zip(vals) {
+            if let Some(slot) = row.get_mut(*c) {
+                *slot = v;
+            }
+        }
+    }
+
+    fn end_trial(&mut self) -> Memory {
+        self.learner.take().map(Learner::finish).unwrap_or_default()
+    }
+}

@@ -1,0 +1,207 @@
+//! The SNG feedback plan of an instance: the cover of the plane the object moves in, built
+//! once per environment and kept on disk and in memory, and the navigation function toward
+//! the controller's goal (ALGORITHMS.md §1).
+//!
+//! Configuration space [DECISION: the issue leaves it open]: the object's reference point
+//! in the horizontal plane at its starting height; the obstacles grow by the object's planar
+//! radius (a disc's radius, a box's half-diagonal), so a ball of the cover keeps the whole
+//! object clear at any yaw. The sampling box is the obstacles' bounding box in x and y (a
+//! maze's outer walls), whose sides also count as obstacles.
+//!
+//! The cover's random stream is seeded from the SHA-256 of everything the cover depends on
+//! (not from the run's seed): every instance of a family in the same environment shares one
+//! map, as S0 builds one map per scene, and the map is the same on every machine.
+
+use crate::planning::cache::{self, Source};
+use crate::planning::cspace::PointSpace;
+use crate::planning::sng::{self, Ball, Plan};
+use crate::world::obstacle_shapes;
+use dyad_dsl::Instance;
+use dyad_dsl::model::{Shape, values};
+use rand::SeedableRng;
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// The planar configuration space of an instance's object.
+pub struct Space {
+    points: PointSpace,
+    /// The object's planar radius (m).
+    pub radius: f64,
+}
+
+impl Space {
+    /// Free distance of the object's reference point at q (m; ≤ 0 in collision).
+    pub fn dist(&self, q: &[f64]) -> f64 {
+        self.points.dist(q) - self.radius
+    }
+
+    /// The sampling box.
+    pub fn bounds(&self) -> ([f64; 2], [f64; 2]) {
+        (self.points.lo, self.points.hi)
+    }
+}
+
+/// The object's radius in the plane (m).
+pub fn planar_radius(shape: &Shape) -> f64 {
+    match shape {
+        Shape::Box(v) => {
+            let [x, y, _] = values(v);
+            0.5 * x.hypot(y)
+        }
+        Shape::Sphere(r) => r.value(),
+        Shape::Cylinder { radius, .. } | Shape::Capsule { radius, .. } => radius.value(),
+    }
+}
+
+/// The space of an instance, or why there is none (no obstacles to bound it).
+pub fn space(inst: &Instance) -> Result<Space, String> {
+    let shapes = obstacle_shapes(inst);
+    if shapes.is_empty() {
+        return Err("the SNG planner samples the obstacles' bounding box, and this scenario has no obstacles: add walls around the workspace".into());
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for o in &shapes {
+        let b = o.shape.compute_aabb(&o.pose);
+        lo = [lo[0].min(b.mins.x), lo[1].min(b.mins.y)];
+        hi = [hi[0].max(b.maxs.x), hi[1].max(b.maxs.y)];
+    }
+    Ok(Space {
+        points: PointSpace::new(inst, lo, hi),
+        radius: planar_radius(&inst.object.shape),
+    })
+}
+
+/// Everything the cover depends on, as text (the cache key).
+pub fn key(inst: &Instance, space: &Space, alpha: f64, pc: f64) -> String {
+    let f = |x: f64| ryu::Buffer::new().format(x).to_string();
+    let mut k = format!(
+        "planar-point\nz {}\nradius {}\nbox {} {} {} {}\nalpha {}\npc {}\n",
+        f(space.points.z),
+        f(space.radius),
+        f(space.points.lo[0]),
+        f(space.points.lo[1]),
+        f(space.points.hi[0]),
+        f(space.points.hi[1]),
+        f(alpha),
+        f(pc)
+    );
+    for o in obstacle_shapes(inst) {
+        let (t, r) = (o.pose.translation, o.pose.rotation);
+        k.push_str(&format!(
+            "obstacle {:?} at {} {} {} rot {} {} {} {}\n",
+            o.shape.shape_type(),
+            f(t.x),
+            f(t.y),
+            f(t.z),
+            f(r.w),
+            f(r.x),
+            f(r.y),
+            f(r.z)
+        ));
+        let b = o.shape.compute_local_aabb();
+        k.push_str(&format!(
+            "  local box {} {} {}\n",
+            f(b.half_extents().x),
+            f(b.half_extents().y),
+            f(b.half_extents().z)
+        ));
+    }
+    k
+}
+
+/// Where covers are kept: `DYAD_CACHE_DIR`, else `$XDG_CACHE_HOME/dyad`, else
+/// `$HOME/.cache/dyad`; none when neither is set (the cover is then rebuilt per process).
+pub fn cache_dir() -> Option<PathBuf> {
+    let env = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
+    env("DYAD_CACHE_DIR")
+        .or_else(|| env("XDG_CACHE_HOME").map(|p| p.join("dyad")))
+        .or_else(|| env("HOME").map(|p| p.join(".cache").join("dyad")))
+}
+
+type Plans = Mutex<BTreeMap<String, Arc<Plan>>>;
+
+fn plans() -> &'static Plans {
+    static PLANS: OnceLock<Plans> = OnceLock::new();
+    PLANS.get_or_init(|| Mutex::new(BTreeMap::new()))
+}
+
+/// Builds the cover of `space` (no cache).
+pub fn build_cover(space: &Space, key: &str, alpha: f64, pc: f64) -> Result<Vec<Ball>, sng::SngError> {
+    let digest = Sha256::digest(key.as_bytes());
+    let seed = u64::from_le_bytes(digest[..8].try_into().unwrap_or([0; 8]));
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let (lo, hi) = space.bounds();
+    sng::cover(&|q| space.dist(q), &lo, &hi, alpha, pc, f64::INFINITY, &mut rng)
+}
+
+/// The plan toward `goal` (x, y), from the in-process table, else from the disk cache's
+/// cover, else built; and where the cover came from.
+pub fn plan(inst: &Instance, goal: [f64; 2], alpha: f64, pc: f64) -> Result<(Arc<Plan>, Source), String> {
+    let space = space(inst)?;
+    let key = key(inst, &space, alpha, pc);
+    let f = |x: f64| ryu::Buffer::new().format(x).to_string();
+    let plan_key = format!("{key}goal {} {}\n", f(goal[0]), f(goal[1]));
+    if let Some(p) = plans().lock().map_err(|_| "the plan table is poisoned")?.get(&plan_key) {
+        return Ok((p.clone(), Source::Cache));
+    }
+    let build = || build_cover(&space, &key, alpha, pc);
+    let (balls, source) = match cache_dir() {
+        Some(dir) => cache::cover(&dir, &key, build),
+        None => build().map(|b| (b, Source::Built)),
+    }
+    .map_err(|e| format!("the SNG cover: {e}"))?;
+    let plan = Plan::new(balls, &goal, &|q| space.dist(q)).map_err(|e| match e {
+        sng::SngError::GoalInObstacle => format!(
+            "the planner's goal ({:.3}, {:.3}) m is not free for the object (radius {:.3} m): move the target away from the obstacles",
+            goal[0], goal[1], space.radius
+        ),
+        e => e.to_string(),
+    })?;
+    let plan = Arc::new(plan);
+    if let Ok(mut t) = plans().lock() {
+        t.insert(plan_key, plan.clone());
+    }
+    Ok((plan, source))
+}
+
+/// The smallest clearance of the object along a planar path at its starting height and
+/// orientation (m; 0 when a step between two points sweeps into an obstacle): the distance
+/// at every point (parry `distance`) and a shape cast along every step (parry
+/// `cast_shapes`, notes/physics.md §7), so nothing between the samples is missed. This is
+/// S0's "collision-free SNG path" check, run on the path k(x) drives the object along with
+/// u_h = 0.
+pub fn path_clearance(inst: &Instance, path: &[[f64; 2]]) -> f64 {
+    use crate::math::{Pose, V3, quat_from_rpy, v3};
+    use rapier3d_f64::parry::query::{self, ShapeCastOptions};
+    let (shape, local) = crate::world::parry_shape(&inst.object.shape);
+    let z = values(&inst.object.at)[2];
+    let rot = quat_from_rpy(values(&inst.object.rotation));
+    let obstacles = obstacle_shapes(inst);
+    let pose = |p: [f64; 2]| Pose::from_parts(v3([p[0], p[1], z]), rot) * local;
+    let mut best = f64::INFINITY;
+    for (k, p) in path.iter().enumerate() {
+        let at = pose(*p);
+        for o in &obstacles {
+            let d = query::distance(&at, shape.as_ref(), &o.pose, o.shape.as_ref()).map_or(0.0, |d| d.distance);
+            best = best.min(d);
+            if let Some(q) = path.get(k + 1) {
+                let step = V3::new(q[0] - p[0], q[1] - p[1], 0.0);
+                let hit = query::cast_shapes(
+                    &at,
+                    step,
+                    shape.as_ref(),
+                    &o.pose,
+                    V3::ZERO,
+                    o.shape.as_ref(),
+                    ShapeCastOptions::with_max_time_of_impact(1.0),
+                );
+                if matches!(hit, Ok(Some(_))) {
+                    best = best.min(0.0);
+                }
+            }
+        }
+    }
+    best
+}

@@ -1,0 +1,99 @@
+//! S0's user study in simulation (§IV-A): conditions a)–e) (one multi-trial file each) ×
+//! simulated participants, each running the file's training trials and then its assisted
+//! trials, with S0's measures per assisted trial (x_RMS against the participant's own path
+//! in the last training trial, u_D, completion time; [`crate::metrics`]).
+//!
+//! Participant `s` is one draw of each file's family parameters from the stream seeded by
+//! `(seed, s)` ([`crate::controllers::resolver::train::subject_values`], the same rule as
+//! S3's experiment): the files share the human's parameter paths, so participant `s` is the
+//! same person under every condition, as in S0's within-subject design (7 participants).
+
+use crate::controllers::resolver::train;
+use crate::metrics::{final_goal, metrics_with};
+use crate::session::Session;
+use dyad_dsl::model::Scenario;
+use serde::Serialize;
+
+/// One assisted trial of one participant under one condition.
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyTrial {
+    /// Scenario id (e.g. `maze-mcdm`).
+    pub scenario: String,
+    /// The controller kind (the condition).
+    pub condition: String,
+    /// Participant.
+    pub subject: usize,
+    /// Assisted trial, 1-based (S0's "trial").
+    pub trial: u32,
+    /// x_RMS (m).
+    pub x_rms: f64,
+    /// u_D (N).
+    pub u_d: f64,
+    /// Completion time (s), `None` when the goal was not reached.
+    pub completion_s: Option<f64>,
+    /// Whether every property held in this trial.
+    pub properties_hold: bool,
+}
+
+/// Runs every file × participant (in parallel, in a fixed order). `check` says whether a
+/// trace keeps every property (the engine never names one; the caller checks).
+pub fn run(
+    scenarios: &[Scenario],
+    subjects: usize,
+    seed: u64,
+    threads: usize,
+    check: &(dyn Fn(&dyad_dsl::Instance, &crate::Trace) -> bool + Sync),
+) -> Result<Vec<StudyTrial>, String> {
+    let plan: Vec<(&Scenario, usize)> = scenarios
+        .iter()
+        .flat_map(|sc| (0..subjects).map(move |s| (sc, s)))
+        .collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| format!("cannot start the simulation threads: {e}"))?;
+    let out: Vec<Result<Vec<StudyTrial>, String>> = pool.install(|| {
+        use rayon::prelude::*;
+        plan.par_iter()
+            .map(|(sc, s)| {
+                let vals = train::subject_values(sc, seed, *s);
+                let inst = sc.instantiate_with(sc.seed.wrapping_add(1000 * *s as u64), &vals);
+                let goal = final_goal(&inst);
+                let mut session = Session::new(&inst);
+                let mut rows = Vec::new();
+                loop {
+                    let reference = session.reference().map(|r| r.to_vec());
+                    let Some(next) = session.run_next(&mut |_, _| {}) else {
+                        break;
+                    };
+                    let run = next.map_err(|e| format!("{}: {}", sc.id, e.message))?;
+                    if !run.result.end.is_completed() {
+                        return Err(format!("{} subject {s}: {:?}", sc.id, run.result.end));
+                    }
+                    if !run.trial.assisted {
+                        continue;
+                    }
+                    let m = metrics_with(&run.result.trace, goal, reference.as_deref());
+                    let get = |k: &str| m.get(k).copied().unwrap_or(f64::NAN);
+                    let completion = get("completion_time");
+                    rows.push(StudyTrial {
+                        scenario: sc.id.clone(),
+                        condition: sc.robot.controller.kind().to_string(),
+                        subject: *s,
+                        trial: run.trial.index - inst.trials.training,
+                        x_rms: get("x_RMS"),
+                        u_d: get("u_D"),
+                        completion_s: completion.is_finite().then_some(completion),
+                        properties_hold: check(&inst, &run.result.trace),
+                    });
+                }
+                Ok(rows)
+            })
+            .collect()
+    });
+    let mut all = Vec::new();
+    for r in out {
+        all.extend(r?);
+    }
+    Ok(all)
+}

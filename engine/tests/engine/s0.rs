@@ -1,0 +1,110 @@
+//! S0's controllers in the shipped maze: the learner carried across trials, trials that are
+//! pure functions of the instance, and the plan's own path checked against the obstacles.
+
+use dyad_engine::controllers::s0::{controller::simulated_plan, plan};
+use dyad_engine::session::Session;
+
+fn maze(condition: &str) -> dyad_dsl::Instance {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    dyad_dsl::load_file(&root.join(format!("scenarios/maze/{condition}.yaml")))
+        .unwrap()
+        .scenario
+        .nominal()
+}
+
+fn command_norm_max(r: &dyad_engine::RunResult) -> f64 {
+    let (x, y) = (
+        r.trace.column("robot.command.x").unwrap(),
+        r.trace.column("robot.command.y").unwrap(),
+    );
+    x.iter().zip(y).map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max)
+}
+
+#[test]
+fn the_learner_learns_from_assisted_trials_only_and_keeps_what_it_learned() {
+    let inst = maze("thmm");
+    assert_eq!((inst.trials.training, inst.trials.count), (5, 5));
+    let mut s = Session::new(&inst);
+    let mut forces = Vec::new();
+    while let Some(r) = s.run_next(&mut |_, _| {}) {
+        let r = r.unwrap();
+        assert!(r.result.end.is_completed());
+        forces.push(command_norm_max(&r.result));
+        // Training trials teach nothing; each assisted trial adds one demonstration.
+        let want = r.trial.index.saturating_sub(5) as usize;
+        assert_eq!(s.memory().demos.len(), want, "after trial {}", r.trial.index);
+        if r.trial.index == 7 {
+            break;
+        }
+    }
+    // Trials 1-5 (training) and 6 (no model yet) are unassisted; trial 7 is assisted by the
+    // model trained on trial 6.
+    assert!(forces[..6].iter().all(|f| *f == 0.0), "{forces:?}");
+    assert!(forces[6] > 0.1, "{forces:?}");
+    let m = s.memory().model.as_ref().unwrap();
+    assert!(m.log_likelihood.is_finite() && m.rho.iter().all(|r| r.is_finite()));
+    assert!((m.rho.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_trial_is_the_same_whether_or_not_the_trials_before_it_were_watched() {
+    let inst = maze("mcdm");
+    let mut a = Session::new(&inst);
+    let mut last = None;
+    for _ in 0..7 {
+        last = Some(a.run_next(&mut |_, _| {}).unwrap().unwrap());
+    }
+    let mut b = Session::new(&inst);
+    b.skip_to(7).unwrap();
+    let again = b.run_next(&mut |_, _| {}).unwrap().unwrap();
+    let last = last.unwrap();
+    assert_eq!(last.trial, again.trial);
+    assert_eq!(last.result.trace.len(), again.result.trace.len());
+    for name in ["object.pose.x", "robot.command.y", "robot.thmm.certainty"] {
+        let (p, q) = (
+            last.result.trace.column(name).unwrap(),
+            again.result.trace.column(name).unwrap(),
+        );
+        assert!(p.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits()), "{name}");
+    }
+}
+
+#[test]
+fn the_plans_own_path_is_collision_free_and_a_path_through_the_block_is_not() {
+    let inst = maze("sng");
+    let (p, _) = plan::plan(&inst, [0.075, 0.40], 0.99, 0.99).unwrap();
+    let space = plan::space(&inst).unwrap();
+    assert_eq!(space.radius, 0.01);
+    let demo = simulated_plan(
+        &|x, v| {
+            let u = dyad_engine::planning::sng::control(&p.direction(&x), &v, 400.0, 0.025, 20.0);
+            [u[0], u[1]]
+        },
+        [0.525, 0.075],
+        [0.075, 0.40],
+        100.0,
+        400.0,
+        1e-3,
+        0.03,
+    );
+    let end = demo.last().unwrap();
+    assert!(
+        (end[1] - 0.075).hypot(end[2] - 0.40) < 0.031,
+        "the plan ends at {:?} after {} s",
+        &end.as_slice()[1..3],
+        end[0]
+    );
+    // S0 eq. 1 with u = K_v(ẋ_d − ẋ): the plan's cruise speed is K_v ẋ_d/(D + K_v) = 12.5 mm/s.
+    let mid = &demo[demo.len() / 2];
+    assert!((mid[3].hypot(mid[4]) - 0.0125).abs() < 1e-3, "{}", mid[3].hypot(mid[4]));
+    let path: Vec<[f64; 2]> = demo.iter().map(|o| [o[1], o[2]]).collect();
+    let c = plan::path_clearance(&inst, &path);
+    assert!(c > 0.0 && c < 0.1, "{c}");
+    // The plan takes the top of the block (y > 0.30 m somewhere between x 0.225 and 0.375).
+    assert!(path.iter().any(|q| (0.225..0.375).contains(&q[0]) && q[1] > 0.30));
+    // Two points on either side of the block: each is clear, the step between them is not.
+    let through = [[0.20, 0.15], [0.40, 0.15]];
+    assert!(plan::path_clearance(&inst, &through) <= 0.0);
+    let one = plan::path_clearance(&inst, &through[..1]);
+    assert!((one - 0.015).abs() < 1e-9, "{one}");
+}

@@ -1,0 +1,194 @@
+//! `dyad run` on a multi-trial scenario (`trials:`, `training_trials:`): every trial in order,
+//! the learner carried over, each checked and measured (S0's x_RMS against the last
+//! training trial's path, u_D, completion time), optionally each recorded as
+//! `OUT.trial-NN.mcap`. The verdict is each property's worst assisted trial.
+
+use super::Outcome;
+use super::exec::{self, Executed};
+use super::run::{Args, num, unit, verdict_json};
+use dyad_dsl::Instance;
+use dyad_engine::session::Session;
+use dyad_engine::{RunEnd, Trial};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Where trial `k` of a recording to `out` goes: `out` with `.trial-NN` before `.mcap`.
+pub(crate) fn trial_path(out: &Path, k: u32) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map_or_else(|| "trace".into(), |s| s.to_string_lossy().into_owned());
+    out.with_file_name(format!("{stem}.trial-{k:02}.mcap"))
+}
+
+struct Done {
+    trial: Trial,
+    ex: Executed,
+    metrics: std::collections::BTreeMap<String, f64>,
+    trace: Option<PathBuf>,
+}
+
+/// Runs every trial of `inst`.
+pub(crate) fn run(args: &Args, _loaded: &dyad_dsl::Loaded, inst: &Instance) -> anyhow::Result<Outcome> {
+    let start = Instant::now();
+    let goal = dyad_engine::metrics::final_goal(inst);
+    let mut session = Session::new(inst);
+    let mut done: Vec<Done> = Vec::new();
+    for k in 1..=inst.trials.total() {
+        let trial = Trial::of(inst, k);
+        let reference = session.reference().map(|r| r.to_vec());
+        let path = args.record.as_ref().map(|p| trial_path(p, k));
+        let run = exec::next_trial(&mut session);
+        let executed = match &path {
+            None => exec::execute(inst, run, &mut |_, _| {}),
+            Some(p) => exec::record_file(inst, run, p, k),
+        };
+        let ex = match executed {
+            Ok(ex) => ex,
+            Err(e) => {
+                eprintln!("error: trial {k}: {e}");
+                return Ok(Outcome::Invalid);
+            }
+        };
+        if !args.json {
+            eprint!("\rtrial {k}/{} done", inst.trials.total());
+        }
+        let metrics = dyad_engine::metrics::metrics_with(&ex.result.trace, goal, reference.as_deref());
+        let fault = !ex.result.end.is_completed();
+        done.push(Done {
+            trial,
+            ex,
+            metrics,
+            trace: path,
+        });
+        if fault {
+            break;
+        }
+    }
+    if !args.json {
+        eprintln!();
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let assisted: Vec<dyad_properties::Report> = done
+        .iter()
+        .filter(|d| d.trial.assisted)
+        .map(|d| d.ex.report.clone())
+        .collect();
+    let worst = dyad_properties::Report::worst(&assisted).unwrap_or(dyad_properties::Report {
+        assumptions: vec![],
+        properties: vec![],
+    });
+    let fault = done.iter().find_map(|d| match &d.ex.result.end {
+        RunEnd::Completed => None,
+        end => Some((d.trial.index, exec::outcome_word(end, &d.ex.report))),
+    });
+    let (outcome, status) = match (&fault, worst.outcome()) {
+        (Some((k, w)), _) => (Outcome::SimFault, format!("trial {k}: {w}")),
+        (None, dyad_properties::Outcome::Violated) => (Outcome::Violated, "violated".to_string()),
+        (None, dyad_properties::Outcome::Discarded) => (Outcome::Ok, "discarded".to_string()),
+        (None, dyad_properties::Outcome::Holds) => (Outcome::Ok, "holds".to_string()),
+    };
+    let trial_word = |t: &Trial| if t.assisted { "assisted" } else { "training" };
+    if args.json {
+        let trials: Vec<serde_json::Value> = done
+            .iter()
+            .map(|d| {
+                let verdicts: Vec<serde_json::Value> =
+                    d.ex.report
+                        .assumptions
+                        .iter()
+                        .map(|v| verdict_json("assumption", v))
+                        .chain(d.ex.report.properties.iter().map(|v| verdict_json("property", v)))
+                        .collect();
+                serde_json::json!({
+                    "trial": d.trial.index,
+                    "kind": trial_word(&d.trial),
+                    "outcome": exec::outcome_word(&d.ex.result.end, &d.ex.report),
+                    "metrics": d.metrics.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
+                    "properties": verdicts,
+                    "trace": d.trace.as_ref().map(|p| p.display().to_string()),
+                })
+            })
+            .collect();
+        let j = serde_json::json!({
+            "scenario": inst.id,
+            "instance_sha256": inst.sha256(),
+            "seed": inst.seed,
+            "trials_run": done.len(),
+            "training_trials": inst.trials.training,
+            "wall_s": wall,
+            "outcome": status,
+            "properties": worst
+                .assumptions
+                .iter()
+                .map(|v| verdict_json("assumption", v))
+                .chain(worst.properties.iter().map(|v| verdict_json("property", v)))
+                .collect::<Vec<_>>(),
+            "trials": trials,
+        });
+        println!("{}", serde_json::to_string_pretty(&j)?);
+        return Ok(outcome);
+    }
+    println!(
+        "scenario  {} (seed {}, instance {}): {} trials, the first {} unassisted training",
+        inst.id,
+        inst.seed,
+        &inst.sha256()[..12],
+        inst.trials.total(),
+        inst.trials.training
+    );
+    println!("wall      {wall:.3} s");
+    println!("outcome   {status} (each property by its worst assisted trial)");
+    let keys = ["x_RMS", "u_D", "completion_time", "F_H_AVE"];
+    print!("\n  {:>5} {:<9}", "trial", "kind");
+    for k in keys {
+        print!(" {:>18}", format!("{k} ({})", unit(k)));
+    }
+    println!("  outcome");
+    for d in &done {
+        print!("  {:>5} {:<9}", d.trial.index, trial_word(&d.trial));
+        for k in keys {
+            let v = d.metrics.get(k).copied().unwrap_or(f64::NAN);
+            print!(" {:>18}", if v.is_finite() { format!("{v:.4}") } else { "—".into() });
+        }
+        let failed: Vec<&str> =
+            d.ex.report
+                .properties
+                .iter()
+                .filter(|v| !v.holds)
+                .map(|v| v.name.as_str())
+                .collect();
+        let word = exec::outcome_word(&d.ex.result.end, &d.ex.report);
+        if failed.is_empty() {
+            println!("  {word}");
+        } else {
+            println!("  {word}: {}", failed.join(", "));
+        }
+        if let Some(p) = &d.trace {
+            println!("  {:>5} trace {}", "", p.display());
+        }
+    }
+    println!();
+    println!(
+        "  {:<11} {:<22} {:<6} {:>12} {:>9}",
+        "kind", "name", "holds", "robustness", "at (s)"
+    );
+    for (kind, v) in worst
+        .assumptions
+        .iter()
+        .map(|v| ("assumption", v))
+        .chain(worst.properties.iter().map(|v| ("property", v)))
+    {
+        println!(
+            "  {kind:<11} {:<22} {:<6} {:>12} {:>9.3}",
+            v.name,
+            if v.holds { "yes" } else { "NO" },
+            if v.robustness.is_finite() {
+                format!("{:.4}", v.robustness)
+            } else {
+                super::monitor::number(v.robustness)
+            },
+            v.at_s
+        );
+    }
+    Ok(outcome)
+}
