@@ -47,6 +47,24 @@ pub fn load_file(path: &Path) -> Result<Loaded, Error> {
     finish(sources, file, dir)
 }
 
+/// A scenario file with its `include:`s merged under it, as the loader merges them, before
+/// any validation: what the JSON Schema (`dyad schema`) should accept for a file that
+/// includes a fragment.
+pub fn merged_value(path: &Path) -> Result<serde_yaml::Value, Error> {
+    let mut sources = SourceMap::new();
+    let name = path.display().to_string();
+    let text = read_text(path).map_err(|d| {
+        let mut s = SourceMap::new();
+        s.add(name.clone(), Some(path), String::new());
+        Error::single(s, d)
+    })?;
+    let dir = path.canonicalize().ok().and_then(|p| p.parent().map(Path::to_path_buf));
+    let file = sources.add(name, Some(path), text);
+    let mut spans = SpanIndex::default();
+    read_tree(&mut sources, file, dir.as_deref(), &mut spans, &mut Vec::new(), 0)
+        .map_err(|diagnostics| Error { sources, diagnostics })
+}
+
 /// Loads and validates scenario text that has no file (the embedded default, tests).
 /// `include:` is refused: there is no folder to resolve it in.
 pub fn load_str(name: &str, text: &str) -> Result<Loaded, Error> {

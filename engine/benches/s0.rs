@@ -6,6 +6,7 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dyad_engine::controllers::s0::controller::Planner;
 use dyad_engine::controllers::s0::learner::{Learner, Memory};
 use dyad_engine::controllers::s0::plan;
 use dyad_engine::session::Session;
@@ -30,18 +31,13 @@ fn bench(c: &mut Criterion) {
     g.finish();
     let (p, _) = plan::plan(&inst, [0.075, 0.40], 0.99, 0.99).unwrap();
     // Lookups along the plan's own path from the start (where a run asks).
-    let demo = dyad_engine::controllers::s0::controller::simulated_plan(
-        &|x, v| {
-            let u = dyad_engine::planning::sng::control(&p.direction(&x), &v, 400.0, 0.025, 20.0);
-            [u[0], u[1]]
-        },
-        [0.525, 0.075],
-        [0.075, 0.40],
-        100.0,
-        400.0,
-        1e-3,
-        0.03,
-    );
+    let planner = Planner {
+        plan: p.clone(),
+        gain: 400.0,
+        speed: 0.025,
+        max_force: 20.0,
+    };
+    let demo = planner.simulate([0.525, 0.075], 100.0, 400.0, 1e-3);
     let points: Vec<[f64; 2]> = demo.iter().map(|o| [o[1], o[2]]).collect();
     // And points of the field, covered or not (inside the block a lookup scans every ball).
     let field: Vec<[f64; 2]> = (0..256)

@@ -76,44 +76,8 @@ fn schema_prints_the_committed_json_schema() {
     );
     let val = jsonschema::validator_for(&v).unwrap();
     for f in shipped() {
-        let path = super::util::repo().join(&f);
-        let text = std::fs::read_to_string(&path).unwrap();
-        assert!(val.is_valid(&merged(&path, &text)), "{f}");
+        // A file that includes a fragment is checked as the loader merges it.
+        let whole = dyad::dsl::load::merged_value(&super::util::repo().join(&f)).unwrap();
+        assert!(val.is_valid(&serde_json::to_value(whole).unwrap()), "{f}");
     }
-}
-
-/// A file as the schema sees it once its `include:`s are merged under it (mappings merge key
-/// by key, this file's keys win, as `dyad_dsl::load` merges them): editors check a file that
-/// includes a fragment against the whole.
-fn merged(path: &std::path::Path, text: &str) -> serde_json::Value {
-    fn merge(base: &mut serde_json::Value, over: serde_json::Value) {
-        match (base, over) {
-            (serde_json::Value::Object(b), serde_json::Value::Object(o)) => {
-                for (k, v) in o {
-                    match b.get_mut(&k) {
-                        Some(slot) if slot.is_object() && v.is_object() => merge(slot, v),
-                        _ => {
-                            b.insert(k, v);
-                        }
-                    }
-                }
-            }
-            (b, o) => *b = o,
-        }
-    }
-    let v: serde_yaml::Value = serde_yaml::from_str(text).unwrap();
-    let mut own = serde_json::to_value(v).unwrap();
-    let includes: Vec<String> = match own.as_object_mut().and_then(|m| m.remove("include")) {
-        Some(serde_json::Value::String(s)) => vec![s],
-        Some(serde_json::Value::Array(a)) => a.iter().filter_map(|x| x.as_str().map(String::from)).collect(),
-        _ => vec![],
-    };
-    let mut base = serde_json::json!({});
-    for inc in includes {
-        let p = path.parent().unwrap().join(inc);
-        let t = std::fs::read_to_string(&p).unwrap();
-        merge(&mut base, merged(&p, &t));
-    }
-    merge(&mut base, own);
-    base
 }

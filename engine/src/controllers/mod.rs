@@ -79,7 +79,7 @@ pub trait Controller {
 /// earlier trials taught a learning controller; `assisted: false` (a training trial) runs it
 /// only to publish its signals while the robot follows ([`passive::Unassisted`]).
 pub fn build(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -> Result<Box<dyn Controller>, String> {
-    let own = build_own(inst, layout, memory)?;
+    let own = build_own(inst, layout, memory, assisted)?;
     Ok(if assisted {
         own
     } else {
@@ -87,7 +87,7 @@ pub fn build(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -
     })
 }
 
-fn build_own(inst: &Instance, layout: &Layout, memory: Memory) -> Result<Box<dyn Controller>, String> {
+fn build_own(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -> Result<Box<dyn Controller>, String> {
     match &inst.robot.controller {
         Spec::Passive => Ok(Box::new(passive::Passive)),
         Spec::Apf(p) => Ok(Box::new(apf::Apf::new(inst, p, layout)?)),
@@ -100,7 +100,7 @@ fn build_own(inst: &Instance, layout: &Layout, memory: Memory) -> Result<Box<dyn
             Ok(Box::new(resolver::ConflictResolver::new(inst, p, forest, layout)?))
         }
         Spec::Sng(_) | Spec::Thmm(_) | Spec::PlanInit(_) | Spec::Homotopy(_) | Spec::Mcdm(_) => {
-            Ok(Box::new(s0::S0::new(inst, layout, memory)?))
+            Ok(Box::new(s0::S0::new(inst, layout, memory, assisted)?))
         }
     }
 }

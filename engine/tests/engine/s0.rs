@@ -1,7 +1,7 @@
 //! S0's controllers in the shipped maze: the learner carried across trials, trials that are
 //! pure functions of the instance, and the plan's own path checked against the obstacles.
 
-use dyad_engine::controllers::s0::{controller::simulated_plan, plan};
+use dyad_engine::controllers::s0::{controller::Planner, plan};
 use dyad_engine::session::Session;
 
 fn maze(condition: &str) -> dyad_dsl::Instance {
@@ -75,18 +75,13 @@ fn the_plans_own_path_is_collision_free_and_a_path_through_the_block_is_not() {
     let (p, _) = plan::plan(&inst, [0.075, 0.40], 0.99, 0.99).unwrap();
     let space = plan::space(&inst).unwrap();
     assert_eq!(space.radius, 0.01);
-    let demo = simulated_plan(
-        &|x, v| {
-            let u = dyad_engine::planning::sng::control(&p.direction(&x), &v, 400.0, 0.025, 20.0);
-            [u[0], u[1]]
-        },
-        [0.525, 0.075],
-        [0.075, 0.40],
-        100.0,
-        400.0,
-        1e-3,
-        0.03,
-    );
+    let planner = Planner {
+        plan: p.clone(),
+        gain: 400.0,
+        speed: 0.025,
+        max_force: 20.0,
+    };
+    let demo = planner.simulate([0.525, 0.075], 100.0, 400.0, 1e-3);
     let end = demo.last().unwrap();
     assert!(
         (end[1] - 0.075).hypot(end[2] - 0.40) < 0.031,

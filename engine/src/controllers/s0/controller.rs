@@ -35,11 +35,16 @@ pub enum Mode {
     Mcdm,
 }
 
-struct Planner {
-    plan: Arc<Plan>,
-    gain: f64,
-    speed: f64,
-    max_force: f64,
+/// The SNG plan with S0 eq. 2's law.
+pub struct Planner {
+    /// The plan.
+    pub plan: Arc<Plan>,
+    /// K_v (N·s/m).
+    pub gain: f64,
+    /// ẋ_d (m/s).
+    pub speed: f64,
+    /// u_max (N).
+    pub max_force: f64,
 }
 
 impl Planner {
@@ -58,8 +63,24 @@ impl Planner {
         })
     }
 
-    fn force(&self, x: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+    /// u_plan at position x, velocity v.
+    pub fn force(&self, x: [f64; 2], v: [f64; 2]) -> [f64; 2] {
         self.force_in(self.plan.locate(&x), x, v)
+    }
+
+    /// [`simulated_plan`] from `x0` to the plan's goal in S0's virtual plant (M, D) at `dt`,
+    /// until the object is within [`crate::metrics::GOAL_TOLERANCE`] of the goal.
+    pub fn simulate(&self, x0: [f64; 2], mass: f64, damping: f64, dt: f64) -> Vec<nalgebra::DVector<f64>> {
+        let g = &self.plan.goal;
+        simulated_plan(
+            &|x, v| self.force(x, v),
+            x0,
+            [g[0], g[1]],
+            mass,
+            damping,
+            dt,
+            crate::metrics::GOAL_TOLERANCE,
+        )
     }
 
     fn force_in(&self, ball: Option<usize>, x: [f64; 2], v: [f64; 2]) -> [f64; 2] {
@@ -134,7 +155,9 @@ pub struct S0 {
 
 impl S0 {
     /// The controller of an instance, starting from what earlier trials taught it.
-    pub fn new(inst: &Instance, layout: &Layout, memory: Memory) -> Result<S0, String> {
+    /// `assisted: false` (a training trial, where it only publishes) skips plan-init's
+    /// simulated demonstration and its EM, which nothing would use.
+    pub fn new(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -> Result<S0, String> {
         let (mode, sng, thmm): (Mode, Option<&SngParams>, Option<&ThmmParams>) = match &inst.robot.controller {
             Spec::Sng(p) => (Mode::Sng, Some(p), None),
             Spec::Thmm(p) => (Mode::Thmm, None, Some(p)),
@@ -151,6 +174,7 @@ impl S0 {
             Some(t) => {
                 let states = t.states.value().round() as usize;
                 if mode == Mode::PlanInit
+                    && assisted
                     && memory.demos.is_empty()
                     && let Some(pl) = &planner
                 {
@@ -158,16 +182,7 @@ impl S0 {
                         return Err("plan-init simulates S0's virtual plant: set `plant: { mode: virtual }`".into());
                     };
                     let at = values(&inst.object.at);
-                    let g = &pl.plan.goal;
-                    let demo = simulated_plan(
-                        &|x, v| pl.force(x, v),
-                        [at[0], at[1]],
-                        [g[0], g[1]],
-                        mass.value(),
-                        damping.value(),
-                        dt,
-                        crate::metrics::GOAL_TOLERANCE,
-                    );
+                    let demo = pl.simulate([at[0], at[1]], mass.value(), damping.value(), dt);
                     memory
                         .learn(demo, states)
                         .map_err(|e| format!("the simulated plan cannot initialise the learner: {e}"))?;
@@ -200,16 +215,7 @@ impl S0 {
                 let known = table.lock().ok().and_then(|t| t.get(&key).copied());
                 known.unwrap_or_else(|| {
                     let at = values(&inst.object.at);
-                    let g = &pl.plan.goal;
-                    let demo = simulated_plan(
-                        &|x, v| pl.force(x, v),
-                        [at[0], at[1]],
-                        [g[0], g[1]],
-                        mass.value(),
-                        damping.value(),
-                        dt,
-                        crate::metrics::GOAL_TOLERANCE,
-                    );
+                    let demo = pl.simulate([at[0], at[1]], mass.value(), damping.value(), dt);
                     let path: Vec<[f64; 2]> = demo.iter().map(|o| [o[1], o[2]]).collect();
                     let c = plan::path_clearance(inst, &path);
                     if let Ok(mut t) = table.lock() {
