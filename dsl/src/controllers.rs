@@ -43,11 +43,34 @@ pub struct ResolverParams {
     pub model: Option<String>,
 }
 
+/// The configuration space an SNG planner covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SngSpace {
+    /// The object's reference point in the horizontal plane at its starting height (S0's
+    /// 2-DoF maze).
+    #[default]
+    Plane,
+    /// The object's full pose, position and roll/pitch/yaw (S0 §V's 6-D transport).
+    Pose,
+}
+
+impl SngSpace {
+    /// As written in `space:`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SngSpace::Plane => "plane",
+            SngSpace::Pose => "pose",
+        }
+    }
+}
+
 /// SNG feedback planner (S0 §II-B, ALGORITHMS.md §1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SngParams {
     /// Goal target.
     pub goal: Name,
+    /// What the cover covers, default the plane.
+    pub space: SngSpace,
     /// Coverage α, default 0.99 (S0).
     pub alpha: Num,
     /// Confidence Pc, default 0.99 (S0).
@@ -58,6 +81,8 @@ pub struct SngParams {
     pub gain: Num,
     /// u_max (N), default 20 ([DECISION] §1.4).
     pub max_force: Num,
+    /// r_min (m; in the space's weighted metric), default 0 ([DECISION] §1.1).
+    pub min_radius: Num,
 }
 
 /// tHMM learner (S0 §II-C, ALGORITHMS.md §2).

@@ -196,6 +196,7 @@ impl Scenario {
             n(&format!("{p}.speed"), &mut s.speed);
             n(&format!("{p}.gain"), &mut s.gain);
             n(&format!("{p}.max_force"), &mut s.max_force);
+            n(&format!("{p}.min_radius"), &mut s.min_radius);
         };
         let thmm = |n: &mut dyn FnMut(&str, &mut Num), p: &str, t: &mut ThmmParams| {
             n(&format!("{p}.states"), &mut t.states);
@@ -390,11 +391,15 @@ fn raw_grasp(g: &Grasp) -> raw::RawGrasp {
 fn raw_sng(s: &SngParams) -> raw::RawSng {
     raw::RawSng {
         goal: s.goal.value().to_string(),
+        // Written only when not the default, so instances of older files keep their bytes.
+        space: (s.space != crate::controllers::SngSpace::Plane).then(|| s.space.as_str().to_string()),
         alpha: Some(sc(&s.alpha)),
         confidence: Some(sc(&s.confidence)),
         speed: Some(sc(&s.speed)),
         gain: Some(sc(&s.gain)),
         max_force: Some(sc(&s.max_force)),
+        // Written only when set, so instances of older files keep their bytes.
+        min_radius: (s.min_radius.param != crate::model::Param::Fixed(0.0)).then(|| sc(&s.min_radius)),
     }
 }
 fn raw_thmm(t: &ThmmParams) -> raw::RawThmm {

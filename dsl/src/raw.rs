@@ -459,6 +459,10 @@ pub struct RawResolver {
 pub struct RawSng {
     /// The goal (a target name).
     pub goal: String,
+    /// `plane` (default): the object's reference point in the horizontal plane; `pose`: its
+    /// full 6-D pose, so the plan may tilt it (S0 §V).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub space: Option<String>,
     /// Coverage α (default 0.99).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alpha: Option<Scalar>,
@@ -474,6 +478,10 @@ pub struct RawSng {
     /// u_max (default 20 N).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_force: Option<Scalar>,
+    /// r_min (default 0 m): a sample whose ball would be smaller is discarded, so gaps
+    /// narrower than this count as obstacle in the coverage estimate.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_radius: Option<Scalar>,
 }
 
 /// tHMM learner parameters (S0; ALGORITHMS.md §2).

@@ -24,7 +24,7 @@
 //! 9. Formulas parse, every signal exists for this robot and controller, units agree.
 //! 10. Models, plant modes, controller kinds and roles are known words.
 
-use crate::controllers::{ApfParams, Controller, FusionParams, ResolverParams, SngParams, ThmmParams};
+use crate::controllers::{ApfParams, Controller, FusionParams, ResolverParams, SngParams, SngSpace, ThmmParams};
 use crate::diag::{Diagnostic, ErrorKind};
 use crate::formula::{Formula, ScenarioVocabulary, parse_formula};
 use crate::model::*;
@@ -163,6 +163,8 @@ pub const SNG_SPEED: Field = f(Dim::VELOCITY, Some(0.025), 0.0, true, 10.0);
 pub const SNG_GAIN: Field = f(Dim::DAMPING, Some(400.0), 0.0, true, 1e5);
 /// u_max; default 20 N ([DECISION] §1.4).
 pub const SNG_MAX_FORCE: Field = f(Dim::FORCE, Some(20.0), 0.0, true, 1e4);
+/// r_min; default 0 m (ALGORITHMS.md §1.1 [DECISION]).
+pub const SNG_MIN_RADIUS: Field = f(Dim::LENGTH, Some(0.0), 0.0, false, 1e3);
 /// N states; default 10 ([DECISION] §2).
 pub const THMM_STATES: Field = int(10.0, 2.0, 100.0);
 /// Δ; default 0.1 s ([DECISION] §2).
@@ -1336,8 +1338,24 @@ fn apf(
 }
 
 fn sng(cx: &mut Cx, p: &str, s: &raw::RawSng, targets: &[String]) -> SngParams {
+    let space = match s.space.as_deref() {
+        None | Some("plane") => SngSpace::Plane,
+        Some("pose") => SngSpace::Pose,
+        Some(other) => {
+            let d = Diagnostic::new(
+                ErrorKind::UnknownVariant,
+                cx.span(&format!("{p}.space")),
+                format!("unknown SNG space `{other}`"),
+            )
+            .expected("plane (the object's point in the horizontal plane) or pose (its full 6-D pose)")
+            .suggest(other, ["plane", "pose"]);
+            cx.push(d);
+            SngSpace::Plane
+        }
+    };
     SngParams {
         goal: cx.name(&format!("{p}.goal"), &s.goal, targets, "goal"),
+        space,
         alpha: cx.num(&format!("{p}.alpha"), s.alpha.as_ref(), &SNG_ALPHA, "the coverage α"),
         confidence: cx.num(
             &format!("{p}.confidence"),
@@ -1352,6 +1370,12 @@ fn sng(cx: &mut Cx, p: &str, s: &raw::RawSng, targets: &[String]) -> SngParams {
             s.max_force.as_ref(),
             &SNG_MAX_FORCE,
             "the force limit u_max",
+        ),
+        min_radius: cx.num(
+            &format!("{p}.min_radius"),
+            s.min_radius.as_ref(),
+            &SNG_MIN_RADIUS,
+            "the smallest ball r_min",
         ),
     }
 }
@@ -1444,6 +1468,16 @@ fn controller(cx: &mut Cx, raw: &raw::RawController, targets: &[String]) -> Cont
                 sng: sng(cx, &format!("{p}.sng"), &f.sng, targets),
                 thmm: thmm(cx, &format!("{p}.thmm"), f.thmm.as_ref()),
             };
+            if params.sng.space == SngSpace::Pose {
+                cx.push(
+                    Diagnostic::new(
+                        ErrorKind::UnknownVariant,
+                        cx.span(&format!("{p}.sng.space")),
+                        "the tHMM learner and its fusions learn planar paths; a 6-D pose plan runs only as `kind: sng`",
+                    )
+                    .help("use `kind: sng` for `space: pose`, or remove `space` to plan in the plane"),
+                );
+            }
             match raw {
                 raw::RawController::PlanInit(_) => Controller::PlanInit(params),
                 raw::RawController::Homotopy(_) => Controller::Homotopy(params),

@@ -1,6 +1,7 @@
 //! Criterion benchmarks of S0's pieces against the budgets of the S0 issue (and S0 Table II):
 //! SNG direction lookup ≤ 1 µs, the 2-D map ≤ 1 s, Viterbi + GMR per tick ≤ 20 µs, EM after
-//! a demonstration ≤ 1 s. On the shipped maze (scenarios/maze).
+//! a demonstration ≤ 1 s, the 6-D door map at α = Pc = 0.985 ≤ 60 s on 2 cores. On the
+//! shipped maze (scenarios/maze) and door (scenarios/door/board-6d.yaml).
 
 // criterion's macros generate undocumented public functions.
 #![allow(missing_docs)]
@@ -19,7 +20,46 @@ fn maze(condition: &str) -> dyad_dsl::Instance {
         .nominal()
 }
 
+fn door(c: &mut Criterion) {
+    use dyad_engine::controllers::s0::pose;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let inst = dyad_dsl::load_file(&root.join("scenarios/door/board-6d.yaml"))
+        .unwrap()
+        .scenario
+        .nominal();
+    let space = plan::pose_space(&inst).unwrap();
+    let key = plan::pose_key(&inst, &space, 0.985, 0.985, 0.04);
+    let mut g = c.benchmark_group("s0");
+    g.sample_size(10);
+    g.bench_function("sng/cover_6d_door (alpha = Pc = 0.985, r_min 4 cm, both cores)", |b| {
+        b.iter(|| plan::build_pose_cover(&space, &key, 0.985, 0.985, 0.04).unwrap())
+    });
+    g.finish();
+    let r = space.radius;
+    let (p, _) = plan::pose_plan(&inst, &space, [7.0, 5.0, 1.0, 0.0, 0.0, 0.0], 0.985, 0.985, 0.04).unwrap();
+    let mut plant = dyad_engine::plant::PoseAdmittance::new(
+        40.0,
+        100.0,
+        1e-3,
+        r,
+        dyad_engine::math::V3::new(3.0, 5.0, 1.0),
+        [0.0; 3],
+    );
+    let path = pose::simulate(&p, &mut plant, 100.0, 0.25, 40.0, 60.0);
+    let mut i = 0;
+    c.bench_function(
+        &format!("s0/sng/direction_6d (along the plan's path, {} balls)", p.balls.len()),
+        |b| {
+            b.iter(|| {
+                i = (i + 1) % path.len();
+                p.direction(&path[i])
+            })
+        },
+    );
+}
+
 fn bench(c: &mut Criterion) {
+    door(c);
     let inst = maze("sng");
     let space = plan::space(&inst).unwrap();
     let key = plan::key(&inst, &space, 0.99, 0.99);

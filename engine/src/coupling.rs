@@ -3,7 +3,8 @@
 //! The end effector holds the object through a 6-DoF spring–damper between the gripper frame
 //! and the object's grasp point (DESIGN.md "Signals" allows "an explicit compliant wrist
 //! coupling"): force F = K (x_ee − x_g) + D (v_ee − v_g) at the grasp point, torque
-//! τ = −K_r θ − D_r ω holding the object's initial orientation. The wrench is computed from
+//! τ = −K_r θ − D_r (ω − ω_w) holding the object at its initial orientation turned with the
+//! wrist (rotation W, angular velocity ω_w; the identity for a robot that never turns). The wrench is computed from
 //! the object's and gripper's motion — never from the controller's command — and a real
 //! wrist sensor is exactly such a stiff spring.
 //!
@@ -110,6 +111,11 @@ impl Coupling {
         }
     }
 
+    /// The orientation the wrist holds the object at: its initial one turned by `wrist`.
+    pub fn held(&self, wrist: Quat) -> Quat {
+        wrist * self.hold
+    }
+
     /// Stiffness (N/m).
     pub fn stiffness(&self) -> f64 {
         self.k
@@ -120,8 +126,9 @@ impl Coupling {
         obj_pos + obj_rot * self.grasp
     }
 
-    /// The wrench for a gripper state and an object state.
-    pub fn wrench(&self, ee: V3, ee_vel: V3, body: &BodyState) -> Wrench {
+    /// The wrench for a gripper state (position, velocity, wrist rotation and angular
+    /// velocity) and an object state.
+    pub fn wrench(&self, ee: V3, ee_vel: V3, wrist: (Quat, V3), body: &BodyState) -> Wrench {
         let g = self.grasp_point(body.pos, body.rot);
         let vg = body.point_velocity(g);
         let (obj_rot, angvel) = (body.rot, body.angvel);
@@ -130,9 +137,9 @@ impl Coupling {
         if n > self.max_force {
             force *= self.max_force / n;
         }
-        let err = obj_rot * self.hold.inverse();
+        let err = obj_rot * (wrist.0 * self.hold).inverse();
         let theta = err.to_scaled_axis();
-        let torque = -theta * self.kr - angvel * self.dr;
+        let torque = -theta * self.kr - (angvel - wrist.1) * self.dr;
         Wrench { force, torque }
     }
 

@@ -9,6 +9,12 @@
 //! - [`VirtualAdmittance`] (S0 eq. 1; ALGORITHMS.md §1.4): the rendered object follows
 //!   M ẍ + D ẋ = u_h + u_r, integrated by semi-implicit Euler
 //!   (ẋ ← ẋ + T M⁻¹(u − D ẋ); x ← x + T ẋ), in the horizontal plane.
+//! - [`PoseAdmittance`] (S0 §V's 6-D transport): the same law on the object's whole pose in
+//!   the planner's weighted coordinates q = (x, y, z, a_r·roll, a_r·pitch, a_r·yaw), so
+//!   translation and rotation share M and D: M q̈ + D q̇ = u with u = (F, Aᵀτ / a_r), A the
+//!   angles' axes ([`crate::math::rpy_axes`]). In angles that is the rotational admittance
+//!   M a_r² θ̈ + D a_r² θ̇ = Aᵀτ [DECISION: S0 gives no rotational parameters; weighting by
+//!   a_r is the planner's own metric, so u_plan moves the object as it plans].
 //!
 //! ```
 //! use dyad_engine::plant::Admittance;
@@ -105,6 +111,95 @@ impl VirtualAdmittance {
     }
 }
 
+/// M q̈ + D q̇ = u on a 6-D pose in weighted coordinates, semi-implicit Euler.
+#[derive(Clone, Debug)]
+pub struct PoseAdmittance {
+    mass: f64,
+    damping: f64,
+    dt: f64,
+    /// The weight a_r of the angles (m).
+    pub radius: f64,
+    /// Pose (x, y, z in m; a_r·roll, a_r·pitch, a_r·yaw in m).
+    pub q: [f64; 6],
+    /// Its rate.
+    pub v: [f64; 6],
+}
+
+impl PoseAdmittance {
+    /// Mass M (kg), damping D (N·s/m), period T (s), the angles' weight a_r (m), the initial
+    /// position and roll/pitch/yaw.
+    pub fn new(mass: f64, damping: f64, dt: f64, radius: f64, at: V3, rpy: [f64; 3]) -> PoseAdmittance {
+        PoseAdmittance {
+            mass,
+            damping,
+            dt,
+            radius,
+            q: [at.x, at.y, at.z, radius * rpy[0], radius * rpy[1], radius * rpy[2]],
+            v: [0.0; 6],
+        }
+    }
+
+    /// The period T (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Roll, pitch, yaw (rad).
+    pub fn rpy(&self) -> [f64; 3] {
+        [
+            self.q[3] / self.radius,
+            self.q[4] / self.radius,
+            self.q[5] / self.radius,
+        ]
+    }
+
+    /// The generalised force of a force and a world torque about the reference point.
+    pub fn generalised(&self, force: V3, torque: V3) -> [f64; 6] {
+        let a = crate::math::rpy_axes(self.rpy());
+        let r = self.radius;
+        [
+            force.x,
+            force.y,
+            force.z,
+            a[0].dot(torque) / r,
+            a[1].dot(torque) / r,
+            a[2].dot(torque) / r,
+        ]
+    }
+
+    /// One tick with generalised force u; returns the reference point's velocity (m/s) and
+    /// the angular velocity (rad/s, world) the robot is to track.
+    pub fn step(&mut self, u: [f64; 6]) -> (V3, V3) {
+        for i in 0..6 {
+            self.v[i] += self.dt / self.mass * (u[i] - self.damping * self.v[i]);
+            self.q[i] += self.dt * self.v[i];
+        }
+        self.velocities()
+    }
+
+    /// The reference point's velocity and the world angular velocity of the current rate.
+    pub fn velocities(&self) -> (V3, V3) {
+        let a = crate::math::rpy_axes(self.rpy());
+        let r = self.radius;
+        let w = a[0] * (self.v[3] / r) + a[1] * (self.v[4] / r) + a[2] * (self.v[5] / r);
+        (V3::new(self.v[0], self.v[1], self.v[2]), w)
+    }
+
+    /// Sets the rate from a measured velocity and angular velocity (after the robot stalls).
+    pub fn reset_rate(&mut self, vel: V3, angvel: V3) {
+        let a = crate::math::rpy_axes(self.rpy());
+        // θ' = A⁻¹ ω: A's inverse rows are the cross products of its columns over det.
+        let det = a[0].dot(a[1].cross(a[2]));
+        let r = self.radius;
+        self.v[..3].copy_from_slice(&[vel.x, vel.y, vel.z]);
+        if det.abs() > 1e-9 {
+            self.v[3] = r * a[1].cross(a[2]).dot(angvel) / det;
+            self.v[4] = r * a[2].cross(a[0]).dot(angvel) / det;
+            self.v[5] = r * a[0].cross(a[1]).dot(angvel) / det;
+        }
+    }
+}
+
 /// Exact position of the discrete update of [`VirtualAdmittance`] after `k` ticks of a
 /// constant force from rest at 0 (one axis): with c = 1 − T D/M, v_k = (F/D)(1 − c^k) and
 /// x_k = T Σ_{j=1..k} v_j = (T F/D)(k − c(1 − c^k)/(1 − c)).
@@ -137,6 +232,45 @@ mod tests {
         assert!((v[0] - 0.003064).abs() < 1e-6);
         assert!((v[53] - 0.105564).abs() < 1e-6);
         assert!((v[999] - 0.167000).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_angles_axes_give_the_angular_velocity_and_the_torque_back() {
+        // ω from finite differences of R(rpy) against Σ a_i θ'_i; τ back from its generalised
+        // forces.
+        use crate::math::{quat_from_rpy, rpy_axes, torque_for};
+        let rpy = [0.4, -0.3, 1.1];
+        let rate = [0.2, -0.5, 0.3];
+        let h = 1e-6;
+        let next = [rpy[0] + h * rate[0], rpy[1] + h * rate[1], rpy[2] + h * rate[2]];
+        let d = quat_from_rpy(next) * quat_from_rpy(rpy).inverse();
+        let w_fd = d.to_scaled_axis() / h;
+        let a = rpy_axes(rpy);
+        let w = a[0] * rate[0] + a[1] * rate[1] + a[2] * rate[2];
+        assert!((w - w_fd).length() < 1e-6, "{w:?} vs {w_fd:?}");
+        let tau = V3::new(1.0, -2.0, 0.5);
+        let g = [a[0].dot(tau), a[1].dot(tau), a[2].dot(tau)];
+        assert!((torque_for(a, g).unwrap() - tau).length() < 1e-12);
+        // And the plant's rate reset inverts its velocities.
+        let mut p = PoseAdmittance::new(100.0, 400.0, 1e-3, 0.5, V3::ZERO, rpy);
+        p.reset_rate(V3::new(0.1, 0.0, 0.0), w);
+        let (_, w2) = p.velocities();
+        assert!((w2 - w).length() < 1e-12);
+    }
+
+    #[test]
+    fn pose_admittance_is_the_virtual_admittance_on_every_coordinate() {
+        // A constant generalised force on each coordinate follows the discrete closed form.
+        let (m, d, dt) = (100.0, 400.0, 1e-3);
+        let mut p = PoseAdmittance::new(m, d, dt, 0.5, V3::ZERO, [0.0; 3]);
+        let u = [20.0, -10.0, 5.0, 2.0, -1.0, 3.0];
+        for _ in 0..1000 {
+            p.step(u);
+        }
+        for (i, ui) in u.iter().enumerate() {
+            let x = virtual_discrete_position(m, d, dt, *ui, 1000);
+            assert!((p.q[i] - x).abs() < 1e-12, "coordinate {i}: {} vs {x}", p.q[i]);
+        }
     }
 
     #[test]

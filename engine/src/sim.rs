@@ -17,7 +17,7 @@ use crate::controllers::{self, Controller, Memory, Observation};
 use crate::coupling::{BodyState, Coupling, Payload};
 use crate::humans::IntentDriven;
 use crate::math::{V3, quat_from_rpy, rpy_from_quat, v3};
-use crate::plant::{Admittance, VirtualAdmittance};
+use crate::plant::{Admittance, PoseAdmittance, VirtualAdmittance};
 use crate::robots::{Cartesian, Robot};
 use crate::sensors::SampleHold;
 use crate::trace::{Layout, Trace};
@@ -111,6 +111,8 @@ pub struct RunResult {
 enum PlantState {
     Admittance(Admittance),
     Virtual(VirtualAdmittance),
+    /// The virtual plant on the whole pose, for a 6-D plan (`space: pose`).
+    Pose(PoseAdmittance),
 }
 
 #[derive(Clone, Copy)]
@@ -231,6 +233,16 @@ impl Sim {
             Plant::Admittance { gain, time_constant } => {
                 PlantState::Admittance(Admittance::new(gain.value(), time_constant.value(), dt))
             }
+            Plant::Virtual { mass, damping } if crate::controllers::s0::plans_pose(inst) => {
+                PlantState::Pose(PoseAdmittance::new(
+                    mass.value(),
+                    damping.value(),
+                    dt,
+                    crate::planning::cspace::body_radius(&crate::world::parry_shape(&inst.object.shape)),
+                    v3(values(&inst.object.at)),
+                    values(&inst.object.rotation),
+                ))
+            }
             Plant::Virtual { mass, damping } => PlantState::Virtual(VirtualAdmittance::new(
                 mass.value(),
                 damping.value(),
@@ -238,6 +250,12 @@ impl Sim {
                 [ee0.x, ee0.y],
             )),
         };
+        if crate::controllers::s0::plans_pose(inst) && !matches!(plant, PlantState::Pose(_)) {
+            return Err(fail(
+                "a 6-D pose plan (`space: pose`) moves S0's virtual plant: set `plant: { mode: virtual }`".into(),
+                inst.robot.controller_span,
+            ));
+        }
         let period = SampleHold::period_for(inst.robot.sensor_rate.value(), inst.rate.value());
         let g = |n: &str| layout.get(n).unwrap_or(usize::MAX);
         let cols = Cols {
@@ -354,6 +372,7 @@ impl Sim {
                 match &mut self.plant {
                     PlantState::Admittance(a) => a.reset(vg),
                     PlantState::Virtual(v) => v.reset([held.x, held.y], [vg.x, vg.y]),
+                    PlantState::Pose(p) => p.reset_rate(b.linvel(), b.angvel()),
                 }
             }
             // (2) state.
@@ -367,7 +386,8 @@ impl Sim {
             };
             let linvel = body.linvel;
             let (ee, ee_vel) = self.robot.ee();
-            let w = self.coupling.wrench(ee, ee_vel, &body);
+            let wrist = self.robot.wrist();
+            let w = self.coupling.wrench(ee, ee_vel, wrist, &body);
             // (3) state signals.
             row[c.t] = t;
             write3(&mut row, c.pose, pos);
@@ -408,6 +428,8 @@ impl Sim {
                 ee_pos: ee,
                 ee_vel,
                 object: ee - rot * self.coupling.grasp,
+                object_rot: self.coupling.held(wrist.0),
+                ee_angvel: wrist.1,
                 scripted: self.scripted_role(t),
             };
             let cmd = self.controller.step(&obs);
@@ -460,6 +482,16 @@ impl Sim {
                 PlantState::Virtual(v) => {
                     let (_, vel) = v.step(total);
                     V3::new(vel[0], vel[1], 0.0)
+                }
+                PlantState::Pose(p) => {
+                    // The human's handle force acts at its grasp: its moment about the object's
+                    // reference point joins the controller's torque.
+                    let f_h = V3::new(hr[0], hr[1], hr[2]);
+                    let u = p.generalised(f_h + cmd.force, (hand - pos).cross(f_h) + cmd.torque);
+                    let (v_c, omega) = p.step(u);
+                    self.robot.turn(omega, self.dt);
+                    let rot_p = quat_from_rpy(p.rpy());
+                    v_c + omega.cross(rot_p * self.coupling.grasp)
                 }
             };
             self.robot.track(v_ref, self.dt);

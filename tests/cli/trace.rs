@@ -49,8 +49,8 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         replayed += 1;
     }
     assert_eq!(
-        replayed, 31,
-        "C1-C3 for ES1-ES3, the planted family, TS1-TS16, the five maze conditions"
+        replayed, 32,
+        "C1-C3 for ES1-ES3, the planted family, TS1-TS16, the five maze conditions, the door"
     );
 }
 

@@ -122,4 +122,45 @@ fn defaults_come_from_the_seed_papers() {
         (p.alpha.value(), p.confidence.value(), p.speed.value()),
         (0.99, 0.99, 0.025)
     );
+    // The plane and no smallest ball unless asked (ALGORITHMS.md §1.1: r_min = 0).
+    assert_eq!(p.space, dyad_dsl::controllers::SngSpace::Plane);
+    assert_eq!(p.min_radius.value(), 0.0);
+    let text = base().replace(
+        "{ kind: passive }",
+        "{ kind: sng, goal: B, space: pose, min_radius: 4 cm }",
+    );
+    let s = load_str("x.yaml", &text).unwrap().scenario;
+    let dyad_dsl::controllers::Controller::Sng(p) = &s.robot.controller else {
+        panic!()
+    };
+    assert_eq!(
+        (p.space, p.min_radius.value()),
+        (dyad_dsl::controllers::SngSpace::Pose, 0.04)
+    );
+    // Written back, and read back equal.
+    let inst = s.nominal();
+    let again = load_str("i.yaml", &inst.to_yaml()).unwrap().scenario.nominal();
+    assert_eq!(again, inst);
+}
+
+#[test]
+fn a_pose_plan_is_for_the_planner_alone_and_spaces_are_spelled_out() {
+    let e = load_str(
+        "x.yaml",
+        &base().replace("{ kind: passive }", "{ kind: sng, goal: B, space: poses }"),
+    )
+    .unwrap_err();
+    let text = e.render(false);
+    assert!(
+        text.contains("unknown SNG space `poses`") && text.contains("pose"),
+        "{text}"
+    );
+    let e = load_str(
+        "x.yaml",
+        &base().replace("{ kind: passive }", "{ kind: mcdm, sng: { goal: B, space: pose } }"),
+    )
+    .unwrap_err();
+    let text = e.render(false);
+    assert!(text.contains("a 6-D pose plan runs only as `kind: sng`"), "{text}");
+    assert!(text.contains("x.yaml"), "{text}");
 }

@@ -117,6 +117,7 @@ impl Controller for Apf {
         self.force = hybrid_apf(obs.object, start, self.target, self.xi, self.d_t, self.d_s) * s;
         Command {
             force: self.force,
+            torque: V3::ZERO,
             role,
             has_target: true,
             target: self.target,

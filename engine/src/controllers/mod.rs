@@ -20,7 +20,7 @@ pub mod s0;
 
 pub use s0::Memory;
 
-use crate::math::V3;
+use crate::math::{Quat, V3};
 use crate::trace::Layout;
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::Controller as Spec;
@@ -43,6 +43,11 @@ pub struct Observation {
     pub ee_vel: V3,
     /// The object position as the robot knows it (gripper minus grasp offset).
     pub object: V3,
+    /// The object's orientation as the robot holds it (its starting one turned with the
+    /// wrist).
+    pub object_rot: Quat,
+    /// The wrist's angular velocity (rad/s).
+    pub ee_angvel: V3,
     /// The role scripted for now, if any.
     pub scripted: Option<Role>,
 }
@@ -52,6 +57,9 @@ pub struct Observation {
 pub struct Command {
     /// Force added to the plant input (N).
     pub force: V3,
+    /// Torque about the object's reference point added to a 6-D plant's input (N·m; zero
+    /// for the planar plants, which ignore it).
+    pub torque: V3,
     /// The robot's role.
     pub role: Role,
     /// Whether it pulls toward a target.
@@ -98,6 +106,9 @@ fn build_own(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -
             }
             .map_err(|e| e.0)?;
             Ok(Box::new(resolver::ConflictResolver::new(inst, p, forest, layout)?))
+        }
+        Spec::Sng(p) if p.space == dyad_dsl::controllers::SngSpace::Pose => {
+            Ok(Box::new(s0::pose::PosePlanner::new(inst, p, layout)?))
         }
         Spec::Sng(_) | Spec::Thmm(_) | Spec::PlanInit(_) | Spec::Homotopy(_) | Spec::Mcdm(_) => {
             Ok(Box::new(s0::S0::new(inst, layout, memory, assisted)?))

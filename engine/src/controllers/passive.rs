@@ -13,6 +13,7 @@ impl Controller for Passive {
     fn step(&mut self, obs: &Observation) -> Command {
         Command {
             force: V3::ZERO,
+            torque: V3::ZERO,
             role: obs.scripted.unwrap_or(Role::Follower),
             has_target: false,
             target: V3::ZERO,

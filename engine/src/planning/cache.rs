@@ -95,7 +95,15 @@ mod tests {
             d.min(q[0]).min(q[1]).min(10.0 - q[0]).min(10.0 - q[1])
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        sng::cover(&dist, &[0.0, 0.0], &[10.0, 10.0], 0.95, 0.95, f64::INFINITY, &mut rng)
+        sng::cover(
+            &dist,
+            &[0.0, 0.0],
+            &[10.0, 10.0],
+            0.95,
+            0.95,
+            crate::planning::sng::Radius::ANY,
+            &mut rng,
+        )
     }
 
     #[test]

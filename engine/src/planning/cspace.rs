@@ -9,6 +9,13 @@
 //!   moves no point of the object by more than |Δp| + a_r|Δθ| ≤ √2·ℓ, so the C-space radius is
 //!   the workspace clearance divided by √2 (the shrink of LaValle eq. 8.53), and every pose
 //!   in a ball of that radius is collision-free.
+//! - [`PoseSpace`]: a rigid object's full pose (x, y, z, roll, pitch, yaw) in coordinates
+//!   (x, y, z, a_r·roll, a_r·pitch, a_r·yaw) (S0 §V's 6-D case, ALGORITHMS.md §1.1's
+//!   [DECISION] weight a_r). With R = Rz(yaw)·Ry(pitch)·Rx(roll) and a bi-invariant metric on
+//!   rotations, the angle between two orientations is at most |Δroll| + |Δpitch| + |Δyaw|
+//!   ≤ √3·|Δθ| (one factor changed at a time), and a rotation by φ moves a point at radius
+//!   ρ ≤ a_r by at most ρφ; so a step of weighted length ℓ moves no point by more than
+//!   |Δp| + √3·a_r|Δθ| ≤ 2ℓ (Cauchy–Schwarz), and the C-space radius is clearance / 2.
 
 use crate::math::{Pose, Quat, V3};
 use crate::world::{ObstacleShape, obstacle_shapes, parry_shape};
@@ -111,6 +118,93 @@ impl PlanarBodySpace {
     }
 }
 
+/// A rigid object's 6-D pose in weighted coordinates inside the box [lo, hi] (x, y, z,
+/// a_r·roll, a_r·pitch, a_r·yaw); the box's x and y sides count as walls for the reference
+/// point, its other sides do not bound the balls (a ball reaching past them is still
+/// collision-free).
+pub struct PoseSpace {
+    obstacles: Vec<(ObstacleShape, rapier3d_f64::parry::bounding_volume::Aabb)>,
+    shape: (SharedShape, Pose),
+    /// The object's largest radius a_r (m): the weight of the angles.
+    pub radius: f64,
+    /// Lower corner of the sampling box (weighted coordinates).
+    pub lo: [f64; 6],
+    /// Upper corner.
+    pub hi: [f64; 6],
+}
+
+impl PoseSpace {
+    /// The instance's object among its obstacles; `lo`/`hi` in weighted coordinates.
+    pub fn new(inst: &Instance, lo: [f64; 6], hi: [f64; 6]) -> PoseSpace {
+        let shape = parry_shape(&inst.object.shape);
+        PoseSpace {
+            obstacles: obstacle_shapes(inst)
+                .into_iter()
+                .map(|o| {
+                    let b = o.shape.compute_aabb(&o.pose);
+                    (o, b)
+                })
+                .collect(),
+            radius: body_radius(&shape),
+            shape,
+            lo,
+            hi,
+        }
+    }
+
+    /// The object's world pose at q.
+    pub fn pose(&self, q: &[f64]) -> Pose {
+        let r = self.radius;
+        Pose::from_parts(
+            V3::new(q[0], q[1], q[2]),
+            crate::math::quat_from_rpy([q[3] / r, q[4] / r, q[5] / r]),
+        ) * self.shape.1
+    }
+
+    /// Workspace clearance of the object at q (m; 0 when touching or penetrating), the x/y
+    /// walls of the box counting for the reference point. Obstacles whose bounding box is
+    /// farther from the object's bounding sphere than the nearest distance so far are
+    /// skipped (that distance bounds theirs from below).
+    pub fn clearance(&self, q: &[f64]) -> f64 {
+        let pose = self.pose(q);
+        let centre = V3::new(q[0], q[1], q[2]);
+        let mut best = walls(q, [self.lo[0], self.lo[1]], [self.hi[0], self.hi[1]]);
+        for (o, b) in &self.obstacles {
+            let outside = (b.mins - centre).max(centre - b.maxs).max(V3::ZERO).length();
+            if outside - self.radius >= best {
+                continue;
+            }
+            let d =
+                query::distance(&pose, self.shape.0.as_ref(), &o.pose, o.shape.as_ref()).map_or(0.0, |d| d.distance);
+            best = best.min(d);
+            if best <= 0.0 {
+                return 0.0;
+            }
+        }
+        best
+    }
+
+    /// The C-space radius at q: clearance / 2.
+    pub fn dist(&self, q: &[f64]) -> f64 {
+        self.clearance(q) / 2.0
+    }
+
+    /// An upper bound on how far any point of the object moves between q and p (m): the
+    /// bound of the module docs, |Δp| + a_r(|Δroll| + |Δpitch| + |Δyaw|).
+    pub fn sweep(&self, q: &[f64], p: &[f64]) -> f64 {
+        let dp = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)).sqrt();
+        dp + (3..6).map(|k| (q[k] - p[k]).abs()).sum::<f64>()
+    }
+}
+
+/// The largest distance from the body frame's origin to a point of the shape (m), from its
+/// local bounding box.
+pub fn body_radius(shape: &(SharedShape, Pose)) -> f64 {
+    let b = shape.0.compute_aabb(&shape.1);
+    let far = b.mins.abs().max(b.maxs.abs());
+    far.length()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -171,7 +265,7 @@ mod tests {
             &[2.0, 2.0, pi * r],
             0.9,
             0.9,
-            f64::INFINITY,
+            crate::planning::sng::Radius::ANY,
             &mut rng,
         )
         .unwrap();
@@ -190,5 +284,56 @@ mod tests {
         }
         // And the plan from the start reaches a pose past the posts.
         assert!(Plan::new(balls, &[1.0, 0.0, 0.0], &d).is_ok());
+    }
+
+    #[test]
+    fn every_pose_in_a_6d_ball_is_collision_free() {
+        // A 0.5 × 1.0 m board in front of a wall with a 0.8 m door: sampled poses inside the
+        // cover's balls never touch the wall, and a pose in the doorway is free only tilted.
+        let i = inst(
+            "    - { name: s, box: [0.15 m, 2 m, 2.5 m], at: [0, -1.4 m, 1.25 m] }\n    - { name: n, box: [0.15 m, 2 m, 2.5 m], at: [0, 1.4 m, 1.25 m] }",
+            "object: { box: [0.5 m, 1 m, 0.02 m], mass: 1 kg, at: [-1 m, 0, 1 m] }",
+        );
+        let r0 = (0.25f64.powi(2) + 0.5f64.powi(2) + 0.01f64.powi(2)).sqrt();
+        let half = std::f64::consts::FRAC_PI_2 * r0;
+        let s = PoseSpace::new(
+            &i,
+            [-2.0, -2.0, 0.9, -half, -0.2, -0.5],
+            [2.0, 2.0, 1.1, half, 0.2, 0.5],
+        );
+        assert!((s.radius - r0).abs() < 1e-12);
+        // Level in the doorway the 1 m side meets the jambs (0.4 m from the centre): collides;
+        // rolled 60° its half-width is 0.5·cos 60° + 0.01·sin 60° = 0.2587 m: clear by
+        // 0.4 − 0.2587 = 0.1413 m.
+        assert_eq!(s.clearance(&[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]), 0.0);
+        let tilted = s.clearance(&[0.0, 0.0, 1.0, r0 * 60f64.to_radians(), 0.0, 0.0]);
+        let expect = 0.4 - 0.5 * 60f64.to_radians().cos() - 0.01 * 60f64.to_radians().sin();
+        assert!((tilted - expect).abs() < 1e-9, "{tilted} vs {expect}");
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let d = |q: &[f64]| s.dist(q);
+        let balls = crate::planning::sng::cover_parallel(
+            &d,
+            &s.lo,
+            &s.hi,
+            0.8,
+            0.8,
+            crate::planning::sng::Radius::ANY,
+            &mut rng,
+        )
+        .unwrap();
+        assert!(balls.len() > 100);
+        for b in balls.iter().take(400) {
+            for _ in 0..10 {
+                let mut v: Vec<f64> = (0..6).map(|_| rng.random::<f64>() * 2.0 - 1.0).collect();
+                let n = v.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-12);
+                let scale = b.r * 0.999 * rng.random::<f64>() / n;
+                for (k, x) in v.iter_mut().enumerate() {
+                    *x = b.c[k] + *x * scale;
+                }
+                assert!(s.clearance(&v) > 0.0, "pose {v:?} inside ball {b:?} collides");
+                // The sweep bound: no point moved further than the clearance allows.
+                assert!(s.sweep(&b.c, &v) <= 2.0 * b.r + 1e-12);
+            }
+        }
     }
 }

@@ -11,6 +11,7 @@
 //! Points are slices of any length (2-D point object, planar pose, 6-D pose with a weighted
 //! metric); `dist(q)` is the distance from `q` to the obstacles (≤ 0 inside one).
 
+use super::index::BallIndex;
 use petgraph::graph::{NodeIndex, UnGraph};
 use petgraph::visit::EdgeRef;
 use rand::Rng;
@@ -59,49 +60,124 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
 }
 
+/// ALGORITHMS.md §1.1 step 4's bounds on a new ball's radius: r = min(dist, max), and a
+/// sample whose r < min is discarded, neither a success nor a failure (so space narrower
+/// than `min` counts as obstacle for the coverage estimate).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Radius {
+    /// r_min.
+    pub min: f64,
+    /// r_max.
+    pub max: f64,
+}
+
+impl Radius {
+    /// ALGORITHMS.md's defaults: r_min = 0, r_max = ∞.
+    pub const ANY: Radius = Radius {
+        min: 0.0,
+        max: f64::INFINITY,
+    };
+}
+
 /// Most draws without a single free sample before the space is declared full.
 pub const MAX_EMPTY_DRAWS: usize = 1_000_000;
 
 /// Grows a cover of the free part of the box `[lo, hi]` (ALGORITHMS.md §1.1).
 pub fn cover(
-    dist: &dyn Fn(&[f64]) -> f64,
+    dist: &(dyn Fn(&[f64]) -> f64 + Sync),
     lo: &[f64],
     hi: &[f64],
     alpha: f64,
     pc: f64,
-    r_max: f64,
+    radius: Radius,
     rng: &mut impl Rng,
 ) -> Result<Vec<Ball>, SngError> {
+    cover_with(dist, lo, hi, alpha, pc, radius, rng, 1)
+}
+
+/// Samples drawn, and their distances computed in parallel, per round of
+/// [`cover_parallel`]; the rounds are merged in draw order.
+pub const BATCH: usize = 512;
+
+/// [`cover`] with the distance queries and the containment tests of each round of
+/// [`BATCH`] samples spread over rayon's threads (S0 parallelises its 6-D cover too).
+/// The samples are drawn and merged in the same order as [`cover`] takes them, so the
+/// cover is the same ball for ball whatever the number of threads.
+pub fn cover_parallel(
+    dist: &(dyn Fn(&[f64]) -> f64 + Sync),
+    lo: &[f64],
+    hi: &[f64],
+    alpha: f64,
+    pc: f64,
+    radius: Radius,
+    rng: &mut impl Rng,
+) -> Result<Vec<Ball>, SngError> {
+    cover_with(dist, lo, hi, alpha, pc, radius, rng, BATCH)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn cover_with(
+    dist: &(dyn Fn(&[f64]) -> f64 + Sync),
+    lo: &[f64],
+    hi: &[f64],
+    alpha: f64,
+    pc: f64,
+    radius: Radius,
+    rng: &mut impl Rng,
+    batch: usize,
+) -> Result<Vec<Ball>, SngError> {
+    use rayon::prelude::*;
     if lo.len() != hi.len() {
         return Err(SngError::Dimension);
     }
+    let n = lo.len();
     let m = termination_count(alpha, pc);
     let mut balls: Vec<Ball> = Vec::new();
+    let mut index = BallIndex::new(lo, hi);
     let (mut fails, mut empty) = (0usize, 0usize);
-    let mut q = vec![0.0; lo.len()];
+    let mut samples = vec![0.0; n * batch];
     while fails < m {
-        for (k, x) in q.iter_mut().enumerate() {
-            *x = lo[k] + (hi[k] - lo[k]) * rng.random::<f64>();
+        for (k, x) in samples.iter_mut().enumerate() {
+            *x = lo[k % n] + (hi[k % n] - lo[k % n]) * rng.random::<f64>();
         }
-        let d = dist(&q);
-        if d <= 0.0 {
-            if balls.is_empty() {
-                empty += 1;
-                if empty >= MAX_EMPTY_DRAWS {
-                    return Err(SngError::NoFreeSpace(empty));
-                }
+        // (distance, covered by a ball from an earlier round) per sample.
+        let probe = |q: &[f64]| {
+            let covered = index.any_around(q, |i| distance(q, &balls[i].c) < balls[i].r);
+            (dist(q), covered)
+        };
+        let results: Vec<(f64, bool)> = if batch > 1 {
+            samples.par_chunks(n).map(probe).collect()
+        } else {
+            samples.chunks(n).map(probe).collect()
+        };
+        let before = balls.len();
+        for (q, (d, covered)) in samples.chunks(n).zip(results) {
+            if fails >= m {
+                break;
             }
-            continue;
+            if d <= 0.0 {
+                if balls.is_empty() {
+                    empty += 1;
+                    if empty >= MAX_EMPTY_DRAWS {
+                        return Err(SngError::NoFreeSpace(empty));
+                    }
+                }
+                continue;
+            }
+            if covered || balls[before..].iter().any(|b| distance(q, &b.c) < b.r) {
+                fails += 1;
+                continue;
+            }
+            let r = d.min(radius.max);
+            if r < radius.min {
+                continue;
+            }
+            balls.push(Ball { c: q.to_vec(), r });
+            fails = 0;
         }
-        if balls.iter().any(|b| distance(&q, &b.c) < b.r) {
-            fails += 1;
-            continue;
+        for (i, b) in balls.iter().enumerate().skip(before) {
+            index.insert(i, &b.c, b.r);
         }
-        balls.push(Ball {
-            c: q.clone(),
-            r: d.min(r_max),
-        });
-        fails = 0;
     }
     Ok(balls)
 }
@@ -128,6 +204,7 @@ pub struct Plan {
     pub cost: Vec<f64>,
     /// Successor of each ball.
     pub next: Vec<Next>,
+    index: BallIndex,
     grid: Grid,
 }
 
@@ -211,15 +288,44 @@ impl Plan {
             balls.push(Ball { c: goal.to_vec(), r: d });
         }
         let n = balls.len();
-        let mut g: UnGraph<(), f64> = UnGraph::with_capacity(n + 1, 4 * n);
+        let (mut lo, mut hi) = (vec![f64::INFINITY; goal.len()], vec![f64::NEG_INFINITY; goal.len()]);
+        for b in &balls {
+            for k in 0..goal.len() {
+                lo[k] = lo[k].min(b.c[k]);
+                hi[k] = hi[k].max(b.c[k]);
+            }
+        }
+        let mut index = BallIndex::new(&lo, &hi);
+        for (i, b) in balls.iter().enumerate() {
+            index.insert(i, &b.c, b.r);
+        }
+        // Overlapping pairs through the index, then added in (i, j) order: the graph is the
+        // one an all-pairs scan builds.
+        let mut pairs: Vec<(u32, u32, f64)> = Vec::new();
+        for (i, b) in balls.iter().enumerate() {
+            index.larger_near(&b.c, b.r, |j| {
+                if j != i {
+                    let d = distance(&b.c, &balls[j].c);
+                    if d < b.r + balls[j].r {
+                        let (a, z) = (i.min(j), i.max(j));
+                        pairs.push((a as u32, z as u32, d)); // |a − b| = |b − a| exactly
+                    }
+                }
+            });
+        }
+        pairs.sort_by_key(|p| (p.0, p.1));
+        pairs.dedup_by_key(|p| (p.0, p.1));
+        let mut g: UnGraph<(), f64> = UnGraph::with_capacity(n + 1, pairs.len() + n);
         let nodes: Vec<NodeIndex> = (0..=n).map(|_| g.add_node(())).collect();
         let goal_node = nodes[n];
+        let mut next_pair = pairs.iter().peekable();
         for i in 0..n {
-            for j in i + 1..n {
-                let d = distance(&balls[i].c, &balls[j].c);
-                if d < balls[i].r + balls[j].r {
-                    g.add_edge(nodes[i], nodes[j], d);
+            while let Some(&&(a, z, d)) = next_pair.peek() {
+                if a as usize != i {
+                    break;
                 }
+                g.add_edge(nodes[i], nodes[z as usize], d);
+                next_pair.next();
             }
             let dg = distance(&balls[i].c, goal);
             if dg < balls[i].r {
@@ -265,6 +371,7 @@ impl Plan {
             goal: goal.to_vec(),
             cost,
             next,
+            index,
             grid,
         })
     }
@@ -281,10 +388,9 @@ impl Plan {
                 best = Some(i);
             }
         };
-        match self.grid.at(x) {
-            Some(cands) => cands.iter().for_each(|i| consider(*i as usize)),
-            // Outside the grid no ball contains x; scanning keeps the rule in one place.
-            None => (0..self.balls.len()).for_each(consider),
+        // Outside the grid no ball contains x.
+        if let Some(cands) = self.grid.at(x) {
+            cands.iter().for_each(|i| consider(*i as usize));
         }
         best
     }
@@ -301,11 +407,9 @@ impl Plan {
         let toward = |p: &[f64]| -> Vec<f64> { p.iter().zip(x).map(|(a, b)| a - b).collect() };
         let Some(i) = ball else {
             // Uncovered: head for the nearest ball.
-            let near = (0..self.balls.len()).min_by(|a, b| {
-                let da = distance(x, &self.balls[*a].c) - self.balls[*a].r;
-                let db = distance(x, &self.balls[*b].c) - self.balls[*b].r;
-                da.total_cmp(&db)
-            });
+            let near = self
+                .index
+                .nearest(x, |i| distance(x, &self.balls[i].c) - self.balls[i].r);
             return near.map_or(vec![0.0; x.len()], |k| toward(&self.balls[k].c));
         };
         match self.next[i] {
@@ -405,7 +509,7 @@ mod tests {
         assert!((disc(&[2.0, 2.0]) - 3.242641).abs() < 1e-6); // ALGORITHMS.md: √18 − 1
         let dist = |q: &[f64]| disc(q).min(q[0]).min(q[1]).min(10.0 - q[0]).min(10.0 - q[1]);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        let balls = cover(&dist, &[0.0, 0.0], &[10.0, 10.0], 0.99, 0.99, f64::INFINITY, &mut rng).unwrap();
+        let balls = cover(&dist, &[0.0, 0.0], &[10.0, 10.0], 0.99, 0.99, Radius::ANY, &mut rng).unwrap();
         for b in &balls {
             assert!(b.r <= dist(&b.c) + 1e-12, "a ball reaches into an obstacle");
         }
@@ -423,5 +527,24 @@ mod tests {
             assert!(dist(&x) > 0.0, "the path left free space at {x:?}");
         }
         assert!(distance(&x, &[9.0, 9.0]) < 1e-2, "ended at {x:?}");
+    }
+
+    #[test]
+    fn the_parallel_cover_is_the_sequential_one() {
+        // Rounds of BATCH samples merged in draw order give the same balls as one sample at a
+        // time, also when the cover ends in the middle of a round.
+        let dist = |q: &[f64]| {
+            let d = ((q[0] - 5.0).powi(2) + (q[1] - 5.0).powi(2) + (q[2] - 1.0).powi(2)).sqrt() - 1.0;
+            d.min(q[0]).min(q[1]).min(10.0 - q[0]).min(10.0 - q[1])
+        };
+        for seed in [1, 2, 3] {
+            let (lo, hi) = ([0.0, 0.0, 0.0], [10.0, 10.0, 2.0]);
+            let mut a = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let mut b = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let s = cover(&dist, &lo, &hi, 0.97, 0.97, Radius::ANY, &mut a).unwrap();
+            let p = cover_parallel(&dist, &lo, &hi, 0.97, 0.97, Radius::ANY, &mut b).unwrap();
+            assert!(s.len() > 50);
+            assert_eq!(s, p, "seed {seed}");
+        }
     }
 }

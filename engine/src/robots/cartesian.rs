@@ -3,10 +3,11 @@
 //! It tracks the commanded velocity exactly unless a limit binds: the speed is capped at
 //! `limits.velocity`, the change of velocity per tick at `limits.acceleration`·T, and the
 //! gripper stays inside the sphere of radius `limits.workspace` around the base (the
-//! outward velocity is removed at the boundary).
+//! outward velocity is removed at the boundary). Its wrist turns at the commanded angular
+//! velocity without limits (a 6-D plan's orientation; the DSL has no angular limits yet).
 
 use super::Robot;
-use crate::math::V3;
+use crate::math::{Quat, V3};
 
 /// A Cartesian gripper.
 #[derive(Clone, Debug)]
@@ -18,6 +19,8 @@ pub struct Cartesian {
     max_acc: f64,
     reach: f64,
     limited: bool,
+    rot: Quat,
+    angvel: V3,
 }
 
 impl Cartesian {
@@ -31,6 +34,8 @@ impl Cartesian {
             max_acc,
             reach,
             limited: false,
+            rot: Quat::IDENTITY,
+            angvel: V3::ZERO,
         }
     }
 }
@@ -67,6 +72,15 @@ impl Robot for Cartesian {
         }
         self.pos = next;
         self.vel = v;
+    }
+
+    fn wrist(&self) -> (Quat, V3) {
+        (self.rot, self.angvel)
+    }
+
+    fn turn(&mut self, omega: V3, dt: f64) {
+        self.rot = (Quat::from_scaled_axis(omega * dt) * self.rot).normalize();
+        self.angvel = omega;
     }
 
     fn stall(&mut self, pos: V3, vel: V3) {

@@ -9,7 +9,7 @@ pub mod urdf;
 
 pub use cartesian::Cartesian;
 
-use crate::math::V3;
+use crate::math::{Quat, V3};
 
 /// A robot as the simulation loop sees it.
 pub trait Robot {
@@ -17,6 +17,11 @@ pub trait Robot {
     fn ee(&self) -> (V3, V3);
     /// Advances one tick toward the commanded gripper velocity, within the robot's limits.
     fn track(&mut self, v_ref: V3, dt: f64);
+    /// The wrist's rotation from its starting orientation and its angular velocity (rad/s,
+    /// world).
+    fn wrist(&self) -> (Quat, V3);
+    /// Turns the wrist at angular velocity `omega` (rad/s, world) for one tick.
+    fn turn(&mut self, omega: V3, dt: f64);
     /// The grasp spring reached the force limit: the gripper is held at `pos`, moving with
     /// the object at `vel`.
     fn stall(&mut self, pos: V3, vel: V3);

@@ -103,3 +103,77 @@ fn the_plans_own_path_is_collision_free_and_a_path_through_the_block_is_not() {
     let one = plan::path_clearance(&inst, &through[..1]);
     assert!((one - 0.015).abs() < 1e-9, "{one}");
 }
+
+fn door(controller: Option<&str>) -> dyad_dsl::Instance {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let path = root.join("scenarios/door/board-6d.yaml");
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    if let Some(c) = controller {
+        // The same room and partner with another controller (the plan's own signals and
+        // properties go with it).
+        let start = text.find("    controller:\n").unwrap();
+        let end = text.find("    plant:").unwrap();
+        text.replace_range(start..end, &format!("    controller: {{ kind: {c} }}\n"));
+        let props = text.find("properties:").unwrap();
+        text.truncate(props);
+        text.push_str("properties:\n  - { name: collision-free, formula: \"always clearance(object) > 0 m\" }\n");
+    }
+    dyad_dsl::load_str(path.to_str().unwrap(), &text)
+        .unwrap()
+        .scenario
+        .nominal()
+}
+
+#[test]
+fn the_6d_plan_tilts_the_board_through_the_door_and_stays_clear() {
+    let inst = door(None);
+    let r = dyad_engine::Sim::new(&inst).unwrap().run();
+    assert!(r.end.is_completed(), "{:?}", r.end);
+    let (x, roll) = (
+        r.trace.column("object.pose.x").unwrap(),
+        r.trace.column("object.rpy.x").unwrap(),
+    );
+    let clearance = r.trace.column("clearance(object)").unwrap();
+    // The 1 m side through the 0.8 m door: in the doorway (the board's centre within the
+    // 0.15 m partition's faces) it must be rolled by at least acos(0.8 / 1) = 36.87°, and it is.
+    let in_door: Vec<f64> = x
+        .iter()
+        .zip(roll)
+        .filter(|(x, _)| (**x - 5.0).abs() < 0.075)
+        .map(|(_, r)| r.abs().to_degrees())
+        .collect();
+    assert!(!in_door.is_empty(), "the board never reached the door");
+    let least = in_door.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(
+        least > (0.8f64).acos().to_degrees(),
+        "rolled only {least:.1}° in the doorway"
+    );
+    // Level at the start and again at the goal, clear everywhere, through to the other room.
+    assert!(roll[0].abs() < 1e-9);
+    assert!(
+        roll.last().unwrap().abs().to_degrees() < 5.0,
+        "{}",
+        roll.last().unwrap()
+    );
+    assert!(clearance.iter().all(|c| *c > 0.0));
+    assert!(*x.last().unwrap() > 6.9, "ended at x = {}", x.last().unwrap());
+    // The plan's own path (u_h = 0) is certified clear too.
+    let pc = r.trace.column("robot.sng.path_clearance").unwrap();
+    assert!(pc[0] > 0.0, "{}", pc[0]);
+}
+
+#[test]
+fn without_the_plan_the_partner_drives_the_level_board_into_the_door_frame() {
+    // The tilt is the plan's: the same partner with a passive robot hits the jamb.
+    let inst = door(Some("passive"));
+    let r = dyad_engine::Sim::new(&inst).unwrap().run();
+    let clearance = r.trace.column("clearance(object)").unwrap();
+    let x = r.trace.column("object.pose.x").unwrap();
+    let hit = clearance
+        .iter()
+        .position(|c| *c <= 0.0)
+        .expect("the level board passed the door");
+    // It touches when its front edge (0.25 m ahead of the centre) reaches the partition's
+    // near face at x = 4.925 m.
+    assert!((x[hit] - (4.925 - 0.25)).abs() < 0.01, "touched at x = {}", x[hit]);
+}

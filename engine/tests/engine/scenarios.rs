@@ -30,7 +30,7 @@ fn every_shipped_scenario_runs_or_is_refused_with_a_reason() {
         }
     }
     assert!(
-        ran >= 93,
-        "C1-C3 of ES1-ES3, the planted family, TS1-TS16 and the five maze conditions run: {ran}"
+        ran >= 96,
+        "C1-C3 of ES1-ES3, the planted family, TS1-TS16, the five maze conditions and the door run: {ran}"
     );
 }

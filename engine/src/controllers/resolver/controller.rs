@@ -202,6 +202,7 @@ impl Controller for ConflictResolver {
         };
         Command {
             force: self.force,
+            torque: V3::ZERO,
             role: obs.scripted.unwrap_or(self.state.role),
             has_target: self.state.has_target,
             target: if self.state.has_target { self.target } else { V3::ZERO },

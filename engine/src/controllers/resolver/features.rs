@@ -72,6 +72,8 @@ pub fn features(human: [f64; 6], robot: [f64; 6]) -> [f64; N_FEATURES] {
 }
 
 #[cfg(test)]
+// The expected values are ALGORITHMS.md's printed sanity numbers, digit for digit.
+#[allow(clippy::approx_constant)]
 mod tests {
     use super::*;
 

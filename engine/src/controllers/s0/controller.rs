@@ -286,6 +286,7 @@ impl Controller for S0 {
         };
         Command {
             force: V3::new(u[0], u[1], 0.0),
+            torque: V3::ZERO,
             role: obs
                 .scripted
                 .unwrap_or(if active { Role::Proactive } else { Role::Follower }),

@@ -91,6 +91,8 @@ pub fn mcdm_search(u_learn: &[f64], u_plan: &[f64], utility: &dyn Fn(&[f64]) -> 
 }
 
 #[cfg(test)]
+// The expected values are ALGORITHMS.md's printed sanity numbers, digit for digit.
+#[allow(clippy::approx_constant)]
 mod tests {
     use super::*;
 

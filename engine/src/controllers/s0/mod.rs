@@ -7,11 +7,19 @@
 //!   per-tick prediction.
 //! - [`fusion`]: homotopy and MCDM as pure functions.
 //! - [`controller`]: the [`controller::S0`] controller that joins them.
+//! - [`pose`]: `sng` with `space: pose`, the 6-D plan of S0 §V.
 
 pub mod controller;
 pub mod fusion;
 pub mod learner;
 pub mod plan;
+pub mod pose;
 
 pub use controller::S0;
 pub use learner::Memory;
+
+/// Whether the instance's controller plans the object's 6-D pose (`sng` with
+/// `space: pose`), which moves the 6-D virtual plant.
+pub fn plans_pose(inst: &dyad_dsl::Instance) -> bool {
+    matches!(&inst.robot.controller, dyad_dsl::controllers::Controller::Sng(p) if p.space == dyad_dsl::controllers::SngSpace::Pose)
+}

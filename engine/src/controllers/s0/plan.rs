@@ -8,12 +8,19 @@
 //! object clear at any yaw. The sampling box is the obstacles' bounding box in x and y (a
 //! maze's outer walls), whose sides also count as obstacles.
 //!
+//! For `space: pose` ([`pose_plan`], S0 §V's 6-D transport) the configuration is the
+//! object's whole pose in [`PoseSpace`]'s weighted coordinates, sampled over [DECISION: S0
+//! gives no ranges] the obstacles' bounding box in x and y, the starting height ±
+//! [`POSE_HEIGHT`], roll ±90°, pitch ±[`POSE_PITCH`] and the starting yaw ±[`POSE_YAW`]: a
+//! board carried by two people is tilted sideways, hardly pitched, and turned only as the
+//! way turns.
+//!
 //! The cover's random stream is seeded from the SHA-256 of everything the cover depends on
 //! (not from the run's seed): every instance of a family in the same environment shares one
 //! map, as S0 builds one map per scene, and the map is the same on every machine.
 
 use crate::planning::cache::{self, Source};
-use crate::planning::cspace::PointSpace;
+use crate::planning::cspace::{PointSpace, PoseSpace};
 use crate::planning::sng::{self, Ball, Plan};
 use crate::world::obstacle_shapes;
 use dyad_dsl::Instance;
@@ -87,6 +94,12 @@ pub fn key(inst: &Instance, space: &Space, alpha: f64, pc: f64) -> String {
         f(alpha),
         f(pc)
     );
+    obstacles_key(inst, &mut k);
+    k
+}
+
+fn obstacles_key(inst: &Instance, k: &mut String) {
+    let f = fmt;
     for o in obstacle_shapes(inst) {
         let (t, r) = (o.pose.translation, o.pose.rotation);
         k.push_str(&format!(
@@ -108,7 +121,6 @@ pub fn key(inst: &Instance, space: &Space, alpha: f64, pc: f64) -> String {
             f(b.half_extents().z)
         ));
     }
-    k
 }
 
 /// Where covers are kept: `DYAD_CACHE_DIR`, else `$XDG_CACHE_HOME/dyad`, else
@@ -129,34 +141,53 @@ fn plans() -> &'static Plans {
 
 /// Builds the cover of `space` (no cache).
 pub fn build_cover(space: &Space, key: &str, alpha: f64, pc: f64) -> Result<Vec<Ball>, sng::SngError> {
+    let (lo, hi) = space.bounds();
+    build(&|q| space.dist(q), &lo, &hi, key, alpha, pc, sng::Radius::ANY)
+}
+
+fn build(
+    dist: &(dyn Fn(&[f64]) -> f64 + Sync),
+    lo: &[f64],
+    hi: &[f64],
+    key: &str,
+    alpha: f64,
+    pc: f64,
+    radius: sng::Radius,
+) -> Result<Vec<Ball>, sng::SngError> {
     let digest = Sha256::digest(key.as_bytes());
     let seed = u64::from_le_bytes(digest[..8].try_into().unwrap_or([0; 8]));
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let (lo, hi) = space.bounds();
-    sng::cover(&|q| space.dist(q), &lo, &hi, alpha, pc, f64::INFINITY, &mut rng)
+    sng::cover_parallel(dist, lo, hi, alpha, pc, radius, &mut rng)
 }
 
-/// The plan toward `goal` (x, y), from the in-process table, else from the disk cache's
-/// cover, else built; and where the cover came from.
-pub fn plan(inst: &Instance, goal: [f64; 2], alpha: f64, pc: f64) -> Result<(Arc<Plan>, Source), String> {
-    let space = space(inst)?;
-    let key = key(inst, &space, alpha, pc);
-    let f = |x: f64| ryu::Buffer::new().format(x).to_string();
-    let plan_key = format!("{key}goal {} {}\n", f(goal[0]), f(goal[1]));
+fn fmt(x: f64) -> String {
+    ryu::Buffer::new().format(x).to_string()
+}
+
+/// The plan for `key` toward `goal`: from the in-process table, else from the disk cache's
+/// cover, else built; and where it came from.
+fn plan_for(
+    key: &str,
+    goal: &[f64],
+    dist: &(dyn Fn(&[f64]) -> f64 + Sync),
+    build_cover: &dyn Fn() -> Result<Vec<Ball>, sng::SngError>,
+    goal_error: &dyn Fn() -> String,
+) -> Result<(Arc<Plan>, Source), String> {
+    let mut plan_key = format!("{key}goal");
+    for g in goal {
+        plan_key.push(' ');
+        plan_key.push_str(&fmt(*g));
+    }
     if let Some(p) = plans().lock().map_err(|_| "the plan table is poisoned")?.get(&plan_key) {
         return Ok((p.clone(), Source::Cache));
     }
-    let build = || build_cover(&space, &key, alpha, pc);
     let (balls, source) = match cache_dir() {
-        Some(dir) => cache::cover(&dir, &key, build),
-        None => build().map(|b| (b, Source::Built)),
+        Some(dir) => cache::cover(&dir, key, build_cover),
+        None => build_cover().map(|b| (b, Source::Built)),
     }
     .map_err(|e| format!("the SNG cover: {e}"))?;
-    let plan = Plan::new(balls, &goal, &|q| space.dist(q)).map_err(|e| match e {
-        sng::SngError::GoalInObstacle => format!(
-            "the planner's goal ({:.3}, {:.3}) m is not free for the object (radius {:.3} m): move the target away from the obstacles",
-            goal[0], goal[1], space.radius
-        ),
+    let plan = Plan::new(balls, goal, dist).map_err(|e| match e {
+        sng::SngError::GoalInObstacle => goal_error(),
         e => e.to_string(),
     })?;
     let plan = Arc::new(plan);
@@ -164,6 +195,131 @@ pub fn plan(inst: &Instance, goal: [f64; 2], alpha: f64, pc: f64) -> Result<(Arc
         t.insert(plan_key, plan.clone());
     }
     Ok((plan, source))
+}
+
+/// The plan toward `goal` (x, y), from the in-process table, else from the disk cache's
+/// cover, else built; and where the cover came from.
+pub fn plan(inst: &Instance, goal: [f64; 2], alpha: f64, pc: f64) -> Result<(Arc<Plan>, Source), String> {
+    let space = space(inst)?;
+    let key = key(inst, &space, alpha, pc);
+    plan_for(
+        &key,
+        &goal,
+        &|q| space.dist(q),
+        &|| build_cover(&space, &key, alpha, pc),
+        &|| {
+            format!(
+                "the planner's goal ({:.3}, {:.3}) m is not free for the object (radius {:.3} m): move the target away from the obstacles",
+                goal[0], goal[1], space.radius
+            )
+        },
+    )
+}
+
+/// Half the height range a 6-D plan samples around the object's starting height (m).
+pub const POSE_HEIGHT: f64 = 0.05;
+/// Largest pitch a 6-D plan samples (rad; 5°).
+pub const POSE_PITCH: f64 = 5.0 * std::f64::consts::PI / 180.0;
+/// Largest turn from the starting yaw a 6-D plan samples (rad; 10°).
+pub const POSE_YAW: f64 = 10.0 * std::f64::consts::PI / 180.0;
+
+/// The 6-D pose space of an instance's object (module docs: the sampling box).
+pub fn pose_space(inst: &Instance) -> Result<PoseSpace, String> {
+    let shapes = obstacle_shapes(inst);
+    if shapes.is_empty() {
+        return Err("the SNG planner samples the obstacles' bounding box, and this scenario has no obstacles: add walls around the workspace".into());
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for o in &shapes {
+        let b = o.shape.compute_aabb(&o.pose);
+        lo = [lo[0].min(b.mins.x), lo[1].min(b.mins.y)];
+        hi = [hi[0].max(b.maxs.x), hi[1].max(b.maxs.y)];
+    }
+    let at = values(&inst.object.at);
+    let rpy = values(&inst.object.rotation);
+    let r = crate::planning::cspace::body_radius(&crate::world::parry_shape(&inst.object.shape));
+    let half = std::f64::consts::FRAC_PI_2;
+    Ok(PoseSpace::new(
+        inst,
+        [
+            lo[0],
+            lo[1],
+            at[2] - POSE_HEIGHT,
+            -half * r,
+            -POSE_PITCH * r,
+            (rpy[2] - POSE_YAW) * r,
+        ],
+        [
+            hi[0],
+            hi[1],
+            at[2] + POSE_HEIGHT,
+            half * r,
+            POSE_PITCH * r,
+            (rpy[2] + POSE_YAW) * r,
+        ],
+    ))
+}
+
+/// Everything a 6-D cover depends on, as text (the cache key).
+pub fn pose_key(inst: &Instance, space: &PoseSpace, alpha: f64, pc: f64, r_min: f64) -> String {
+    let mut k = format!("pose-6d\nradius {}\nbox", fmt(space.radius));
+    for x in space.lo.iter().chain(&space.hi) {
+        k.push(' ');
+        k.push_str(&fmt(*x));
+    }
+    let (shape, _) = crate::world::parry_shape(&inst.object.shape);
+    let b = shape.compute_local_aabb();
+    k.push_str(&format!(
+        "\nobject {:?} {} {} {}\nalpha {}\npc {}\nr_min {}\n",
+        shape.shape_type(),
+        fmt(b.half_extents().x),
+        fmt(b.half_extents().y),
+        fmt(b.half_extents().z),
+        fmt(alpha),
+        fmt(pc),
+        fmt(r_min)
+    ));
+    obstacles_key(inst, &mut k);
+    k
+}
+
+/// Builds the 6-D cover of `space` (no cache), its balls no smaller than `r_min`.
+pub fn build_pose_cover(
+    space: &PoseSpace,
+    key: &str,
+    alpha: f64,
+    pc: f64,
+    r_min: f64,
+) -> Result<Vec<Ball>, sng::SngError> {
+    let radius = sng::Radius {
+        min: r_min,
+        max: f64::INFINITY,
+    };
+    build(&|q| space.dist(q), &space.lo, &space.hi, key, alpha, pc, radius)
+}
+
+/// The 6-D plan toward `goal` (weighted coordinates), as [`plan`] does for the plane.
+pub fn pose_plan(
+    inst: &Instance,
+    space: &PoseSpace,
+    goal: [f64; 6],
+    alpha: f64,
+    pc: f64,
+    r_min: f64,
+) -> Result<(Arc<Plan>, Source), String> {
+    let key = pose_key(inst, space, alpha, pc, r_min);
+    plan_for(
+        &key,
+        &goal,
+        &|q| space.dist(q),
+        &|| build_pose_cover(space, &key, alpha, pc, r_min),
+        &|| {
+            format!(
+                "the planner's goal pose at ({:.3}, {:.3}, {:.3}) m does not fit among the obstacles: move the target away from them",
+                goal[0], goal[1], goal[2]
+            )
+        },
+    )
 }
 
 /// The smallest clearance of the object along a planar path at its starting height and
