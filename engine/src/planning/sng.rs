@@ -365,7 +365,12 @@ impl Plan {
                 best.1
             })
             .collect();
-        let grid = Grid::new(&balls);
+        let mut grid = Grid::new(&balls);
+        // Each cell in the order locate's rule ranks balls (cost-to-go, then index), so the
+        // first containing ball it meets is the answer.
+        for c in &mut grid.cells {
+            c.sort_by(|a, b| cost[*a as usize].total_cmp(&cost[*b as usize]).then(a.cmp(b)));
+        }
         Ok(Plan {
             balls,
             goal: goal.to_vec(),
@@ -379,20 +384,12 @@ impl Plan {
     /// The ball whose plan applies at x: the containing ball of least cost-to-go (ties: the
     /// smallest index); none where x is uncovered.
     pub fn locate(&self, x: &[f64]) -> Option<usize> {
-        let mut best: Option<usize> = None;
-        let mut consider = |i: usize| {
+        // Outside the grid no ball contains x; inside, the cell lists its balls by (cost,
+        // index), so the first that contains x is the one of least cost-to-go.
+        self.grid.at(x)?.iter().map(|i| *i as usize).find(|&i| {
             let b = &self.balls[i];
-            if distance(x, &b.c) < b.r
-                && best.is_none_or(|k| self.cost[i] < self.cost[k] || (self.cost[i] == self.cost[k] && i < k))
-            {
-                best = Some(i);
-            }
-        };
-        // Outside the grid no ball contains x.
-        if let Some(cands) = self.grid.at(x) {
-            cands.iter().for_each(|i| consider(*i as usize));
-        }
-        best
+            distance(x, &b.c) < b.r
+        })
     }
 
     /// The feedback direction k(x) (ALGORITHMS.md §1.3; not normalised; zero at the goal or
@@ -462,7 +459,7 @@ pub fn control(k: &[f64], xdot: &[f64], kv: f64, speed: f64, u_max: f64) -> Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::SeedableRng;
+    use rand::{Rng, SeedableRng};
 
     fn unit(v: &[f64]) -> Vec<f64> {
         let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -527,6 +524,36 @@ mod tests {
             assert!(dist(&x) > 0.0, "the path left free space at {x:?}");
         }
         assert!(distance(&x, &[9.0, 9.0]) < 1e-2, "ended at {x:?}");
+    }
+
+    #[test]
+    fn locate_is_the_containing_ball_of_least_cost_then_index() {
+        // Against a scan of every ball, at points covered, uncovered and outside the grid.
+        let dist = |q: &[f64]| {
+            let d = ((q[0] - 5.0).powi(2) + (q[1] - 5.0).powi(2)).sqrt() - 1.0;
+            d.min(q[0]).min(q[1]).min(10.0 - q[0]).min(10.0 - q[1])
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let balls = cover(
+            &dist,
+            &[0.0, 0.0, 0.0],
+            &[10.0, 10.0, 1.0],
+            0.95,
+            0.95,
+            Radius::ANY,
+            &mut rng,
+        )
+        .unwrap();
+        let p = Plan::new(balls, &[9.0, 9.0, 0.5], &dist).unwrap();
+        for _ in 0..3000 {
+            let x: Vec<f64> = (0..3)
+                .map(|k| rng.random::<f64>() * [12.0, 12.0, 1.0][k] - [1.0, 1.0, 0.0][k])
+                .collect();
+            let brute = (0..p.balls.len())
+                .filter(|&i| distance(&x, &p.balls[i].c) < p.balls[i].r)
+                .min_by(|a, b| p.cost[*a].total_cmp(&p.cost[*b]).then(a.cmp(b)));
+            assert_eq!(p.locate(&x), brute, "at {x:?}");
+        }
     }
 
     #[test]
