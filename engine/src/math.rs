@@ -43,3 +43,18 @@ pub fn torque_for(axes: [V3; 3], g: [f64; 3]) -> Option<V3> {
     }
     Some((a1.cross(a2) * g[0] + a2.cross(a0) * g[1] + a0.cross(a1) * g[2]) / det)
 }
+
+/// The angle rates whose angular velocity is ω, θ' = A⁻¹ω (A's columns the axes; the rows
+/// of A⁻¹ are the axes' cross products over det A); `None` at gimbal lock.
+pub fn rates_for(axes: [V3; 3], omega: V3) -> Option<[f64; 3]> {
+    let [a0, a1, a2] = axes;
+    let det = a0.dot(a1.cross(a2));
+    if det.abs() < 1e-9 {
+        return None;
+    }
+    Some([
+        a1.cross(a2).dot(omega) / det,
+        a2.cross(a0).dot(omega) / det,
+        a0.cross(a1).dot(omega) / det,
+    ])
+}

@@ -187,15 +187,12 @@ impl PoseAdmittance {
 
     /// Sets the rate from a measured velocity and angular velocity (after the robot stalls).
     pub fn reset_rate(&mut self, vel: V3, angvel: V3) {
-        let a = crate::math::rpy_axes(self.rpy());
-        // θ' = A⁻¹ ω: A's inverse rows are the cross products of its columns over det.
-        let det = a[0].dot(a[1].cross(a[2]));
         let r = self.radius;
         self.v[..3].copy_from_slice(&[vel.x, vel.y, vel.z]);
-        if det.abs() > 1e-9 {
-            self.v[3] = r * a[1].cross(a[2]).dot(angvel) / det;
-            self.v[4] = r * a[2].cross(a[0]).dot(angvel) / det;
-            self.v[5] = r * a[0].cross(a[1]).dot(angvel) / det;
+        if let Some(rate) = crate::math::rates_for(crate::math::rpy_axes(self.rpy()), angvel) {
+            self.v[3] = r * rate[0];
+            self.v[4] = r * rate[1];
+            self.v[5] = r * rate[2];
         }
     }
 }

@@ -1,6 +1,8 @@
-//! A multi-level grid of balls over their first two coordinates, for the SNG's three
-//! spatial questions: is a sample inside a ball of the cover (while the cover grows), which
-//! balls overlap (the graph's edges), which balls contain x (k(x) every tick).
+//! A multi-level grid of balls over their first two coordinates, for the SNG's spatial
+//! questions while the cover grows and the graph is built: is a sample inside a ball of the
+//! cover, which balls overlap (the graph's edges), and which ball is nearest to an uncovered
+//! point. (Which ball contains x on a tick is `sng::Plan`'s uniform grid, ordered by
+//! cost-to-go so it stops at the first hit.)
 //!
 //! A 6-D cover mixes balls of a metre with balls of a centimetre (the door's jambs), so one
 //! cell size is wrong for most of them: a ball of radius r lives, by its centre, on the

@@ -62,8 +62,8 @@ pub fn planar_radius(shape: &Shape) -> f64 {
     }
 }
 
-/// The space of an instance, or why there is none (no obstacles to bound it).
-pub fn space(inst: &Instance) -> Result<Space, String> {
+/// The obstacles' bounding box in x and y, the planners' sampling box, or why there is none.
+fn obstacles_box(inst: &Instance) -> Result<([f64; 2], [f64; 2]), String> {
     let shapes = obstacle_shapes(inst);
     if shapes.is_empty() {
         return Err("the SNG planner samples the obstacles' bounding box, and this scenario has no obstacles: add walls around the workspace".into());
@@ -74,6 +74,12 @@ pub fn space(inst: &Instance) -> Result<Space, String> {
         lo = [lo[0].min(b.mins.x), lo[1].min(b.mins.y)];
         hi = [hi[0].max(b.maxs.x), hi[1].max(b.maxs.y)];
     }
+    Ok((lo, hi))
+}
+
+/// The space of an instance, or why there is none (no obstacles to bound it).
+pub fn space(inst: &Instance) -> Result<Space, String> {
+    let (lo, hi) = obstacles_box(inst)?;
     Ok(Space {
         points: PointSpace::new(inst, lo, hi),
         radius: planar_radius(&inst.object.shape),
@@ -225,16 +231,7 @@ pub const POSE_YAW: f64 = 10.0 * std::f64::consts::PI / 180.0;
 
 /// The 6-D pose space of an instance's object (module docs: the sampling box).
 pub fn pose_space(inst: &Instance) -> Result<PoseSpace, String> {
-    let shapes = obstacle_shapes(inst);
-    if shapes.is_empty() {
-        return Err("the SNG planner samples the obstacles' bounding box, and this scenario has no obstacles: add walls around the workspace".into());
-    }
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for o in &shapes {
-        let b = o.shape.compute_aabb(&o.pose);
-        lo = [lo[0].min(b.mins.x), lo[1].min(b.mins.y)];
-        hi = [hi[0].max(b.maxs.x), hi[1].max(b.maxs.y)];
-    }
+    let (lo, hi) = obstacles_box(inst)?;
     let at = values(&inst.object.at);
     let rpy = values(&inst.object.rotation);
     let r = crate::planning::cspace::body_radius(&crate::world::parry_shape(&inst.object.shape));

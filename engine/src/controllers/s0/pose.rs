@@ -16,7 +16,7 @@
 
 use super::plan;
 use crate::controllers::{Command, Controller, Observation};
-use crate::math::{V3, rpy_axes, rpy_from_quat, torque_for};
+use crate::math::{V3, rates_for, rpy_axes, rpy_from_quat, torque_for};
 use crate::planning::cspace::PoseSpace;
 use crate::planning::sng::{self, Plan};
 use crate::plant::PoseAdmittance;
@@ -172,16 +172,7 @@ impl Controller for PosePlanner {
         let grasp_offset = obs.ee_pos - obs.object;
         let v = obs.ee_vel - obs.ee_angvel.cross(grasp_offset);
         let axes = rpy_axes(rpy);
-        let det = axes[0].dot(axes[1].cross(axes[2]));
-        let rate = if det.abs() > 1e-9 {
-            [
-                axes[1].cross(axes[2]).dot(obs.ee_angvel) / det,
-                axes[2].cross(axes[0]).dot(obs.ee_angvel) / det,
-                axes[0].cross(axes[1]).dot(obs.ee_angvel) / det,
-            ]
-        } else {
-            [0.0; 3]
-        };
+        let rate = rates_for(axes, obs.ee_angvel).unwrap_or([0.0; 3]);
         let qdot = [v.x, v.y, v.z, r * rate[0], r * rate[1], r * rate[2]];
         let i = self.plan.locate(&q);
         self.ball = i.map_or(-1.0, |i| i as f64);
