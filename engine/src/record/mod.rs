@@ -301,7 +301,7 @@ impl<W: Write + Seek> Recorder<W> {
             publish_time: ns,
         };
         ch.seq += 1;
-        self.writer.write_to_known_channel(&header, self.buf.text.as_bytes())?;
+        self.writer.write_to_known_channel(&header, &self.buf.text)?;
         Ok(())
     }
 
