@@ -346,6 +346,9 @@ pub struct Human {
 pub enum RobotModel {
     /// A free end-effector body with velocity, acceleration and workspace limits.
     Cartesian,
+    /// A built-in articulated arm (`ur5`, `ur5e`, `panda`, `wam`): the engine's URDF model,
+    /// a multibody with joint, velocity and torque limits.
+    Arm(&'static str),
 }
 
 impl RobotModel {
@@ -353,12 +356,13 @@ impl RobotModel {
     pub fn name(&self) -> &'static str {
         match self {
             RobotModel::Cartesian => "cartesian",
+            RobotModel::Arm(name) => name,
         }
     }
 }
 
 /// Robot models this build knows.
-pub const ROBOT_MODELS: &[&str] = &["cartesian"];
+pub const ROBOT_MODELS: &[&str] = &["cartesian", "panda", "ur5", "ur5e", "wam"];
 
 /// How the object and robot move.
 #[derive(Clone, Debug, PartialEq)]

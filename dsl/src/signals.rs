@@ -143,6 +143,12 @@ pub const SIGNALS: &[SignalSpec] = &[
     s("robot.ee.pose", Vector, Dim::LENGTH, "end-effector position"),
     s("robot.ee.vel", Vector, Dim::VELOCITY, "end-effector velocity"),
     s(
+        "robot.limits.margin",
+        Scalar,
+        Dim::NONE,
+        "smallest distance to a limit as a fraction of it, 1 far and 0 at the limit: an arm's joint positions (of half their range), velocities and torques; a cartesian robot's speed and reach",
+    ),
+    s(
         "robot.command",
         Vector,
         Dim::FORCE,

@@ -995,6 +995,7 @@ pub(crate) fn validate(
     let rp = "partners.robot";
     let model = match &r.model {
         raw::RawRobotModel::Named(n) if n == "cartesian" => RobotModel::Cartesian,
+        raw::RawRobotModel::Named(n) if let Some(m) = ROBOT_MODELS.iter().find(|m| *m == n) => RobotModel::Arm(m),
         raw::RawRobotModel::Named(n) => {
             let d = Diagnostic::new(
                 ErrorKind::UnknownVariant,
@@ -1003,11 +1004,6 @@ pub(crate) fn validate(
             )
             .expected(format!("one of {}", ROBOT_MODELS.join(", ")))
             .suggest(n, ROBOT_MODELS.iter().copied());
-            let d = if d.help.is_none() {
-                d.help("articulated models (ur5, panda, wam, …) are not in this build yet")
-            } else {
-                d
-            };
             cx.push(d);
             RobotModel::Cartesian
         }
@@ -1018,7 +1014,8 @@ pub(crate) fn validate(
                     cx.span(&format!("{rp}.model")),
                     format!("URDF robots (`{}`) are not supported by this build", u.urdf),
                 )
-                .expected(format!("one of {}", ROBOT_MODELS.join(", "))),
+                .expected(format!("one of {}", ROBOT_MODELS.join(", ")))
+                .help("check a URDF with `dyad robot show FILE`; scenarios take the built-in models for now"),
             );
             RobotModel::Cartesian
         }

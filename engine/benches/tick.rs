@@ -49,7 +49,33 @@ fn bench(c: &mut Criterion) {
         b.iter(|| dyad_engine::Sim::new(&twenty).unwrap().run())
     });
     g.finish();
+    arm(c);
     resolver(c);
+}
+
+/// The articulated budget: a 20 s ES2 run (C2) on the UR5 at 1 kHz ≤ 1 s on one core,
+/// next to the same run on the cartesian robot.
+fn arm(c: &mut Criterion) {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let twenty = |f: &str| {
+        let s = dyad_dsl::load_file(&root.join(f)).unwrap().scenario;
+        let mut v = BTreeMap::new();
+        v.insert("duration".to_string(), dyad_dsl::Value::Num(20.0));
+        s.instantiate_with(1, &v)
+    };
+    let (ur5, cartesian) = (
+        twenty("scenarios/conflict/es2-c2-ur5.yaml"),
+        twenty("scenarios/conflict/es2-c2.yaml"),
+    );
+    let mut g = c.benchmark_group("arm");
+    g.sample_size(10);
+    g.bench_function("es2_c2_20s_1kHz_ur5", |b| {
+        b.iter(|| dyad_engine::Sim::new(&ur5).unwrap().run())
+    });
+    g.bench_function("es2_c2_20s_1kHz_cartesian", |b| {
+        b.iter(|| dyad_engine::Sim::new(&cartesian).unwrap().run())
+    });
+    g.finish();
 }
 
 /// S3's conflict resolver: one F/T sample's work (features, 100-tree forest, voting) and a

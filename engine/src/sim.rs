@@ -16,14 +16,16 @@
 use crate::controllers::{self, Controller, Memory, Observation};
 use crate::coupling::{BodyState, Coupling, Payload};
 use crate::humans::IntentDriven;
+use crate::math::Pose;
 use crate::math::{V3, quat_from_rpy, rpy_from_quat, v3};
 use crate::plant::{Admittance, PoseAdmittance, VirtualAdmittance};
-use crate::robots::{Cartesian, Robot};
+use crate::robots::urdf::Chain;
+use crate::robots::{Arm, Cartesian, Robot};
 use crate::sensors::SampleHold;
 use crate::trace::{Layout, Trace};
 use crate::world::World;
 use dyad_dsl::Instance;
-use dyad_dsl::model::{Plant, Role, values};
+use dyad_dsl::model::{Plant, RobotModel, Role, values};
 use dyad_dsl::source::Span;
 use rand_chacha::ChaCha8Rng;
 
@@ -145,6 +147,7 @@ struct Cols {
     has_target: usize,
     target: usize,
     clearance: usize,
+    margin: usize,
 }
 
 /// A simulation of one instance.
@@ -222,13 +225,26 @@ impl Sim {
         // Start in equilibrium: the grasp spring already carries the object's weight.
         let ee0 = coupling.grasp_point(v3(values(&inst.object.at)), hold) - gravity * (mass / coupling.stiffness());
         let lim = &inst.robot.limits;
-        let robot: Box<dyn Robot> = Box::new(Cartesian::new(
-            ee0,
-            v3(values(&inst.robot.base)),
-            lim.velocity.value(),
-            lim.acceleration.value(),
-            lim.workspace.value(),
-        ));
+        let base = v3(values(&inst.robot.base));
+        let robot: Box<dyn Robot> = match inst.robot.model {
+            RobotModel::Cartesian => Box::new(Cartesian::new(
+                ee0,
+                base,
+                lim.velocity.value(),
+                lim.acceleration.value(),
+                lim.workspace.value(),
+            )),
+            RobotModel::Arm(name) => {
+                let chain = Chain::builtin(name)
+                    .unwrap_or_else(|| Err(format!("no built-in robot `{name}`")))
+                    .map_err(|m| fail(m, inst.robot.base[0].span))?;
+                let home = chain.home();
+                Box::new(
+                    Arm::new(chain, Pose::from_translation(base), &home, ee0, gravity, dt)
+                        .map_err(|e| fail(e.0, inst.robot.base[0].span))?,
+                )
+            }
+        };
         let plant = match &inst.robot.plant {
             Plant::Admittance { gain, time_constant } => {
                 PlantState::Admittance(Admittance::new(gain.value(), time_constant.value(), dt))
@@ -280,6 +296,7 @@ impl Sim {
             has_target: g("robot.has_target"),
             target: g("robot.target_estimate.x"),
             clearance: g("clearance(object)"),
+            margin: g("robot.limits.margin"),
         };
         let mut derived = Vec::new();
         for name in crate::trace::derived_columns(inst) {
@@ -400,6 +417,7 @@ impl Sim {
             write3(&mut row, c.hand, hand);
             let clearance = self.world.clearance();
             row[c.clearance] = clearance;
+            row[c.margin] = self.robot.margin();
             for (col, a, bp) in &self.derived {
                 let p = |x: &Point| match x {
                     Point::Object => pos,
@@ -494,6 +512,8 @@ impl Sim {
                     v_c + omega.cross(rot_p * self.coupling.grasp)
                 }
             };
+            // The grasp spring pulls the gripper as it pulls the object, reversed.
+            self.robot.load(-w.force, -w.torque);
             self.robot.track(v_ref, self.dt);
             let grasp_point = self.coupling.grasp_point(pos, rot);
             let body = &mut self.world.physics.bodies[self.world.object];

@@ -276,7 +276,12 @@ mod tests {
             }
             j.close_array().close();
             let back: serde_json::Value = serde_json::from_slice(&buf.text).unwrap();
-            let back: Vec<f64> = back["v"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            let back: Vec<f64> = back["v"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
             assert_eq!(back.len(), values.len());
             for (a, b) in values.iter().zip(&back) {
                 assert_eq!(a.to_bits(), b.to_bits(), "{a} came back as {b}");

@@ -92,4 +92,10 @@ impl Robot for Cartesian {
     fn limited(&self) -> bool {
         self.limited
     }
+
+    fn margin(&self) -> f64 {
+        let speed = 1.0 - self.vel.length() / self.max_vel;
+        let reach = 1.0 - (self.pos - self.base).length() / self.reach;
+        speed.min(reach).clamp(0.0, 1.0)
+    }
 }

@@ -4,9 +4,11 @@
 //! one tick, read the gripper back, tell it when the grasp spring has hit its force limit.
 //! Articulated models (joint chains, IK, torque limits) implement the same trait.
 
+pub mod arm;
 mod cartesian;
 pub mod urdf;
 
+pub use arm::Arm;
 pub use cartesian::Cartesian;
 
 use crate::math::{Quat, V3};
@@ -27,4 +29,10 @@ pub trait Robot {
     fn stall(&mut self, pos: V3, vel: V3);
     /// Whether a velocity, acceleration, workspace or force limit acted on the last tick.
     fn limited(&self) -> bool;
+    /// The wrench the grasp puts on the gripper during the next tick (N, N·m, world). A
+    /// kinematic gripper is not moved by it.
+    fn load(&mut self, _force: V3, _torque: V3) {}
+    /// `robot.limits.margin`: the smallest distance to a limit as a fraction of it (1 far,
+    /// 0 at the limit).
+    fn margin(&self) -> f64;
 }

@@ -6,9 +6,9 @@
 //! masses and limits (sources in `engine/robots/README.md`), and compiled into the binary.
 //! Forward kinematics composes each joint's `<origin>` (xyz, then fixed-axis rpy as the URDF
 //! spec says: R = Rz(yaw)·Ry(pitch)·Rx(roll)) with its motion about or along `<axis>`.
-//! Building rapier multibodies from the chain is the next step of the robots issue.
+//! [`super::Arm`] builds a rapier multibody from the chain.
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
 /// The built-in models: name and URDF text.
 pub const BUILTIN: &[(&str, &str)] = &[
@@ -16,6 +16,48 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("ur5", include_str!("../../robots/ur5.urdf")),
     ("ur5e", include_str!("../../robots/ur5e.urdf")),
     ("wam", include_str!("../../robots/wam.urdf")),
+];
+
+/// The built-in models' home configurations (rad), from which the starting pose is found
+/// by inverse kinematics: the vendors' "ready" poses with the flange pointing down
+/// (UR: shoulder −90°, elbow 90°, wrist −90°/−90°; Panda: Franka's ready pose; WAM: elbow
+/// bent 90°, wrist pitched down [DECISION]).
+pub const HOMES: &[(&str, &[f64])] = &[
+    (
+        "panda",
+        &[
+            0.0,
+            -std::f64::consts::FRAC_PI_4,
+            0.0,
+            -3.0 * std::f64::consts::FRAC_PI_4,
+            0.0,
+            std::f64::consts::FRAC_PI_2,
+            std::f64::consts::FRAC_PI_4,
+        ],
+    ),
+    (
+        "ur5",
+        &[
+            0.0,
+            -std::f64::consts::FRAC_PI_2,
+            std::f64::consts::FRAC_PI_2,
+            -std::f64::consts::FRAC_PI_2,
+            -std::f64::consts::FRAC_PI_2,
+            0.0,
+        ],
+    ),
+    (
+        "ur5e",
+        &[
+            0.0,
+            -std::f64::consts::FRAC_PI_2,
+            std::f64::consts::FRAC_PI_2,
+            -std::f64::consts::FRAC_PI_2,
+            -std::f64::consts::FRAC_PI_2,
+            0.0,
+        ],
+    ),
+    ("wam", &[0.0, 0.6, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.9, 0.0]),
 ];
 
 /// How a joint moves.
@@ -66,6 +108,17 @@ pub struct Joint {
     pub child: String,
 }
 
+/// A link's mass properties (URDF `<inertial>`), in the link's frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Inertial {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass (m).
+    pub com: Vector3<f64>,
+    /// Inertia tensor about the centre of mass (kg·m²), link axes.
+    pub inertia: Matrix3<f64>,
+}
+
 /// A serial chain from the root link to the end-effector link.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chain {
@@ -79,6 +132,45 @@ pub struct Chain {
     pub joints: Vec<Joint>,
     /// Every link of the file with its mass (kg), in file order.
     pub masses: Vec<(String, f64)>,
+    /// The mass properties of the root link and of each joint's child link, in chain order
+    /// (`inertials[0]` is the root's, `inertials[i + 1]` that of `joints[i].child`).
+    pub inertials: Vec<Inertial>,
+}
+
+/// A link's `<inertial>` in its own frame, or why it is not physical.
+fn inertial(l: &urdf_rs::Link) -> Result<Inertial, String> {
+    let i = &l.inertial;
+    let m = i.mass.value;
+    if !m.is_finite() || m < 0.0 {
+        return Err(format!(
+            "link `{}` has mass {m}: a mass is a finite number ≥ 0 kg",
+            l.name
+        ));
+    }
+    let t = &i.inertia;
+    let local = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
+    if local.iter().any(|x| !x.is_finite()) {
+        return Err(format!("link `{}` has a non-finite inertia", l.name));
+    }
+    // A physical inertia tensor is positive semi-definite and its principal moments obey the
+    // triangle inequality (each ≤ the sum of the other two).
+    let eig = local.symmetric_eigen().eigenvalues;
+    let tol = 1e-12 * eig.amax().max(1.0);
+    let (a, b, c) = (eig[0], eig[1], eig[2]);
+    if a < -tol || b < -tol || c < -tol || a > b + c + tol || b > a + c + tol || c > a + b + tol {
+        return Err(format!(
+            "link `{}` has an inertia that no body has (principal moments {a:.3e}, {b:.3e}, {c:.3e} kg·m²): \
+             they must be ≥ 0 and each at most the sum of the other two",
+            l.name
+        ));
+    }
+    let o = iso(&i.origin);
+    let r = o.rotation.to_rotation_matrix().into_inner();
+    Ok(Inertial {
+        mass: m,
+        com: o.translation.vector,
+        inertia: r * local * r.transpose(),
+    })
 }
 
 fn iso(p: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -195,7 +287,20 @@ impl Chain {
             at = j.parent.link.clone();
         }
         path.reverse();
+        let link = |name: &str| {
+            robot
+                .links
+                .iter()
+                .find(|l| l.name == name)
+                .ok_or_else(|| format!("joint child link `{name}` is not defined"))
+                .and_then(inertial)
+        };
+        let mut inertials = vec![link(&root)?];
+        for j in &path {
+            inertials.push(link(&j.child)?);
+        }
         Ok(Chain {
+            inertials,
             name: robot.name.clone(),
             root,
             ee_link: ee,
@@ -206,6 +311,25 @@ impl Chain {
                 .map(|l| (l.name.clone(), l.inertial.mass.value))
                 .collect(),
         })
+    }
+
+    /// Where the joints start before inverse kinematics: a built-in model's home
+    /// ([`HOMES`]), otherwise each joint at the middle of its range (0 when unlimited).
+    pub fn home(&self) -> Vec<f64> {
+        if let Some((_, q)) = HOMES.iter().find(|(n, _)| *n == self.name)
+            && q.len() == self.dof()
+        {
+            return q.to_vec();
+        }
+        self.movable()
+            .map(|j| {
+                if j.lower.is_finite() && j.upper.is_finite() {
+                    0.5 * (j.lower + j.upper)
+                } else {
+                    0.0
+                }
+            })
+            .collect()
     }
 
     /// The movable joints, root to end effector.

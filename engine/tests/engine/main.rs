@@ -1,6 +1,7 @@
 //! Integration tests of the engine: physics against closed forms, determinism, the intent
 //! timeline, and every shipped scenario.
 
+mod arm;
 mod determinism;
 mod physics;
 mod record;

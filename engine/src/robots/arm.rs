@@ -1,0 +1,611 @@
+//! An articulated arm: a rapier multibody built from a URDF chain, driven joint by joint.
+//!
+//! The arm lives in its own rapier world (gravity, no colliders: the arm's links do not touch
+//! the object or the obstacles in this build). Each tick:
+//!
+//! 1. **Cartesian loop.** The gripper reference integrates the commanded velocity; the
+//!    desired twist is v_ref + K_p (x_ref − x) and ω_ref + K_o e_R (the flange orientation
+//!    held at its reference, turned by the wrist commands). The reference never runs more
+//!    than [`MAX_LAG`] ahead of the gripper, so an arm that cannot follow (out of reach, at a
+//!    limit) does not wind up.
+//! 2. **Damped least squares** (Nakamura–Hanafusa): q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ on the geometric
+//!    Jacobian from our own forward kinematics, λ² = λ₀² (1 − w/w₀)² below the
+//!    manipulability w₀ (singularity damping), plus the null-space gradient of a joint-limit
+//!    cost for redundant arms. Joint velocities are scaled uniformly to the velocity limits,
+//!    and a joint that would pass a position limit within the tick is stopped at it.
+//! 3. **Motors.** τ = τ_ff + (M_ii / T_v)(q̇_ref − q̇), clamped to the rated torque, where τ_ff
+//!    cancels gravity and the grasp's load on the flange (J(q)ᵀ of the wrench) and M_ii is
+//!    the joint's composite inertia about its axis. [Deviation from the issue's "rapier
+//!    motors": rapier's multibody motors do not write back their impulse (notes/physics.md
+//!    §3), so the joint torque — the thing whose limit must bind and be reported — would be
+//!    unknowable; the torque is computed here and applied as an equal and opposite pair on
+//!    the joint's two links, which is exactly a joint torque.] Position limits are rapier's
+//!    joint limits.
+//!
+//! The F/T reading is the grasp coupling's wrench (`coupling.rs`), which acts on the object
+//! and, reversed, on the flange: a wrist sensor between the flange and a massless gripper
+//! reads exactly that. [Deviation: the issue's fixed joint to the object and Newton–Euler on
+//! distal bodies are not needed while the grasp is this compliant coupling.]
+
+use super::Robot;
+use super::urdf::{Chain, JointKind};
+use crate::math::{Pose, Quat, V3};
+use nalgebra::{DMatrix, DVector, Isometry3};
+use rapier3d_f64::prelude::*;
+
+/// The Cartesian loop's position gain K_p (1/s).
+pub const POSITION_GAIN: f64 = 40.0;
+/// The Cartesian loop's orientation gain K_o (1/s).
+pub const ORIENTATION_GAIN: f64 = 20.0;
+/// The joint velocity loop's time constant T_v (s).
+pub const VELOCITY_TIME: f64 = 0.01;
+/// How far the gripper reference may run ahead of the gripper (m).
+pub const MAX_LAG: f64 = 0.02;
+/// Singularity damping λ₀ and the manipulability w₀ below which it acts.
+pub const DAMPING: (f64, f64) = (0.05, 0.01);
+/// Links on movable joints lighter than this are given this mass (kg) so the multibody's
+/// mass matrix stays invertible (massless frames on fixed joints, like a flange, stay
+/// massless).
+pub const MIN_MASS: f64 = 1e-3;
+
+/// A movable joint's place in the multibody.
+struct Dof {
+    /// Index of the joint in the chain.
+    joint: usize,
+    lower: f64,
+    upper: f64,
+    velocity: f64,
+    effort: f64,
+    prismatic: bool,
+}
+
+/// The state of every movable joint after a tick.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Joints {
+    /// Positions (rad or m).
+    pub q: Vec<f64>,
+    /// Velocities (rad/s or m/s).
+    pub qd: Vec<f64>,
+    /// Motor torques (N·m or N) applied over the tick.
+    pub tau: Vec<f64>,
+}
+
+/// An articulated robot.
+pub struct Arm {
+    chain: Chain,
+    dofs: Vec<Dof>,
+    physics: PhysicsWorld,
+    /// Root body, then one body per chain joint (its child link).
+    bodies: Vec<RigidBodyHandle>,
+    /// The multibody link of each chain joint's child.
+    links: Vec<MultibodyJointHandle>,
+    base: Pose,
+    rot0: Quat,
+    x_ref: V3,
+    rot_ref: Quat,
+    omega_ref: V3,
+    load: (V3, V3),
+    joints: Joints,
+    limited: bool,
+    margin: f64,
+}
+
+fn to_pose(i: &Isometry3<f64>) -> Pose {
+    let t = i.translation.vector;
+    let q = i.rotation.into_inner();
+    Pose::from_parts(V3::new(t.x, t.y, t.z), Quat::from_xyzw(q.i, q.j, q.k, q.w).normalize())
+}
+
+/// A rotation taking +x to `a` (rapier's revolute and prismatic joints move along their
+/// frame's x axis).
+fn x_to(a: V3) -> Quat {
+    Quat::from_rotation_arc(V3::X, a.normalize())
+}
+
+/// Pose of every chain joint's frame (= its child link's frame) and the flange, in the base
+/// frame, at joint positions `q`.
+fn frames(chain: &Chain, q: &[f64]) -> Vec<Pose> {
+    let mut t = Pose::IDENTITY;
+    let mut out = Vec::with_capacity(chain.joints.len());
+    let mut k = 0;
+    for j in &chain.joints {
+        t *= to_pose(&j.origin);
+        let axis = V3::new(j.axis.x, j.axis.y, j.axis.z);
+        match j.kind {
+            JointKind::Revolute | JointKind::Continuous => {
+                t *= Pose::from_rotation(Quat::from_axis_angle(axis, q[k]));
+                k += 1;
+            }
+            JointKind::Prismatic => {
+                t *= Pose::from_translation(axis * q[k]);
+                k += 1;
+            }
+            JointKind::Fixed => {}
+        }
+        out.push(t);
+    }
+    out
+}
+
+/// The geometric Jacobian (6 × n: linear rows, then angular) of the end-effector link's
+/// origin, in the frame the `frames` are given in.
+fn jacobian(chain: &Chain, frames: &[Pose], dofs: &[Dof]) -> DMatrix<f64> {
+    let p_e = frames.last().map_or(V3::ZERO, |f| f.translation);
+    let mut jac = DMatrix::zeros(6, dofs.len());
+    for (c, d) in dofs.iter().enumerate() {
+        let j = &chain.joints[d.joint];
+        let f = frames[d.joint];
+        let a = f.rotation * V3::new(j.axis.x, j.axis.y, j.axis.z);
+        let (lin, ang) = if d.prismatic {
+            (a, V3::ZERO)
+        } else {
+            (a.cross(p_e - f.translation), a)
+        };
+        for (r, v) in [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z].into_iter().enumerate() {
+            jac[(r, c)] = v;
+        }
+    }
+    jac
+}
+
+/// Damped least squares: q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ x, λ from the manipulability.
+fn dls(jac: &DMatrix<f64>, x: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
+    let jjt = jac * jac.transpose();
+    let w = jjt.determinant().max(0.0).sqrt();
+    let (l0, w0) = DAMPING;
+    let lambda2 = if w < w0 { l0 * l0 * (1.0 - w / w0).powi(2) } else { 0.0 };
+    // A tiny floor keeps the solve defined when J loses rank exactly.
+    let m = jjt + DMatrix::identity(6, 6) * (lambda2 + 1e-9);
+    let inv = m.try_inverse().unwrap_or_else(|| DMatrix::zeros(6, 6));
+    let pinv = jac.transpose() * inv;
+    (&pinv * x, pinv)
+}
+
+/// The orientation error e_R with R_target = exp(e_R) · R (axis × angle, world).
+fn rot_error(target: Quat, current: Quat) -> V3 {
+    let d = (target * current.inverse()).normalize();
+    let d = if d.w < 0.0 { -d } else { d };
+    d.to_scaled_axis()
+}
+
+/// Why an arm cannot be set up.
+#[derive(Debug, PartialEq)]
+pub struct ArmError(pub String);
+
+impl Arm {
+    /// The arm `chain` with its base at `base` (world), its flange brought to `ee` by inverse
+    /// kinematics from `home`, holding `home`'s flange orientation.
+    pub fn new(chain: Chain, base: Pose, home: &[f64], ee: V3, gravity: V3, dt: f64) -> Result<Arm, ArmError> {
+        let dofs: Vec<Dof> = chain
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| j.kind != JointKind::Fixed)
+            .map(|(i, j)| Dof {
+                joint: i,
+                lower: j.lower,
+                upper: j.upper,
+                velocity: if j.velocity > 0.0 { j.velocity } else { f64::INFINITY },
+                effort: if j.effort > 0.0 { j.effort } else { f64::INFINITY },
+                prismatic: j.kind == JointKind::Prismatic,
+            })
+            .collect();
+        if home.len() != dofs.len() {
+            return Err(ArmError(format!(
+                "{} has {} joints but its home configuration has {}",
+                chain.name,
+                dofs.len(),
+                home.len()
+            )));
+        }
+        let q0 = solve_ik(&chain, &dofs, home, base.inverse_transform_point(ee))?;
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = gravity;
+        physics.integration_parameters.dt = dt;
+        physics.integration_parameters.length_unit = 0.1;
+        // One solver substep: the arm world has no contacts, only joint limits, and the
+        // multibody's mass matrix is rebuilt every substep (most of a tick's cost).
+        physics.integration_parameters.num_solver_iterations = 1;
+        let body = |b: RigidBodyBuilder, inertial: &super::urdf::Inertial, movable: bool| {
+            let i = inertial.inertia;
+            let inertia = rapier3d_f64::math::Matrix::from_cols_array(&[
+                i[(0, 0)],
+                i[(1, 0)],
+                i[(2, 0)],
+                i[(0, 1)],
+                i[(1, 1)],
+                i[(2, 1)],
+                i[(0, 2)],
+                i[(1, 2)],
+                i[(2, 2)],
+            ]);
+            let light = movable && inertial.mass < MIN_MASS;
+            let mass = if light { MIN_MASS } else { inertial.mass };
+            let inertia = if light {
+                rapier3d_f64::math::Matrix::from_diagonal(V3::splat(1e-6))
+            } else {
+                inertia
+            };
+            let com = V3::new(inertial.com.x, inertial.com.y, inertial.com.z);
+            b.additional_mass_properties(MassProperties::with_inertia_matrix(com, mass, inertia))
+                .can_sleep(false)
+                .build()
+        };
+        let world0 = frames(&chain, &vec![0.0; dofs.len()]);
+        let root = physics.insert_body(body(RigidBodyBuilder::fixed().pose(base), &chain.inertials[0], false));
+        let mut bodies = vec![root];
+        let mut links = Vec::new();
+        for (i, j) in chain.joints.iter().enumerate() {
+            let h = physics.insert_body(body(
+                RigidBodyBuilder::dynamic().pose(base * world0[i]),
+                &chain.inertials[i + 1],
+                j.kind != JointKind::Fixed,
+            ));
+            let axis = V3::new(j.axis.x, j.axis.y, j.axis.z);
+            let s = Pose::from_rotation(x_to(axis));
+            let origin = to_pose(&j.origin);
+            let joint = match j.kind {
+                JointKind::Fixed => GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
+                    .local_frame1(origin)
+                    .local_frame2(Pose::IDENTITY),
+                JointKind::Revolute | JointKind::Continuous => {
+                    let b = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                        .local_frame1(origin * s)
+                        .local_frame2(s);
+                    if j.kind == JointKind::Revolute {
+                        b.limits(JointAxis::AngX, [j.lower, j.upper])
+                    } else {
+                        b
+                    }
+                }
+                JointKind::Prismatic => GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
+                    .local_frame1(origin * s)
+                    .local_frame2(s)
+                    .limits(JointAxis::LinX, [j.lower, j.upper]),
+            }
+            .contacts_enabled(false);
+            let parent = bodies[i];
+            let link = physics
+                .multibody_joints
+                .insert(parent, h, joint.build(), true)
+                .ok_or_else(|| ArmError(format!("joint `{}` closes a loop", j.name)))?;
+            bodies.push(h);
+            links.push(link);
+        }
+        let mut arm = Arm {
+            rot0: Quat::IDENTITY,
+            x_ref: V3::ZERO,
+            rot_ref: Quat::IDENTITY,
+            omega_ref: V3::ZERO,
+            load: (V3::ZERO, V3::ZERO),
+            joints: Joints {
+                q: q0.clone(),
+                qd: vec![0.0; dofs.len()],
+                tau: vec![0.0; dofs.len()],
+            },
+            limited: false,
+            margin: 1.0,
+            chain,
+            dofs,
+            physics,
+            bodies,
+            links,
+            base,
+        };
+        arm.set_configuration(&q0);
+        let flange = arm.flange();
+        arm.rot0 = flange.rotation;
+        arm.x_ref = flange.translation;
+        arm.rot_ref = flange.rotation;
+        arm.read_joints();
+        arm.margin = arm.limit_margin();
+        Ok(arm)
+    }
+
+    /// Puts the joints at `q`, at rest.
+    fn set_configuration(&mut self, q: &[f64]) {
+        let Some(first) = self.links.first() else {
+            return;
+        };
+        let Some((mb, _)) = self.physics.multibody_joints.get_mut(*first) else {
+            return;
+        };
+        // Forward kinematics first: it gives the fixed root its fixed joint (a new
+        // multibody's root starts free, with six coordinates). Then the generalised
+        // coordinates are ordered root to tip, one per movable joint.
+        mb.forward_kinematics(&self.physics.bodies, true);
+        mb.apply_displacements(q);
+        mb.generalized_velocity_mut().fill(0.0);
+        mb.forward_kinematics(&self.physics.bodies, true);
+        mb.update_rigid_bodies(&mut self.physics.bodies, true);
+    }
+
+    /// The end-effector link's pose (world).
+    pub fn flange(&self) -> Pose {
+        let h = *self.bodies.last().unwrap_or(&self.bodies[0]);
+        *self.physics.bodies[h].position()
+    }
+
+    /// The joints' positions, velocities and torques.
+    pub fn joints(&self) -> &Joints {
+        &self.joints
+    }
+
+    /// The chain.
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    fn read_joints(&mut self) {
+        let Some(first) = self.links.first() else {
+            return;
+        };
+        let Some((mb, _)) = self.physics.multibody_joints.get(*first) else {
+            return;
+        };
+        let v = mb.generalized_velocity();
+        for (i, d) in self.dofs.iter().enumerate() {
+            let link = mb.link(d.joint + 1).map(|l| l.joint.coords());
+            // Revolute joints move about their frame's x axis (angular coordinate 3),
+            // prismatic ones along it (coordinate 0).
+            self.joints.q[i] = link.map_or(0.0, |c| if d.prismatic { c[0] } else { c[3] });
+            // One generalised velocity per movable joint, root to tip.
+            self.joints.qd[i] = v.get(i).copied().unwrap_or(0.0);
+        }
+    }
+
+    fn limit_margin(&self) -> f64 {
+        let mut m: f64 = 1.0;
+        for (i, d) in self.dofs.iter().enumerate() {
+            if d.upper.is_finite() && d.lower.is_finite() && d.upper > d.lower {
+                let half = 0.5 * (d.upper - d.lower);
+                let q = self.joints.q[i];
+                m = m.min((q - d.lower) / half).min((d.upper - q) / half);
+            }
+            m = m.min(1.0 - self.joints.qd[i].abs() / d.velocity);
+            m = m.min(1.0 - self.joints.tau[i].abs() / d.effort);
+        }
+        m.max(0.0)
+    }
+
+    /// The joint-space mass matrix M(q) (composite bodies: M_ij = Σ_k m_k J_v,kᵢ·J_v,kⱼ +
+    /// J_ωᵢ·I_k J_ωⱼ over the links k beyond both joints) and the torques that hold gravity
+    /// and the load `force`/`torque` at `at` (minus their generalised forces).
+    fn dynamics(&self, frames: &[Pose], force: V3, torque: V3, at: V3) -> (DMatrix<f64>, DVector<f64>) {
+        let n = self.dofs.len();
+        let g = self.physics.gravity;
+        let axes: Vec<(V3, V3)> = self
+            .dofs
+            .iter()
+            .map(|d| {
+                let j = &self.chain.joints[d.joint];
+                let f = frames[d.joint];
+                (f.rotation * V3::new(j.axis.x, j.axis.y, j.axis.z), f.translation)
+            })
+            .collect();
+        let mut mass = DMatrix::zeros(n, n);
+        let mut bias = DVector::zeros(n);
+        let mut jv = vec![V3::ZERO; n];
+        let mut jw = vec![V3::ZERO; n];
+        for k in 0..self.chain.joints.len() {
+            let b = &self.physics.bodies[self.bodies[k + 1]];
+            let (m, c) = (b.mass(), b.center_of_mass());
+            let local = b.mass_properties().local_mprops;
+            let rot = b.position().rotation * local.principal_inertia_local_frame;
+            let pi = local.principal_inertia();
+            let inertia = |w: V3| {
+                let l = rot.inverse() * w;
+                rot * V3::new(l.x * pi.x, l.y * pi.y, l.z * pi.z)
+            };
+            // Columns of the joints before link k (those that move it).
+            let mut moved = 0;
+            for (i, d) in self.dofs.iter().enumerate() {
+                if d.joint > k {
+                    break;
+                }
+                let (a, p) = axes[i];
+                (jv[i], jw[i]) = if d.prismatic {
+                    (a, V3::ZERO)
+                } else {
+                    (a.cross(c - p), a)
+                };
+                moved = i + 1;
+            }
+            for i in 0..moved {
+                bias[i] -= jv[i].dot(g * m);
+                let iw = inertia(jw[i]);
+                for j in 0..moved {
+                    mass[(i, j)] += m * jv[i].dot(jv[j]) + jw[j].dot(iw);
+                }
+            }
+        }
+        for (i, d) in self.dofs.iter().enumerate() {
+            let (a, p) = axes[i];
+            bias[i] -= if d.prismatic {
+                a.dot(force)
+            } else {
+                a.dot((at - p).cross(force) + torque)
+            };
+        }
+        (mass, bias)
+    }
+
+    /// Frames of the chain in the world at the current joint positions.
+    fn world_frames(&self) -> Vec<Pose> {
+        frames(&self.chain, &self.joints.q)
+            .into_iter()
+            .map(|f| self.base * f)
+            .collect()
+    }
+}
+
+/// Joint positions that put the end-effector link at `target` (base frame) with `home`'s
+/// orientation, by damped least squares from `home`.
+fn solve_ik(chain: &Chain, dofs: &[Dof], home: &[f64], target: V3) -> Result<Vec<f64>, ArmError> {
+    let f0 = frames(chain, home);
+    let Some(start) = f0.last().copied() else {
+        return Err(ArmError(format!("{} has no joints", chain.name)));
+    };
+    let mut q = home.to_vec();
+    let mut err = f64::INFINITY;
+    for _ in 0..500 {
+        let f = frames(chain, &q);
+        let e = f[f.len() - 1];
+        let dp = target - e.translation;
+        let dr = rot_error(start.rotation, e.rotation);
+        err = dp.length();
+        if err < 1e-7 && dr.length() < 1e-6 {
+            break;
+        }
+        let jac = jacobian(chain, &f, dofs);
+        let x = DVector::from_vec(vec![dp.x, dp.y, dp.z, dr.x, dr.y, dr.z]);
+        let (dq, _) = dls(&jac, &x);
+        // Steps of at most 0.2 rad keep the iteration on the linearisation.
+        let step = dq.amax();
+        let scale = if step > 0.2 { 0.2 / step } else { 1.0 };
+        for (i, d) in dofs.iter().enumerate() {
+            q[i] = (q[i] + scale * dq[i]).clamp(d.lower, d.upper);
+        }
+    }
+    if err > 1e-4 {
+        let p = target;
+        return Err(ArmError(format!(
+            "{} cannot put its flange at ({:.3}, {:.3}, {:.3}) m from its base with its home \
+             orientation (closest {:.3} m away): move the robot's base or the grasp",
+            chain.name, p.x, p.y, p.z, err
+        )));
+    }
+    Ok(q)
+}
+
+impl Robot for Arm {
+    fn ee(&self) -> (V3, V3) {
+        let h = *self.bodies.last().unwrap_or(&self.bodies[0]);
+        let b = &self.physics.bodies[h];
+        let p = b.translation();
+        (p, b.velocity_at_point(p))
+    }
+
+    fn track(&mut self, v_ref: V3, dt: f64) {
+        let frames = self.world_frames();
+        let flange = self.flange();
+        let x = flange.translation;
+        // (1) Cartesian loop, the reference kept within MAX_LAG of the gripper.
+        self.x_ref += v_ref * dt;
+        let lag = self.x_ref - x;
+        if lag.length() > MAX_LAG {
+            self.x_ref = x + lag * (MAX_LAG / lag.length());
+        }
+        let v = v_ref + (self.x_ref - x) * POSITION_GAIN;
+        let w = self.omega_ref + rot_error(self.rot_ref, flange.rotation) * ORIENTATION_GAIN;
+        // (2) Damped least squares, joint-limit gradient in the null space.
+        let jac = jacobian(&self.chain, &frames, &self.dofs);
+        let twist = DVector::from_vec(vec![v.x, v.y, v.z, w.x, w.y, w.z]);
+        let (mut qd, pinv) = dls(&jac, &twist);
+        let n = self.dofs.len();
+        if n > 6 {
+            let grad = DVector::from_iterator(
+                n,
+                self.dofs.iter().zip(&self.joints.q).map(|(d, q)| {
+                    if d.upper.is_finite() && d.lower.is_finite() && d.upper > d.lower {
+                        let mid = 0.5 * (d.upper + d.lower);
+                        -(q - mid) / (d.upper - d.lower).powi(2)
+                    } else {
+                        0.0
+                    }
+                }),
+            );
+            let null = DMatrix::identity(n, n) - &pinv * &jac;
+            qd += null * grad * 2.0;
+        }
+        let mut limited = false;
+        let scale = self
+            .dofs
+            .iter()
+            .zip(qd.iter())
+            .map(|(d, v)| v.abs() / d.velocity)
+            .fold(1.0, f64::max);
+        if scale > 1.0 {
+            qd /= scale;
+            limited = true;
+        }
+        for (i, d) in self.dofs.iter().enumerate() {
+            let next = self.joints.q[i] + qd[i] * dt;
+            if next > d.upper || next < d.lower {
+                qd[i] = ((next.clamp(d.lower, d.upper) - self.joints.q[i]) / dt).clamp(-d.velocity, d.velocity);
+                limited = true;
+            }
+        }
+        // (3) Motors: feedforward for gravity and the grasp's load, velocity loop through the
+        // joint-space mass matrix (every mode of the arm then settles at the same rate 1/T_v,
+        // where per-joint gains made near-parallel joints fight), clamp.
+        let (f_load, t_load) = self.load;
+        let p_flange = x;
+        let (mass, bias) = self.dynamics(&frames, f_load, t_load, p_flange);
+        let err = DVector::from_iterator(n, (0..n).map(|i| (qd[i] - self.joints.qd[i]) / VELOCITY_TIME));
+        let want = mass * err + bias;
+        let mut tau = vec![0.0; n];
+        for (i, d) in self.dofs.iter().enumerate() {
+            if want[i].abs() > d.effort {
+                limited = true;
+            }
+            tau[i] = want[i].clamp(-d.effort, d.effort);
+        }
+        // Apply: the joint torques as pairs on child and parent, the load on the flange.
+        for b in &self.bodies {
+            let rb = &mut self.physics.bodies[*b];
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+        }
+        for (i, d) in self.dofs.iter().enumerate() {
+            let j = &self.chain.joints[d.joint];
+            let f = frames[d.joint];
+            let a = f.rotation * V3::new(j.axis.x, j.axis.y, j.axis.z);
+            let (child, parent) = (self.bodies[d.joint + 1], self.bodies[d.joint]);
+            if d.prismatic {
+                self.physics.bodies[child].add_force_at_point(a * tau[i], f.translation, true);
+                self.physics.bodies[parent].add_force_at_point(-a * tau[i], f.translation, true);
+            } else {
+                self.physics.bodies[child].add_torque(a * tau[i], true);
+                self.physics.bodies[parent].add_torque(-a * tau[i], true);
+            }
+        }
+        let tip = self.bodies[self.bodies.len() - 1];
+        self.physics.bodies[tip].add_force_at_point(f_load, p_flange, true);
+        self.physics.bodies[tip].add_torque(t_load, true);
+        self.physics.step();
+        self.joints.tau = tau;
+        self.read_joints();
+        self.limited = limited;
+        self.margin = self.limit_margin();
+    }
+
+    fn wrist(&self) -> (Quat, V3) {
+        let h = *self.bodies.last().unwrap_or(&self.bodies[0]);
+        let b = &self.physics.bodies[h];
+        ((b.rotation() * self.rot0.inverse()).normalize(), b.angvel())
+    }
+
+    fn turn(&mut self, omega: V3, dt: f64) {
+        self.rot_ref = (Quat::from_scaled_axis(omega * dt) * self.rot_ref).normalize();
+        self.omega_ref = omega;
+    }
+
+    fn stall(&mut self, pos: V3, _vel: V3) {
+        // The grasp spring is at its force limit: stop pushing toward where the reference was.
+        self.x_ref = pos;
+        self.limited = true;
+    }
+
+    fn limited(&self) -> bool {
+        self.limited
+    }
+
+    fn load(&mut self, force: V3, torque: V3) {
+        self.load = (force, torque);
+    }
+
+    fn margin(&self) -> f64 {
+        self.margin
+    }
+}

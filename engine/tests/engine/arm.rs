@@ -1,0 +1,155 @@
+//! The articulated arm against hand-computed statics, a commanded circle, a joint limit and
+//! itself run twice.
+
+use dyad_engine::math::{Pose, V3};
+use dyad_engine::robots::urdf::Chain;
+use dyad_engine::robots::{Arm, Robot};
+use std::f64::consts::PI;
+
+const G: V3 = V3::new(0.0, 0.0, -9.81);
+const DT: f64 = 0.001;
+
+fn builtin(name: &str, ee: V3) -> Arm {
+    let chain = Chain::builtin(name).unwrap().unwrap();
+    let home = chain.home();
+    Arm::new(chain, Pose::IDENTITY, &home, ee, G, DT).unwrap()
+}
+
+/// Two links pitching about +y: link 1 is 0.5 m with 2 kg at 0.25 m, link 2 carries 1 kg at
+/// 0.2 m and ends at the flange 0.4 m further; joint 1 is limited to ±`limit` rad.
+fn two_link(limit: f64) -> Chain {
+    let text = format!(
+        r#"<robot name="two-link">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <link name="l1"><inertial><origin xyz="0.25 0 0"/><mass value="2"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.04" iyz="0" izz="0.04"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.2 0 0"/><mass value="1"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+  <link name="flange"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 1 0"/><limit lower="-{limit}" upper="{limit}" velocity="3" effort="200"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.5 0 0"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="3" effort="200"/></joint>
+  <joint name="fj" type="fixed"><parent link="l2"/><child link="flange"/><origin xyz="0.4 0 0"/></joint>
+</robot>"#
+    );
+    Chain::from_urdf(&text, None).unwrap()
+}
+
+/// Holding the two-link arm straight out with a 0.5 kg payload at the flange, the motors
+/// apply the gravity torques computed by hand: τ₁ = −g (2·0.25 + 1·0.7 + 0.5·0.9),
+/// τ₂ = −g (1·0.2 + 0.5·0.4) (about +y, which gravity along −z turns positive), and rapier's
+/// multibody under those torques holds still.
+#[test]
+fn two_link_gravity_torques_hold_a_payload() {
+    let mut a = Arm::new(
+        two_link(1.5),
+        Pose::IDENTITY,
+        &[0.0, 0.0],
+        V3::new(0.9, 0.0, 0.0),
+        G,
+        DT,
+    )
+    .unwrap();
+    let start = a.ee().0;
+    for _ in 0..1000 {
+        a.load(V3::new(0.0, 0.0, -0.5 * 9.81), V3::ZERO);
+        a.track(V3::ZERO, DT);
+    }
+    let tau = &a.joints().tau;
+    let want = [-9.81 * (0.5 + 0.7 + 0.45), -9.81 * (0.2 + 0.2)];
+    assert!((tau[0] - want[0]).abs() < 1e-3, "τ₁ {} against {}", tau[0], want[0]);
+    assert!((tau[1] - want[1]).abs() < 1e-3, "τ₂ {} against {}", tau[1], want[1]);
+    assert!(
+        (a.ee().0 - start).length() < 1e-4,
+        "sagged {} m",
+        (a.ee().0 - start).length()
+    );
+}
+
+/// A commanded 5 cm circle at 0.5 Hz (0.16 m/s) in the horizontal plane is followed within
+/// 2 mm (after the first 0.2 s) by the UR5, the Panda and the WAM; measured: 0.30, 0.24 and
+/// 1.0 mm (the WAM's lag is the velocity loop's T_v on its heavier forearm).
+#[test]
+fn arms_follow_a_commanded_circle() {
+    for (name, ee) in [
+        ("ur5", V3::new(0.4, 0.1, 0.3)),
+        ("panda", V3::new(0.5, 0.0, 0.3)),
+        ("wam", V3::new(0.5, 0.0, 0.1)),
+    ] {
+        let mut a = builtin(name, ee);
+        let x0 = a.ee().0;
+        assert!(
+            (x0 - ee).length() < 1e-6,
+            "{name} starts {} m from its grasp",
+            (x0 - ee).length()
+        );
+        let w = 2.0 * PI * 0.5;
+        let mut worst: f64 = 0.0;
+        for k in 0..2000 {
+            let t = k as f64 * DT;
+            a.track(V3::new(-0.05 * w * (w * t).sin(), 0.05 * w * (w * t).cos(), 0.0), DT);
+            let t1 = t + DT;
+            let want = x0 + V3::new(0.05 * ((w * t1).cos() - 1.0), 0.05 * (w * t1).sin(), 0.0);
+            if k >= 200 {
+                worst = worst.max((a.ee().0 - want).length());
+            }
+        }
+        assert!(worst < 2e-3, "{name} strayed {worst} m from the circle");
+        assert!(a.margin() > 0.0 && !a.limited(), "{name} hit a limit");
+    }
+}
+
+/// Driving the two-link arm's flange up past joint 1's limit (±0.5 rad) stops the joint at
+/// the limit and reports it: `limited` and a margin of 0.
+#[test]
+fn commanding_past_a_joint_limit_saturates_and_reports() {
+    let mut a = Arm::new(
+        two_link(0.5),
+        Pose::IDENTITY,
+        &[0.0, 0.0],
+        V3::new(0.9, 0.0, 0.0),
+        G,
+        DT,
+    )
+    .unwrap();
+    let mut saw_limit = false;
+    for _ in 0..4000 {
+        // Straight down in z: joint 1 pitches positive about +y until its limit.
+        a.track(V3::new(0.0, 0.0, -0.3), DT);
+        saw_limit |= a.limited();
+    }
+    let q1 = a.joints().q[0];
+    assert!(q1 <= 0.5 + 1e-3 && q1 > 0.5 - 1e-2, "joint 1 at {q1} rad");
+    assert!(saw_limit && a.limited(), "the limit was not reported");
+    assert!(a.margin() < 1e-2, "margin {}", a.margin());
+}
+
+/// A flange that cannot be reached is a setup error naming the robot and the fix.
+#[test]
+fn an_unreachable_grasp_is_refused() {
+    let chain = Chain::builtin("ur5").unwrap().unwrap();
+    let home = chain.home();
+    let e = Arm::new(chain, Pose::IDENTITY, &home, V3::new(2.0, 0.0, 0.3), G, DT)
+        .err()
+        .unwrap();
+    assert!(
+        e.0.contains("ur5 cannot put its flange") && e.0.contains("move the robot's base"),
+        "{}",
+        e.0
+    );
+}
+
+/// The same commands give the same joint trajectory, bit for bit.
+#[test]
+fn arm_runs_are_bit_identical() {
+    let run = || {
+        let mut a = builtin("ur5", V3::new(0.4, 0.1, 0.3));
+        let mut bits = Vec::new();
+        for k in 0..3000 {
+            let t = k as f64 * DT;
+            a.load(V3::new(0.0, 2.0 * t.sin(), -24.5), V3::ZERO);
+            a.track(V3::new(0.1 * (3.0 * t).cos(), 0.05, 0.02 * t.sin()), DT);
+            let j = a.joints();
+            bits.extend(j.q.iter().chain(&j.qd).chain(&j.tau).map(|x| x.to_bits()));
+        }
+        bits
+    };
+    assert_eq!(run(), run());
+}
