@@ -28,6 +28,7 @@ EXPECTED = {
     "/scene": "foxglove.SceneUpdate",
     "/verdicts": "dyad.Verdict",
     "/log": "foxglove.Log",
+    "/robot/joint_states": "foxglove.JointStates",
 }
 
 
@@ -54,6 +55,10 @@ def main():
                 failures.append(f"{topic}: sequence {message.sequence} after {seq}, time {message.log_time} after {t}")
             last[topic] = (message.sequence, message.log_time)
             payload = json.loads(message.data)
+            if topic == "/robot/joint_states" and any(
+                set(j) != {"name", "position", "velocity", "acceleration", "effort"} for j in payload["joints"]
+            ):
+                failures.append(f"{topic}: joint fields {sorted(payload['joints'][0])}")
             stamp = payload.get("timestamp")
             if stamp is not None and stamp["sec"] * 1_000_000_000 + stamp["nsec"] != message.log_time:
                 failures.append(f"{topic}: payload timestamp {stamp} != log_time {message.log_time}")

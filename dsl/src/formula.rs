@@ -170,6 +170,7 @@ pub struct ScenarioVocabulary {
     controller: String,
     targets: Vec<String>,
     obstacles: Vec<String>,
+    joints: usize,
 }
 
 impl ScenarioVocabulary {
@@ -180,12 +181,23 @@ impl ScenarioVocabulary {
             controller: controller.to_string(),
             targets: targets.iter().map(|s| s.to_string()).collect(),
             obstacles: obstacles.iter().map(|s| s.to_string()).collect(),
+            joints: 0,
         }
+    }
+
+    /// The same vocabulary for a robot with `joints` movable joints (its per-joint signals
+    /// `robot.joints.q.j1` …).
+    pub fn with_joints(mut self, joints: usize) -> ScenarioVocabulary {
+        self.joints = joints;
+        self
     }
 }
 
 impl Vocabulary for ScenarioVocabulary {
     fn signal(&self, name: &str) -> Option<NameInfo> {
+        if let Some(d) = signals::joint_signal(name, self.joints) {
+            return Some(NameInfo::Scalar(Some(d)));
+        }
         let spec = signals::signal(name).filter(|s| s.available_for(&self.controller))?;
         Some(match spec.kind {
             SignalKind::Scalar => NameInfo::Scalar(Some(spec.dim)),
@@ -200,6 +212,11 @@ impl Vocabulary for ScenarioVocabulary {
             .iter()
             .filter(|s| s.available_for(&self.controller))
             .map(|s| s.name.to_string())
+            .chain(
+                signals::JOINT_SIGNALS
+                    .iter()
+                    .flat_map(|(b, _, _)| (1..=self.joints).map(move |i| signals::joint_column(b, i))),
+            )
             .collect()
     }
     fn is_point(&self, name: &str) -> bool {

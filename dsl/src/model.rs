@@ -359,10 +359,24 @@ impl RobotModel {
             RobotModel::Arm(name) => name,
         }
     }
+
+    /// Movable joints (0 for `cartesian`).
+    pub fn joints(&self) -> usize {
+        arm_joints(self.name())
+    }
 }
 
 /// Robot models this build knows.
 pub const ROBOT_MODELS: &[&str] = &["cartesian", "panda", "ur5", "ur5e", "wam"];
+
+/// The movable joints of each built-in arm (all revolute), which decide the per-joint
+/// signals a formula may name; the engine's tests check them against its URDFs.
+pub const ARM_JOINTS: &[(&str, usize)] = &[("panda", 7), ("ur5", 6), ("ur5e", 6), ("wam", 7)];
+
+/// The movable joints of the robot model named `name` (0 for `cartesian` or an unknown name).
+pub fn arm_joints(name: &str) -> usize {
+    ARM_JOINTS.iter().find(|(n, _)| *n == name).map_or(0, |(_, j)| *j)
+}
 
 /// How the object and robot move.
 #[derive(Clone, Debug, PartialEq)]

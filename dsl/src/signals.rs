@@ -231,6 +231,27 @@ pub const SIGNALS: &[SignalSpec] = &[
     ),
 ];
 
+/// Per-joint signals of articulated robots: `BASE.j1` … `BASE.jN`, root to end effector.
+pub const JOINT_SIGNALS: &[(&str, Dim, &str)] = &[
+    ("robot.joints.q", Dim::ANGLE, "joint position"),
+    ("robot.joints.qd", Dim::ANGULAR_VELOCITY, "joint velocity"),
+    ("robot.joints.tau", Dim::TORQUE, "motor torque"),
+];
+
+/// The column of joint `i` (1-based) of a per-joint signal.
+pub fn joint_column(base: &str, i: usize) -> String {
+    format!("{base}.j{i}")
+}
+
+/// The per-joint signal and its dimension that `name` is, for a robot with `joints`
+/// movable joints.
+pub fn joint_signal(name: &str, joints: usize) -> Option<Dim> {
+    let (base, j) = name.rsplit_once(".j")?;
+    let i: usize = j.parse().ok()?;
+    let spec = JOINT_SIGNALS.iter().find(|(b, _, _)| *b == base)?;
+    (1..=joints).contains(&i).then_some(spec.1)
+}
+
 /// Looks a signal up by name.
 pub fn signal(name: &str) -> Option<&'static SignalSpec> {
     SIGNALS.iter().find(|s| s.name == name)

@@ -894,7 +894,11 @@ pub(crate) fn validate(
     let kind = controller.kind();
     let tn: Vec<&str> = target_names.iter().map(String::as_str).collect();
     let on: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
-    let vocab = ScenarioVocabulary::for_controller(kind, &tn, &on);
+    let joints = match &r.model {
+        raw::RawRobotModel::Named(n) => crate::model::arm_joints(n),
+        raw::RawRobotModel::Urdf(_) => 0,
+    };
+    let vocab = ScenarioVocabulary::for_controller(kind, &tn, &on).with_joints(joints);
 
     // Human.
     let h = &raw.partners.human;

@@ -148,6 +148,8 @@ struct Cols {
     target: usize,
     clearance: usize,
     margin: usize,
+    /// First columns of `robot.joints.q`, `.qd`, `.tau` (j1; the others follow).
+    joints: [usize; 3],
 }
 
 /// A simulation of one instance.
@@ -297,6 +299,11 @@ impl Sim {
             target: g("robot.target_estimate.x"),
             clearance: g("clearance(object)"),
             margin: g("robot.limits.margin"),
+            joints: [
+                g("robot.joints.q.j1"),
+                g("robot.joints.qd.j1"),
+                g("robot.joints.tau.j1"),
+            ],
         };
         let mut derived = Vec::new();
         for name in crate::trace::derived_columns(inst) {
@@ -418,6 +425,13 @@ impl Sim {
             let clearance = self.world.clearance();
             row[c.clearance] = clearance;
             row[c.margin] = self.robot.margin();
+            if let Some(j) = self.robot.joints() {
+                for (start, values) in c.joints.iter().zip([&j.q, &j.qd, &j.tau]) {
+                    if *start != usize::MAX {
+                        row[*start..*start + values.len()].copy_from_slice(values);
+                    }
+                }
+            }
             for (col, a, bp) in &self.derived {
                 let p = |x: &Point| match x {
                     Point::Object => pos,

@@ -54,3 +54,4 @@ properties:
   - { name: parks-at-E, formula: "eventually[0 s, 13 s] (always[0 s, 2 s] dist(object, E) < 3 cm)" }
   - { name: conflict-latency, formula: "always (human.intent_changed -> eventually[0 s, 1.5 s] robot.role == follower)" }
   - { name: within-joint-limits, formula: "always robot.limits.margin > 0.05" }
+  - { name: shoulder-within-rating, formula: "always abs(robot.joints.tau.j2) < 150 N*m" }

@@ -154,3 +154,22 @@ fn the_vocabulary_follows_the_controller() {
     assert!(sng.signal("robot.sng.ball").is_some());
     assert!(sng.signal("robot.thmm.certainty").is_some());
 }
+
+/// An arm's per-joint signals exist for its joints only, with their units: a torque bound
+/// in N·m type-checks, one in N does not, and a seventh joint of a six-joint arm is unknown.
+#[test]
+fn joint_signals_follow_the_robot() {
+    use dyad_dsl::formula::NameInfo;
+    let ur5 = ScenarioVocabulary::for_controller("apf", &[], &[]).with_joints(6);
+    assert!(
+        matches!(ur5.signal("robot.joints.tau.j6"), Some(NameInfo::Scalar(Some(d))) if d == dyad_dsl::units::Dim::TORQUE)
+    );
+    assert!(ur5.signal("robot.joints.q.j7").is_none());
+    assert!(ur5.signal("robot.joints.q.j0").is_none());
+    assert!(ur5.signal_names().contains(&"robot.joints.qd.j3".to_string()));
+    assert!(parse_formula("always abs(robot.joints.tau.j2) < 150 N*m", &ur5).is_ok());
+    assert!(parse_formula("always abs(robot.joints.tau.j2) < 150 N", &ur5).is_err());
+    assert!(parse_formula("always robot.joints.q.j1 < 2 rad", &ur5).is_ok());
+    let cartesian = ScenarioVocabulary::for_controller("apf", &[], &[]);
+    assert!(cartesian.signal("robot.joints.q.j1").is_none());
+}

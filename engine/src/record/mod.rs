@@ -11,6 +11,7 @@
 //! | `/robot/prediction` | `dyad.Prediction` | control |
 //! | `/human/intent` | `dyad.Intent` | control |
 //! | `/robot/command` | `dyad.Vector3Stamped` (the controller's force) | control |
+//! | `/robot/joint_states` | `foxglove.JointStates` (articulated robots only; acceleration by difference of velocities) | control |
 //! | `/tf` | `foxglove.FrameTransforms` | 50 Hz |
 //! | `/scene` | `foxglove.SceneUpdate` (obstacles, object, targets, force arrows, role text) | 50 Hz |
 //! | `/verdicts` | `dyad.Verdict` | once, at the end |
@@ -137,6 +138,11 @@ pub struct Recorder<W: Write + Seek> {
     static_scene: Vec<(String, Shape, [f64; 3], [f64; 4])>,
     targets: Vec<(String, [f64; 3])>,
     object: Shape,
+    /// Joint names and the first column of `robot.joints.q`, `.qd`, `.tau`.
+    joints: Option<(Vec<String>, [usize; 3])>,
+    /// The previous tick's joint velocities (for the acceleration).
+    last_qd: Vec<f64>,
+    dt: f64,
 }
 
 const TOPICS: &[(&str, &str)] = &[
@@ -153,6 +159,8 @@ const TOPICS: &[(&str, &str)] = &[
     ("/scene", "foxglove.SceneUpdate"),
     ("/verdicts", "dyad.Verdict"),
     ("/log", "foxglove.Log"),
+    // Last, and only for articulated robots, so every other topic keeps its channel id.
+    ("/robot/joint_states", "foxglove.JointStates"),
 ];
 
 fn topic(name: &str) -> usize {
@@ -225,8 +233,23 @@ impl<W: Write + Seek> Recorder<W> {
             media_type: "application/yaml".into(),
             data: std::borrow::Cow::Borrowed(yaml.as_bytes()),
         })?;
+        let names: Vec<String> = crate::robots::urdf::Chain::builtin(inst.robot.model.name())
+            .and_then(Result::ok)
+            .map(|c| c.movable().map(|j| j.name.clone()).collect())
+            .unwrap_or_default();
+        let joints = match (
+            layout.get("robot.joints.q.j1"),
+            layout.get("robot.joints.qd.j1"),
+            layout.get("robot.joints.tau.j1"),
+        ) {
+            (Some(q), Some(qd), Some(tau)) if names.len() == inst.robot.model.joints() => Some((names, [q, qd, tau])),
+            _ => None,
+        };
         let mut channels = Vec::new();
         for (t, schema) in TOPICS {
+            if *t == "/robot/joint_states" && joints.is_none() {
+                continue;
+            }
             let sid = writer.add_schema(schema, "jsonschema", schemas::schema(schema).as_bytes())?;
             let mut cm = BTreeMap::new();
             cm.insert("source".to_string(), "sim".to_string());
@@ -289,6 +312,9 @@ impl<W: Write + Seek> Recorder<W> {
                 .map(|t| (t.name.clone(), values(&t.at)))
                 .collect(),
             object: inst.object.shape.clone(),
+            last_qd: vec![0.0; joints.as_ref().map_or(0, |(n, _)| n.len())],
+            joints,
+            dt: dt_ns as f64 * 1e-9,
         })
     }
 
@@ -436,6 +462,25 @@ impl<W: Write + Seek> Recorder<W> {
                 .close();
         }
         self.emit(topic("/robot/command"), ns)?;
+        if let Some((names, [q, qd, tau])) = &self.joints {
+            let mut j = Json::new(&mut self.buf);
+            j.open().time("timestamp", ns).open_array("joints");
+            for (i, name) in names.iter().enumerate() {
+                // The arm starts at rest, so the first tick's acceleration is its velocity's
+                // change from zero.
+                let acc = (row[qd + i] - self.last_qd[i]) / self.dt;
+                self.last_qd[i] = row[qd + i];
+                j.open()
+                    .str("name", name)
+                    .num("position", row[q + i])
+                    .num("velocity", row[qd + i])
+                    .num("acceleration", acc)
+                    .num("effort", row[tau + i])
+                    .close();
+            }
+            j.close_array().close();
+            self.emit(topic("/robot/joint_states"), ns)?;
+        }
         if k.is_multiple_of(self.scene_every) {
             self.tf(ns, pose, q, ee, hand)?;
             self.scene(ns, pose, q, hand, hf, ee, wf, role)?;

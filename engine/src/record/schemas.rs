@@ -58,6 +58,13 @@ fn dyad(name: &str) -> String {
 /// The schema text of a schema name.
 pub fn schema(name: &str) -> String {
     static FG: OnceLock<serde_json::Value> = OnceLock::new();
+    if name == "foxglove.JointStates" {
+        // Not in the vendored @foxglove/schemas 2.1.0 bundle: written here with Foxglove's
+        // field names (notes/mcap.md §3), every field required.
+        return format!(
+            r#"{{"title":"foxglove.JointStates","description":"Joint positions (rad), velocities (rad/s), accelerations (rad/s²) and motor efforts (N·m), root to end effector","type":"object","properties":{{"timestamp":{TIME},"joints":{{"type":"array","items":{{"type":"object","properties":{{"name":{{"type":"string"}},"position":{{"type":["number","null"]}},"velocity":{{"type":["number","null"]}},"acceleration":{{"type":["number","null"]}},"effort":{{"type":["number","null"]}}}},"required":["name","position","velocity","acceleration","effort"]}}}}}},"required":["timestamp","joints"]}}"#
+        );
+    }
     if name.starts_with("foxglove.") {
         let all = FG.get_or_init(|| serde_json::from_str(FOXGLOVE).unwrap_or(serde_json::Value::Null));
         return all.get(name).map(|v| v.to_string()).unwrap_or_default();
@@ -79,5 +86,6 @@ pub fn names() -> &'static [&'static str] {
         "foxglove.FrameTransforms",
         "foxglove.SceneUpdate",
         "foxglove.Log",
+        "foxglove.JointStates",
     ]
 }

@@ -326,11 +326,6 @@ impl Arm {
         *self.physics.bodies[h].position()
     }
 
-    /// The joints' positions, velocities and torques.
-    pub fn joints(&self) -> &Joints {
-        &self.joints
-    }
-
     /// The chain.
     pub fn chain(&self) -> &Chain {
         &self.chain
@@ -607,5 +602,9 @@ impl Robot for Arm {
 
     fn margin(&self) -> f64 {
         self.margin
+    }
+
+    fn joints(&self) -> Option<&Joints> {
+        Some(&self.joints)
     }
 }

@@ -35,4 +35,8 @@ pub trait Robot {
     /// `robot.limits.margin`: the smallest distance to a limit as a fraction of it (1 far,
     /// 0 at the limit).
     fn margin(&self) -> f64;
+    /// The joints of an articulated robot (`robot.joints.*`).
+    fn joints(&self) -> Option<&arm::Joints> {
+        None
+    }
 }

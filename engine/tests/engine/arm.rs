@@ -52,7 +52,7 @@ fn two_link_gravity_torques_hold_a_payload() {
         a.load(V3::new(0.0, 0.0, -0.5 * 9.81), V3::ZERO);
         a.track(V3::ZERO, DT);
     }
-    let tau = &a.joints().tau;
+    let tau = &a.joints().unwrap().tau;
     let want = [-9.81 * (0.5 + 0.7 + 0.45), -9.81 * (0.2 + 0.2)];
     assert!((tau[0] - want[0]).abs() < 1e-3, "τ₁ {} against {}", tau[0], want[0]);
     assert!((tau[1] - want[1]).abs() < 1e-3, "τ₂ {} against {}", tau[1], want[1]);
@@ -115,7 +115,7 @@ fn commanding_past_a_joint_limit_saturates_and_reports() {
         a.track(V3::new(0.0, 0.0, -0.3), DT);
         saw_limit |= a.limited();
     }
-    let q1 = a.joints().q[0];
+    let q1 = a.joints().unwrap().q[0];
     assert!(q1 <= 0.5 + 1e-3 && q1 > 0.5 - 1e-2, "joint 1 at {q1} rad");
     assert!(saw_limit && a.limited(), "the limit was not reported");
     assert!(a.margin() < 1e-2, "margin {}", a.margin());
@@ -146,7 +146,7 @@ fn arm_runs_are_bit_identical() {
             let t = k as f64 * DT;
             a.load(V3::new(0.0, 2.0 * t.sin(), -24.5), V3::ZERO);
             a.track(V3::new(0.1 * (3.0 * t).cos(), 0.05, 0.02 * t.sin()), DT);
-            let j = a.joints();
+            let j = a.joints().unwrap();
             bits.extend(j.q.iter().chain(&j.qd).chain(&j.tau).map(|x| x.to_bits()));
         }
         bits

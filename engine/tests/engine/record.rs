@@ -253,3 +253,49 @@ fn recording_the_same_instance_twice_gives_the_same_bytes() {
     let inst = instance();
     assert_eq!(record(&inst).1, record(&inst).1);
 }
+
+/// An articulated robot's recording has `/robot/joint_states` at every tick: Foxglove's
+/// field names (notes/mcap.md §3) satisfied through the schema written for it, the URDF's
+/// joint names, and position, velocity and effort equal to the trace's `robot.joints.*`
+/// columns bit for bit; a cartesian recording has no such channel.
+#[test]
+fn an_arm_records_its_joint_states() {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2-ur5.yaml");
+    let s = dyad_dsl::load_file(&p).unwrap().scenario;
+    let mut v = std::collections::BTreeMap::new();
+    v.insert("duration".to_string(), dyad_dsl::Value::Num(1.0));
+    let inst = s.instantiate_with(s.seed, &v);
+    let (run, bytes) = record(&inst);
+    let i = inspect(&bytes);
+    assert!(i.complete && i.error.is_none(), "{:?}", i.error);
+    assert_eq!(i.topics["/robot/joint_states"].1, run.trace.len() as u64);
+    let schema: serde_json::Value =
+        serde_json::from_str(&dyad_engine::record::schemas::schema("foxglove.JointStates")).unwrap();
+    let validator = jsonschema::validator_for(&schema).unwrap();
+    let names = ["joint1", "joint2", "joint3", "joint4", "joint5", "joint6"];
+    let mut seen = 0;
+    for m in i.messages.iter().filter(|m| m.topic == "/robot/joint_states") {
+        assert_eq!(m.schema, "foxglove.JointStates");
+        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        assert!(validator.is_valid(&msg));
+        let k = (m.log_time / 1_000_000) as usize;
+        let joints = msg["joints"].as_array().unwrap();
+        assert_eq!(joints.len(), 6);
+        for (j, (joint, name)) in joints.iter().zip(names).enumerate() {
+            assert_eq!(joint["name"], name);
+            for (field, signal) in [("position", "q"), ("velocity", "qd"), ("effort", "tau")] {
+                let col = run.trace.column(&format!("robot.joints.{signal}.j{}", j + 1)).unwrap();
+                assert_eq!(
+                    joint[field].as_f64().unwrap().to_bits(),
+                    col[k].to_bits(),
+                    "{field} j{} tick {k}",
+                    j + 1
+                );
+            }
+        }
+        seen += 1;
+    }
+    assert_eq!(seen, run.trace.len());
+    let (_, cartesian) = record(&instance());
+    assert!(!inspect(&cartesian).topics.contains_key("/robot/joint_states"));
+}

@@ -154,3 +154,15 @@ fn bad_descriptions_are_refused_with_the_reason() {
     assert!(ur5.fk(&[0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0]).is_err());
     assert_eq!(ur5.out_of_limits(&[0.0, 0.0, 4.0, 0.0, 0.0, 0.0]).len(), 1);
 }
+
+/// The DSL's table of built-in arms (which decides the per-joint signals a formula may name)
+/// matches the shipped URDFs.
+#[test]
+fn the_dsl_knows_each_arm_s_joints() {
+    for (name, joints) in dyad_dsl::model::ARM_JOINTS {
+        assert_eq!(Chain::builtin(name).unwrap().unwrap().dof(), *joints, "{name}");
+    }
+    for (name, _) in dyad_engine::robots::urdf::BUILTIN {
+        assert!(dyad_dsl::model::ARM_JOINTS.iter().any(|(n, _)| n == name), "{name}");
+    }
+}
