@@ -67,4 +67,13 @@ fn bad_models_and_positions_exit_2_with_the_fix() {
     let r = dyad(&["robot", "show", f.to_str().unwrap()]);
     assert_eq!(r.code, 2);
     assert!(r.stderr.contains("2 root links"), "{}", r.stderr);
+    // A missing file is named.
+    let missing = d.join("nowhere.urdf");
+    let r = dyad(&["robot", "show", missing.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("cannot read") && r.stderr.contains("nowhere.urdf"),
+        "{}",
+        r.stderr
+    );
 }

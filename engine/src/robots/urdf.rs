@@ -192,6 +192,16 @@ impl Chain {
     /// a single chain.
     pub fn from_urdf(text: &str, ee_link: Option<&str>) -> Result<Chain, String> {
         let robot = urdf_rs::read_from_string(text).map_err(|e| format!("not a URDF robot: {e}"))?;
+        for j in &robot.joints {
+            for (role, l) in [("parent", &j.parent.link), ("child", &j.child.link)] {
+                if !robot.links.iter().any(|x| x.name == *l) {
+                    return Err(format!(
+                        "joint `{}` names {role} link `{l}`, which is not defined: add <link name=\"{l}\"/> or fix the name",
+                        j.name
+                    ));
+                }
+            }
+        }
         let children: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
         let roots: Vec<&str> = robot
             .links

@@ -153,3 +153,40 @@ fn arm_runs_are_bit_identical() {
     };
     assert_eq!(run(), run());
 }
+
+/// A UR5 holding the 2.5 kg box alone (the human lets go at once) reads m·g at its wrist
+/// F/T sensor and the weight's moment about the grasp (τ_y = −0.15 m·g), as the cartesian
+/// robot does, while its joints hold the flange within 1 mm.
+#[test]
+fn a_ur5_holding_the_box_reads_m_g_at_the_wrist() {
+    use super::util::{col, instance, run, scenario};
+    let text = scenario(
+        "    reaction_delay: 0 s\n    intent:\n      - { at: 0 s, release: true }",
+        "    controller: { kind: passive }",
+        "",
+    )
+    .replace("    model: cartesian\n", "    model: ur5\n    base: [-0.2 m, 0, 0]\n");
+    let r = run(&instance(&text));
+    assert!(r.end.is_completed());
+    let (m, g) = (2.5, 9.81);
+    let (fz, fx, ty) = (
+        col(&r, "robot.wrench.force.z"),
+        col(&r, "robot.wrench.force.x"),
+        col(&r, "robot.wrench.torque.y"),
+    );
+    for k in (300..r.trace.len()).step_by(97) {
+        assert!((fz[k] - m * g).abs() < 0.01 * m * g, "tick {k}: {}", fz[k]);
+        assert!(fx[k].abs() < 0.01 * m * g, "tick {k}: {}", fx[k]);
+    }
+    let last = r.trace.len() - 1;
+    assert!((ty[last] + 0.15 * m * g).abs() < 0.02 * 0.15 * m * g, "{}", ty[last]);
+    let z = col(&r, "robot.ee.pose.z");
+    assert!((z[last] - z[0]).abs() < 1e-3, "the flange sank {} m", z[0] - z[last]);
+    // The shoulder carries the box and the arm: a torque, well inside its 150 N·m.
+    let shoulder = col(&r, "robot.joints.tau.j2");
+    assert!(
+        shoulder[last].abs() > 1.0 && shoulder[last].abs() < 150.0,
+        "{}",
+        shoulder[last]
+    );
+}

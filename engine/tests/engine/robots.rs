@@ -166,3 +166,83 @@ fn the_dsl_knows_each_arm_s_joints() {
         assert!(dyad_dsl::model::ARM_JOINTS.iter().any(|(n, _)| n == name), "{name}");
     }
 }
+
+/// Malformed URDFs are refused with an error that names the element at fault.
+#[test]
+fn malformed_urdfs_name_the_element() {
+    let link = |n: &str| {
+        format!(
+            r#"<link name="{n}"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>"#
+        )
+    };
+    let joint = |n: &str, kind: &str, p: &str, c: &str| {
+        format!(
+            r#"<joint name="{n}" type="{kind}"><parent link="{p}"/><child link="{c}"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>"#
+        )
+    };
+    let robot = |body: String| format!(r#"<robot name="r">{body}</robot>"#);
+    let cases = [
+        // A joint whose child link is not defined.
+        (
+            robot(format!(
+                "{}{}{}",
+                link("a"),
+                link("b"),
+                joint("j1", "revolute", "a", "ghost") + &joint("j2", "revolute", "a", "b")
+            )),
+            Some("b"),
+            "ghost",
+        ),
+        // A cycle: every link is some joint's child.
+        (
+            robot(format!(
+                "{}{}{}{}",
+                link("a"),
+                link("b"),
+                joint("j1", "revolute", "a", "b"),
+                joint("j2", "revolute", "b", "a")
+            )),
+            None,
+            "loop",
+        ),
+        // An inertia no body has (one principal moment above the sum of the others).
+        (
+            robot(format!(
+                "{}{}{}",
+                link("a"),
+                r#"<link name="bad"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>"#,
+                joint("j1", "revolute", "a", "bad")
+            )),
+            None,
+            "link `bad` has an inertia that no body has",
+        ),
+        // A joint type the importer does not build.
+        (
+            robot(format!(
+                "{}{}{}",
+                link("a"),
+                link("b"),
+                joint("j1", "floating", "a", "b")
+            )),
+            None,
+            "joint `j1` is Floating",
+        ),
+        // A negative mass.
+        (
+            robot(format!(
+                "{}{}{}",
+                link("a"),
+                r#"<link name="neg"><inertial><mass value="-2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>"#,
+                joint("j1", "revolute", "a", "neg")
+            )),
+            None,
+            "link `neg` has mass -2",
+        ),
+    ];
+    for (text, ee, want) in cases {
+        let e = Chain::from_urdf(&text, ee)
+            .err()
+            .unwrap_or_else(|| panic!("accepted: {text}"));
+        assert!(e.contains(want), "`{e}` does not name `{want}`");
+    }
+}
