@@ -49,8 +49,8 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         replayed += 1;
     }
     assert_eq!(
-        replayed, 32,
-        "C1-C3 for ES1-ES3, the planted family, TS1-TS16, the five maze conditions, the door"
+        replayed, 36,
+        "C1-C3 for ES1-ES3 and C2 on the UR5, the planted family, TS1-TS16, the five maze conditions, the door, the out-of-reach UR5"
     );
 }
 
