@@ -249,7 +249,8 @@ pub fn joint_signal(name: &str, joints: usize) -> Option<Dim> {
     let (base, j) = name.rsplit_once(".j")?;
     let i: usize = j.parse().ok()?;
     let spec = JOINT_SIGNALS.iter().find(|(b, _, _)| *b == base)?;
-    (1..=joints).contains(&i).then_some(spec.1)
+    // Only the column's own spelling (`j3`, not `j03` or `j+3`): the name is the column.
+    ((1..=joints).contains(&i) && joint_column(base, i) == name).then_some(spec.1)
 }
 
 /// Looks a signal up by name.

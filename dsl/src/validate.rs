@@ -999,7 +999,9 @@ pub(crate) fn validate(
     let rp = "partners.robot";
     let model = match &r.model {
         raw::RawRobotModel::Named(n) if n == "cartesian" => RobotModel::Cartesian,
-        raw::RawRobotModel::Named(n) if let Some(m) = ROBOT_MODELS.iter().find(|m| *m == n) => RobotModel::Arm(m),
+        raw::RawRobotModel::Named(n) if let Some((m, _)) = crate::model::ARM_JOINTS.iter().find(|(m, _)| m == n) => {
+            RobotModel::Arm(m)
+        }
         raw::RawRobotModel::Named(n) => {
             let d = Diagnostic::new(
                 ErrorKind::UnknownVariant,

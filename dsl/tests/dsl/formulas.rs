@@ -166,6 +166,8 @@ fn joint_signals_follow_the_robot() {
     );
     assert!(ur5.signal("robot.joints.q.j7").is_none());
     assert!(ur5.signal("robot.joints.q.j0").is_none());
+    assert!(ur5.signal("robot.joints.q.j01").is_none());
+    assert!(ur5.signal("robot.joints.q.j+1").is_none());
     assert!(ur5.signal_names().contains(&"robot.joints.qd.j3".to_string()));
     assert!(parse_formula("always abs(robot.joints.tau.j2) < 150 N*m", &ur5).is_ok());
     assert!(parse_formula("always abs(robot.joints.tau.j2) < 150 N", &ur5).is_err());

@@ -38,8 +38,8 @@ struct Slot {
 
 impl Default for Memo {
     fn default() -> Memo {
-        // Slot 0's key is the bits of 0.0 with an empty text: mark every slot empty with a
-        // NaN payload no finite number has.
+        // Empty slots hold the bits of a NaN: only finite numbers are memoized, so no value
+        // ever matches an empty slot.
         Memo {
             slots: vec![
                 Slot {

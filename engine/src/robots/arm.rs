@@ -13,9 +13,11 @@
 //!    manipulability w₀ (singularity damping), plus the null-space gradient of a joint-limit
 //!    cost for redundant arms. Joint velocities are scaled uniformly to the velocity limits,
 //!    and a joint that would pass a position limit within the tick is stopped at it.
-//! 3. **Motors.** τ = τ_ff + (M_ii / T_v)(q̇_ref − q̇), clamped to the rated torque, where τ_ff
-//!    cancels gravity and the grasp's load on the flange (J(q)ᵀ of the wrench) and M_ii is
-//!    the joint's composite inertia about its axis. [Deviation from the issue's "rapier
+//! 3. **Motors.** τ = τ_ff + M(q)(q̇_ref − q̇)/T_v, clamped to the rated torque, where τ_ff
+//!    cancels gravity and the grasp's load on the flange (J(q)ᵀ of the wrench) and M(q) is
+//!    the joint-space mass matrix (composite bodies), so every mode of the arm settles at the
+//!    same rate — per-joint gains M_ii/T_v made the Panda's near-parallel J1 and J3 fight
+//!    each other into saturation. [Deviation from the issue's "rapier
 //!    motors": rapier's multibody motors do not write back their impulse (notes/physics.md
 //!    §3), so the joint torque — the thing whose limit must bind and be reported — would be
 //!    unknowable; the torque is computed here and applied as an equal and opposite pair on
@@ -43,6 +45,8 @@ pub const VELOCITY_TIME: f64 = 0.01;
 pub const MAX_LAG: f64 = 0.02;
 /// Singularity damping λ₀ and the manipulability w₀ below which it acts.
 pub const DAMPING: (f64, f64) = (0.05, 0.01);
+/// Gain of the joint-limit gradient in the null space of a redundant arm (1/s).
+pub const LIMIT_GAIN: f64 = 2.0;
 /// Links on movable joints lighter than this are given this mass (kg) so the multibody's
 /// mass matrix stays invertible (massless frames on fixed joints, like a flange, stay
 /// massless).
@@ -326,11 +330,6 @@ impl Arm {
         *self.physics.bodies[h].position()
     }
 
-    /// The chain.
-    pub fn chain(&self) -> &Chain {
-        &self.chain
-    }
-
     fn read_joints(&mut self) {
         let Some(first) = self.links.first() else {
             return;
@@ -511,7 +510,7 @@ impl Robot for Arm {
                 }),
             );
             let null = DMatrix::identity(n, n) - &pinv * &jac;
-            qd += null * grad * 2.0;
+            qd += null * grad * LIMIT_GAIN;
         }
         let mut limited = false;
         let scale = self
@@ -532,8 +531,7 @@ impl Robot for Arm {
             }
         }
         // (3) Motors: feedforward for gravity and the grasp's load, velocity loop through the
-        // joint-space mass matrix (every mode of the arm then settles at the same rate 1/T_v,
-        // where per-joint gains made near-parallel joints fight), clamp.
+        // joint-space mass matrix, clamp.
         let (f_load, t_load) = self.load;
         let p_flange = x;
         let (mass, bias) = self.dynamics(&frames, f_load, t_load, p_flange);

@@ -35,29 +35,19 @@ pub const HOMES: &[(&str, &[f64])] = &[
             std::f64::consts::FRAC_PI_4,
         ],
     ),
-    (
-        "ur5",
-        &[
-            0.0,
-            -std::f64::consts::FRAC_PI_2,
-            std::f64::consts::FRAC_PI_2,
-            -std::f64::consts::FRAC_PI_2,
-            -std::f64::consts::FRAC_PI_2,
-            0.0,
-        ],
-    ),
-    (
-        "ur5e",
-        &[
-            0.0,
-            -std::f64::consts::FRAC_PI_2,
-            std::f64::consts::FRAC_PI_2,
-            -std::f64::consts::FRAC_PI_2,
-            -std::f64::consts::FRAC_PI_2,
-            0.0,
-        ],
-    ),
+    ("ur5", UR_HOME),
+    ("ur5e", UR_HOME),
     ("wam", &[0.0, 0.6, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.9, 0.0]),
+];
+
+/// The UR5's and UR5e's home (same kinematic layout).
+const UR_HOME: &[f64] = &[
+    0.0,
+    -std::f64::consts::FRAC_PI_2,
+    std::f64::consts::FRAC_PI_2,
+    -std::f64::consts::FRAC_PI_2,
+    -std::f64::consts::FRAC_PI_2,
+    0.0,
 ];
 
 /// How a joint moves.
