@@ -59,6 +59,8 @@ pub enum ErrorKind {
     Include,
     /// A resource limit (file size, ticks, list lengths).
     Limit,
+    /// A robot's URDF that is not XML, names no such link, or changed since it was hashed.
+    BadUrdf,
     /// A bug in Dyad rather than in the scenario.
     Internal,
 }
@@ -88,6 +90,7 @@ impl ErrorKind {
             ErrorKind::EmptyTimeline => "empty-timeline",
             ErrorKind::Include => "include",
             ErrorKind::Limit => "limit",
+            ErrorKind::BadUrdf => "bad-urdf",
             ErrorKind::Internal => "internal",
         }
     }

@@ -561,7 +561,14 @@ impl Instance {
             }
         };
         let robot = raw::RawRobot {
-            model: raw::RawRobotModel::Named(r.model.name().into()),
+            model: match &r.model {
+                RobotModel::Urdf(u) => raw::RawRobotModel::Urdf(raw::RawUrdf {
+                    urdf: u.path.clone(),
+                    ee_link: u.ee_link.clone(),
+                    sha256: Some(u.sha256.clone()),
+                }),
+                m => raw::RawRobotModel::Named(m.name().into()),
+            },
             grasp: raw_grasp(&r.grasp),
             base: Some(sv(&r.base)),
             plant: Some(plant),

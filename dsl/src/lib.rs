@@ -39,6 +39,7 @@ pub mod source;
 pub mod spans;
 pub mod templates;
 pub mod units;
+pub mod urdf;
 pub mod validate;
 
 pub use diag::{Diagnostic, Error, ErrorKind};

@@ -44,7 +44,7 @@ pub fn load_file(path: &Path) -> Result<Loaded, Error> {
     };
     let dir = path.canonicalize().ok().and_then(|p| p.parent().map(Path::to_path_buf));
     let file = sources.add(name, Some(path), text);
-    finish(sources, file, dir)
+    finish(sources, file, dir, None)
 }
 
 /// A scenario file with its `include:`s merged under it, as the loader merges them, before
@@ -68,13 +68,19 @@ pub fn merged_value(path: &Path) -> Result<serde_yaml::Value, Error> {
 /// Loads and validates scenario text that has no file (the embedded default, tests).
 /// `include:` is refused: there is no folder to resolve it in.
 pub fn load_str(name: &str, text: &str) -> Result<Loaded, Error> {
+    load_str_with_urdf(name, text, None)
+}
+
+/// [`load_str`], with the robot's URDF text given rather than read from the path the
+/// scenario names (replay: a trace carries the URDF it ran as its `robot.urdf` attachment).
+pub fn load_str_with_urdf(name: &str, text: &str, urdf: Option<&str>) -> Result<Loaded, Error> {
     let mut sources = SourceMap::new();
     if text.len() as u64 > MAX_FILE_BYTES {
         sources.add(name, None, String::new());
         return Err(Error::single(sources, too_large(text.len() as u64)));
     }
     let file = sources.add(name, None, text.to_string());
-    finish(sources, file, None)
+    finish(sources, file, None, urdf.map(str::to_string))
 }
 
 fn too_large(n: u64) -> Diagnostic {
@@ -113,7 +119,7 @@ fn read_text(path: &Path) -> Result<String, Diagnostic> {
     })
 }
 
-fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>) -> Result<Loaded, Error> {
+fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>, urdf: Option<String>) -> Result<Loaded, Error> {
     let mut spans = SpanIndex::default();
     let mut chain = Vec::new();
     let value = match read_tree(&mut sources, file, dir.as_deref(), &mut spans, &mut chain, 0) {
@@ -132,7 +138,11 @@ fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>) -> Result<
             return Err(Error::single(sources, d));
         }
     };
-    match crate::validate::validate(&raw, &spans, &sources) {
+    let files = crate::urdf::Files {
+        dir: dir.as_deref(),
+        urdf: urdf.as_deref(),
+    };
+    match crate::validate::validate(&raw, &spans, &sources, &files) {
         Ok(mut scenario) => {
             resolve_paths(&mut scenario, dir.as_deref());
             Ok(Loaded { scenario, sources, dir })

@@ -349,20 +349,46 @@ pub enum RobotModel {
     /// A built-in articulated arm (`ur5`, `ur5e`, `panda`, `wam`): the engine's URDF model,
     /// a multibody with joint, velocity and torque limits.
     Arm(&'static str),
+    /// The user's own URDF (`{ urdf: PATH, ee_link: NAME }`), read when the scenario is
+    /// loaded: its text travels with the instance, so a run (and its replay) does not depend
+    /// on the file staying as it was.
+    Urdf(std::sync::Arc<UrdfModel>),
+}
+
+/// A user's URDF as the scenario loaded it. The DSL checks only what formulas depend on
+/// (the file, its hash, the end-effector link, the movable joints between it and the root);
+/// the engine builds the chain and refuses what it cannot simulate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfModel {
+    /// The file, absolute when the scenario has a folder (as written otherwise).
+    pub path: String,
+    /// The end-effector link.
+    pub ee_link: String,
+    /// The file's text.
+    pub text: std::sync::Arc<str>,
+    /// SHA-256 of the text, lowercase hex.
+    pub sha256: String,
+    /// Movable (revolute, continuous, prismatic) joints from the root to `ee_link`.
+    pub joints: usize,
 }
 
 impl RobotModel {
     /// The name as written in a scenario.
+    /// A user URDF is named `urdf`.
     pub fn name(&self) -> &'static str {
         match self {
             RobotModel::Cartesian => "cartesian",
             RobotModel::Arm(name) => name,
+            RobotModel::Urdf(_) => "urdf",
         }
     }
 
     /// Movable joints (0 for `cartesian`).
     pub fn joints(&self) -> usize {
-        arm_joints(self.name())
+        match self {
+            RobotModel::Urdf(u) => u.joints,
+            _ => arm_joints(self.name()),
+        }
     }
 }
 

@@ -237,9 +237,9 @@ pub struct RawIntent {
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(untagged)]
 pub enum RawRobotModel {
-    /// `cartesian`.
+    /// A built-in model: `cartesian`, `ur5`, `ur5e`, `panda`, `wam`.
     Named(String),
-    /// `{ urdf: PATH, ee_link: NAME }`.
+    /// `{ urdf: PATH, ee_link: NAME }`: the user's own robot.
     Urdf(RawUrdf),
 }
 
@@ -247,10 +247,14 @@ pub enum RawRobotModel {
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawUrdf {
-    /// Path relative to the scenario file.
+    /// Path relative to the scenario file (or absolute).
     pub urdf: String,
     /// The end-effector link.
     pub ee_link: String,
+    /// SHA-256 of the file (lowercase hex): when given, a file whose text differs is refused.
+    /// Instances written back by Dyad carry it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sha256: Option<String>,
 }
 
 /// How the object and the robot move.

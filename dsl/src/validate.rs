@@ -693,6 +693,7 @@ pub(crate) fn validate(
     raw: &RawScenario,
     spans: &SpanIndex,
     sources: &crate::source::SourceMap,
+    files: &crate::urdf::Files,
 ) -> Result<Scenario, Vec<Diagnostic>> {
     let mut cx = Cx {
         spans,
@@ -894,9 +895,14 @@ pub(crate) fn validate(
     let kind = controller.kind();
     let tn: Vec<&str> = target_names.iter().map(String::as_str).collect();
     let on: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
-    let joints = match &r.model {
-        raw::RawRobotModel::Named(n) => crate::model::arm_joints(n),
-        raw::RawRobotModel::Urdf(_) => 0,
+    let user_urdf = match &r.model {
+        raw::RawRobotModel::Urdf(u) => crate::urdf::load(&mut cx, "partners.robot.model", u, files),
+        raw::RawRobotModel::Named(_) => None,
+    };
+    let joints = match (&r.model, &user_urdf) {
+        (raw::RawRobotModel::Named(n), _) => crate::model::arm_joints(n),
+        (raw::RawRobotModel::Urdf(_), Some(u)) => u.joints,
+        (raw::RawRobotModel::Urdf(_), None) => 0,
     };
     let vocab = ScenarioVocabulary::for_controller(kind, &tn, &on).with_joints(joints);
 
@@ -1013,18 +1019,8 @@ pub(crate) fn validate(
             cx.push(d);
             RobotModel::Cartesian
         }
-        raw::RawRobotModel::Urdf(u) => {
-            cx.push(
-                Diagnostic::new(
-                    ErrorKind::UnknownVariant,
-                    cx.span(&format!("{rp}.model")),
-                    format!("URDF robots (`{}`) are not supported by this build", u.urdf),
-                )
-                .expected(format!("one of {}", ROBOT_MODELS.join(", ")))
-                .help("check a URDF with `dyad robot show FILE`; scenarios take the built-in models for now"),
-            );
-            RobotModel::Cartesian
-        }
+        // Its problems were reported where it was read (above).
+        raw::RawRobotModel::Urdf(_) => user_urdf.map_or(RobotModel::Cartesian, RobotModel::Urdf),
     };
     let rgrasp = grasp(&mut cx, &format!("{rp}.grasp"), &r.grasp, &object, "robot grasp");
     let base = cx.vec3(

@@ -236,9 +236,9 @@ impl Sim {
                 lim.acceleration.value(),
                 lim.workspace.value(),
             )),
-            RobotModel::Arm(name) => {
-                let chain = Chain::builtin(name)
-                    .unwrap_or_else(|| Err(format!("no built-in robot `{name}`")))
+            RobotModel::Arm(_) | RobotModel::Urdf(_) => {
+                let chain = Chain::for_model(&inst.robot.model)
+                    .unwrap_or_else(|| Err("not an articulated robot".into()))
                     .map_err(|m| fail(m, inst.robot.base[0].span))?;
                 let home = chain.home();
                 Box::new(

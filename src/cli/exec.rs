@@ -164,3 +164,21 @@ pub(crate) fn record_file(
         (Ok(_), None) => Err("the run failed before it could be recorded".into()),
     }
 }
+
+/// The concrete instance a trace carries (`instance.yaml`), loaded with the URDF it ran
+/// (`robot.urdf`, when the robot is the user's own) instead of whatever the path now holds.
+/// `None` when the trace has no instance.
+pub(crate) fn attached_instance(
+    rec: &dyad_engine::record::read::Inspection,
+) -> Option<Result<dyad_dsl::load::Loaded, dyad_dsl::diag::Error>> {
+    let yaml = rec.attachments.get("instance.yaml")?;
+    let urdf = rec
+        .attachments
+        .get("robot.urdf")
+        .map(|u| String::from_utf8_lossy(u).into_owned());
+    Some(dyad_dsl::load::load_str_with_urdf(
+        "instance.yaml (attached)",
+        &String::from_utf8_lossy(yaml),
+        urdf.as_deref(),
+    ))
+}

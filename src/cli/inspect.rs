@@ -84,6 +84,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         if let Some(r) = &result {
             println!("outcome   {}", r.get("outcome").map_or("?", |s| s));
         }
+        if !i.attachments.is_empty() {
+            let names: Vec<&str> = i.attachments.keys().map(String::as_str).collect();
+            println!("attached  {}", names.join(", "));
+        }
         for (t, (schema, n)) in &i.topics {
             println!("  {t:<20} {n:>8}  {schema}");
         }

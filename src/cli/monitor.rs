@@ -113,10 +113,8 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
         }
     };
     // The recorded instance gives the vocabulary (signal kinds and units, targets).
-    let inst = rec
-        .attachments
-        .get("instance.yaml")
-        .and_then(|y| dyad_dsl::load_str("instance.yaml", &String::from_utf8_lossy(y)).ok())
+    let inst = super::exec::attached_instance(&rec)
+        .and_then(Result::ok)
         .map(|l| l.scenario);
     let Some(inst) = inst else {
         eprintln!("error: {} has no loadable instance.yaml attachment", path.display());

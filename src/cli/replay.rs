@@ -60,10 +60,15 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             ),
         );
     }
-    let text = String::from_utf8_lossy(yaml).into_owned();
-    let inst = match dyad_dsl::load_str("instance.yaml (attached)", &text) {
-        Ok(l) => l.scenario.nominal(),
-        Err(e) => {
+    let inst = match exec::attached_instance(&rec) {
+        Some(Ok(l)) => l.scenario.nominal(),
+        None => {
+            return bad(
+                args.json,
+                format!("{} has no `instance.yaml` attachment", args.trace.display()),
+            );
+        }
+        Some(Err(e)) => {
             return bad(
                 args.json,
                 format!("the attached instance does not load:\n{}", e.render(false)),

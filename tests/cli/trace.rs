@@ -49,8 +49,8 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         replayed += 1;
     }
     assert_eq!(
-        replayed, 36,
-        "C1-C3 for ES1-ES3 and C2 on the UR5, the planted family, TS1-TS16, the five maze conditions, the door, the out-of-reach UR5"
+        replayed, 37,
+        "C1-C3 for ES1-ES3 and C2 on the UR5, ES2/C2 on the user URDF elbow6, the planted family, TS1-TS16, the five maze conditions, the door, the out-of-reach UR5"
     );
 }
 
@@ -132,4 +132,54 @@ fn damaged_changed_and_foreign_traces_give_the_right_errors() {
     std::fs::write(&n, b"hello").unwrap();
     assert_eq!(dyad(&["replay", n.to_str().unwrap()]).code, 2);
     assert_eq!(dyad(&["inspect", n.to_str().unwrap()]).code, 2);
+}
+
+/// A user URDF travels with its trace: `robot.urdf` is attached byte for byte, and replay
+/// runs from it even after the file on disk is gone; a changed copy is refused.
+#[test]
+fn a_user_urdf_travels_with_its_trace() {
+    let d = tmp("urdf-trace");
+    let repo = super::util::repo();
+    std::fs::create_dir_all(d.join("conflict")).unwrap();
+    std::fs::create_dir_all(d.join("robots")).unwrap();
+    std::fs::copy(
+        repo.join("scenarios/conflict/es2-c2-ur5.yaml"),
+        d.join("conflict/es2-c2-ur5.yaml"),
+    )
+    .unwrap();
+    let urdf = std::fs::read(repo.join("scenarios/robots/elbow6.urdf")).unwrap();
+    std::fs::write(d.join("robots/elbow6.urdf"), &urdf).unwrap();
+    let s = "include: es2-c2-ur5.yaml\nscenario: e6\nduration: 3 s\n\
+             partners:\n  robot:\n    model: { urdf: ../robots/elbow6.urdf, ee_link: tcp }\n    base: [-0.35 m, 0, -0.30 m]\n\
+             properties:\n  - { name: f, formula: \"always norm(robot.wrench.force) <= 40 N\" }\n";
+    let file = d.join("conflict/e6.yaml");
+    std::fs::write(&file, s).unwrap();
+    let out = d.join("e6.mcap");
+    let r = record(file.to_str().unwrap(), &out);
+    assert!(r.code <= 1, "{}{}", r.stdout, r.stderr);
+    let r = dyad(&["inspect", out.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(
+        v["attachments"],
+        serde_json::json!(["instance.yaml", "robot.urdf"]),
+        "{v}"
+    );
+    let bytes = std::fs::read(&out).unwrap();
+    assert!(
+        bytes.windows(urdf.len()).any(|w| w == urdf.as_slice()),
+        "the URDF's exact bytes"
+    );
+    std::fs::remove_file(d.join("robots/elbow6.urdf")).unwrap();
+    let p = dyad(&["replay", out.to_str().unwrap(), "--json"]);
+    assert_eq!(p.code, 0, "{}{}", p.stdout, p.stderr);
+    let v: serde_json::Value = serde_json::from_str(&p.stdout).unwrap();
+    assert_eq!(v["status"], "identical");
+    // One byte of the attached URDF changed (its name): refused, not re-simulated.
+    let at = bytes.windows(13).position(|w| w == b"name=\"elbow6\"").unwrap();
+    let mut changed = bytes.clone();
+    changed[at + 7] ^= 0x01;
+    let c = d.join("changed.mcap");
+    std::fs::write(&c, &changed).unwrap();
+    let r = dyad(&["replay", c.to_str().unwrap()]);
+    assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
 }

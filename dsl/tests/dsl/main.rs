@@ -8,4 +8,5 @@ mod includes;
 mod quantities;
 mod roundtrip;
 mod schema;
+mod urdf;
 mod util;

@@ -233,7 +233,17 @@ impl<W: Write + Seek> Recorder<W> {
             media_type: "application/yaml".into(),
             data: std::borrow::Cow::Borrowed(yaml.as_bytes()),
         })?;
-        let names: Vec<String> = crate::robots::urdf::Chain::builtin(inst.robot.model.name())
+        if let dyad_dsl::model::RobotModel::Urdf(u) = &inst.robot.model {
+            // The URDF the run simulated, byte for byte: `dyad replay` runs it again from here.
+            writer.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: "robot.urdf".into(),
+                media_type: "application/xml".into(),
+                data: std::borrow::Cow::Borrowed(u.text.as_bytes()),
+            })?;
+        }
+        let names: Vec<String> = crate::robots::urdf::Chain::for_model(&inst.robot.model)
             .and_then(Result::ok)
             .map(|c| c.movable().map(|j| j.name.clone()).collect())
             .unwrap_or_default();

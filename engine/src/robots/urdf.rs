@@ -178,6 +178,21 @@ impl Chain {
             .map(|(n, text)| Chain::from_urdf(text, None).map_err(|e| format!("built-in model `{n}`: {e}")))
     }
 
+    /// The chain of a scenario's articulated robot: a built-in model, or the user's URDF
+    /// text as the instance carries it. `None` for `cartesian`.
+    pub fn for_model(model: &dyad_dsl::model::RobotModel) -> Option<Result<Chain, String>> {
+        use dyad_dsl::model::RobotModel;
+        match model {
+            RobotModel::Cartesian => None,
+            RobotModel::Arm(name) => {
+                Some(Chain::builtin(name).unwrap_or_else(|| Err(format!("no built-in robot `{name}`"))))
+            }
+            RobotModel::Urdf(u) => {
+                Some(Chain::from_urdf(&u.text, Some(&u.ee_link)).map_err(|e| format!("{}: {e}", u.path)))
+            }
+        }
+    }
+
     /// Parses URDF text; the end effector is `ee_link`, or the one leaf link when the tree is
     /// a single chain.
     pub fn from_urdf(text: &str, ee_link: Option<&str>) -> Result<Chain, String> {

@@ -31,3 +31,19 @@ fn the_noise_seed_alone_changes_the_run() {
     a = s.instantiate_with(99, &Default::default());
     assert_ne!(bits(&run(&a)), bits(&run(&b)), "same parameters, another noise stream");
 }
+
+/// The case: a 20 s ES2 run on the UR5 (multibody, IK, motors; 20 001 ticks) gives
+/// the same trace twice, every column bit for bit, and runs to its end.
+#[test]
+fn a_20_s_ur5_run_is_bit_identical_twice() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios/conflict/es2-c2-ur5.yaml");
+    let s = dyad_dsl::load_file(std::path::Path::new(path)).unwrap().scenario;
+    let mut v = std::collections::BTreeMap::new();
+    v.insert("duration".to_string(), dyad_dsl::Value::Num(20.0));
+    let inst = s.instantiate_with(1, &v);
+    let a = run(&inst);
+    assert!(matches!(a.end, dyad_engine::RunEnd::Completed), "{:?}", a.end);
+    assert_eq!(a.trace.len(), 20_001);
+    assert!(a.trace.layout.get("robot.joints.tau.j6").is_some());
+    assert_eq!(bits(&a), bits(&run(&inst)));
+}

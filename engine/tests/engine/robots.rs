@@ -102,6 +102,32 @@ fn wam_matches_its_dh_table() {
     check(&Chain::builtin("wam").unwrap().unwrap(), &|q| dh(&a, &d, &alpha, q));
 }
 
+/// The user robot a shipped scenario brings (`scenarios/robots/elbow6.urdf`, ee_link `tcp`)
+/// against the closed form written in its header: waist at 0.30 m, 0.40 m upper arm and
+/// forearm, a roll-pitch-roll wrist and 0.15 m to the tool point.
+#[test]
+fn the_user_robot_elbow6_matches_its_closed_form() {
+    let ry = |b: f64| {
+        let (s, c) = b.sin_cos();
+        Matrix4::new(c, 0.0, s, 0.0, 0.0, 1.0, 0.0, 0.0, -s, 0.0, c, 0.0, 0.0, 0.0, 0.0, 1.0)
+    };
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios/robots/elbow6.urdf");
+    let chain = Chain::from_urdf(&std::fs::read_to_string(path).unwrap(), Some("tcp")).unwrap();
+    assert_eq!(chain.dof(), 6);
+    check(&chain, &|q| {
+        tr(0.0, 0.30)
+            * rz(q[0])
+            * ry(q[1])
+            * tr(0.0, 0.40)
+            * ry(q[2])
+            * tr(0.0, 0.40)
+            * rz(q[3])
+            * ry(q[4])
+            * rz(q[5])
+            * tr(0.0, 0.15)
+    });
+}
+
 #[test]
 fn limits_and_masses_are_the_cited_ones() {
     let limits = |name: &str| -> Vec<(f64, f64, f64, f64)> {

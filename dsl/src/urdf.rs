@@ -1,0 +1,172 @@
+//! A user's URDF (`model: { urdf: PATH, ee_link: NAME }`) as far as the scenario language
+//! needs it: the file's text and hash (the instance carries both, so a run and its replay do
+//! not depend on the file staying as it was), that `ee_link` is a link, and how many movable
+//! joints lie between the root and it — the per-joint signals a formula may name. Building
+//! the chain (inertias, axes, limits) is the engine's, which refuses what it cannot simulate.
+//!
+//! Mesh geometry is not read: Dyad simulates arms without link colliders, so a
+//! `package://` mesh path is never opened.
+
+use crate::diag::{Diagnostic, ErrorKind};
+use crate::model::UrdfModel;
+use crate::raw::RawUrdf;
+use crate::validate::Cx;
+use sha2::{Digest, Sha256};
+use std::path::Path;
+use std::sync::Arc;
+
+/// Largest URDF read (a primitive-geometry arm is ~10 kB).
+pub const MAX_URDF_BYTES: u64 = 4 << 20;
+
+/// Where a scenario's files come from.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Files<'a> {
+    /// The scenario's folder; relative paths resolve from here.
+    pub dir: Option<&'a Path>,
+    /// The robot's URDF text when it does not come from disk (a trace's `robot.urdf`
+    /// attachment, for replay).
+    pub urdf: Option<&'a str>,
+}
+
+/// Lowercase hex SHA-256.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Reads and checks the URDF a scenario names; `None` after reporting a problem.
+pub(crate) fn load(cx: &mut Cx, at: &str, raw: &RawUrdf, files: &Files) -> Option<Arc<UrdfModel>> {
+    let file_span = cx.span(&format!("{at}.urdf"));
+    let link_span = cx.span(&format!("{at}.ee_link"));
+    let written = Path::new(&raw.urdf);
+    let path = match files.dir {
+        Some(dir) if written.is_relative() => {
+            let joined = dir.join(written);
+            std::path::absolute(&joined).unwrap_or(joined)
+        }
+        _ => written.to_path_buf(),
+    };
+    let shown = path.display().to_string();
+    let text: String =
+        if let Some(t) = files.urdf {
+            t.to_string()
+        } else {
+            if written.is_relative() && files.dir.is_none() {
+                cx.push(
+                    Diagnostic::new(
+                        ErrorKind::Io,
+                        file_span,
+                        format!(
+                            "the URDF path `{}` is relative, and this scenario text has no folder",
+                            raw.urdf
+                        ),
+                    )
+                    .help("give an absolute path, or load the scenario from its file"),
+                );
+                return None;
+            }
+            match read(&path) {
+                Ok(t) => t,
+                Err(m) => {
+                    cx.push(Diagnostic::new(ErrorKind::Io, file_span, m).help(
+                        "the path is relative to the scenario file's folder; check it with `dyad robot show PATH`",
+                    ));
+                    return None;
+                }
+            }
+        };
+    let sha256 = sha256_hex(text.as_bytes());
+    if let Some(want) = &raw.sha256
+        && !want.eq_ignore_ascii_case(&sha256)
+    {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::BadUrdf,
+                cx.span(&format!("{at}.sha256")),
+                format!("{shown} has SHA-256 {sha256}, not the {want} this scenario was written with"),
+            )
+            .help(
+                "the URDF changed since the instance was saved: restore it, or delete `sha256:` to accept the new file",
+            ),
+        );
+        return None;
+    }
+    let robot = match urdf_rs::read_from_string(&text) {
+        Ok(r) => r,
+        Err(e) => {
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::BadUrdf,
+                    file_span,
+                    format!("{shown} is not a URDF robot: {e}"),
+                )
+                .help("check it with `dyad robot show PATH`"),
+            );
+            return None;
+        }
+    };
+    if !robot.links.iter().any(|l| l.name == raw.ee_link) {
+        let names: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::UnknownVariant,
+                link_span,
+                format!("{shown} has no link named `{}`", raw.ee_link),
+            )
+            .expected(format!("one of {}", names.join(", ")))
+            .suggest(&raw.ee_link, names.iter().copied()),
+        );
+        return None;
+    }
+    // Up from the end effector: each link has at most one parent joint in a tree.
+    let mut joints = 0;
+    let mut at_link = raw.ee_link.as_str();
+    let mut steps = 0;
+    while let Some(j) = robot.joints.iter().find(|j| j.child.link == at_link) {
+        steps += 1;
+        if steps > robot.joints.len() {
+            cx.push(Diagnostic::new(
+                ErrorKind::BadUrdf,
+                file_span,
+                format!("the joints of {shown} form a loop above `{}`", raw.ee_link),
+            ));
+            return None;
+        }
+        if matches!(
+            j.joint_type,
+            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic
+        ) {
+            joints += 1;
+        }
+        at_link = j.parent.link.as_str();
+    }
+    Some(Arc::new(UrdfModel {
+        path: path.to_string_lossy().into_owned(),
+        ee_link: raw.ee_link.clone(),
+        text: Arc::from(text),
+        sha256,
+        joints,
+    }))
+}
+
+fn read(path: &Path) -> Result<String, String> {
+    let io = |e: std::io::Error| format!("cannot read the URDF {}: {e}", path.display());
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if meta.is_dir() {
+        return Err(format!("{} is a folder, not a URDF file", path.display()));
+    }
+    if meta.len() > MAX_URDF_BYTES {
+        return Err(format!(
+            "{} is {} bytes; the largest URDF read is {MAX_URDF_BYTES} bytes",
+            path.display(),
+            meta.len()
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "{} is not UTF-8 text (invalid byte at offset {})",
+            path.display(),
+            e.utf8_error().valid_up_to()
+        )
+    })
+}
