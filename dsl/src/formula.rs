@@ -170,7 +170,7 @@ pub struct ScenarioVocabulary {
     controller: String,
     targets: Vec<String>,
     obstacles: Vec<String>,
-    joints: usize,
+    joints: Vec<crate::model::JointMotion>,
 }
 
 impl ScenarioVocabulary {
@@ -181,21 +181,21 @@ impl ScenarioVocabulary {
             controller: controller.to_string(),
             targets: targets.iter().map(|s| s.to_string()).collect(),
             obstacles: obstacles.iter().map(|s| s.to_string()).collect(),
-            joints: 0,
+            joints: Vec::new(),
         }
     }
 
-    /// The same vocabulary for a robot with `joints` movable joints (its per-joint signals
-    /// `robot.joints.q.j1` …).
-    pub fn with_joints(mut self, joints: usize) -> ScenarioVocabulary {
-        self.joints = joints;
+    /// The same vocabulary for a robot whose movable joints move as `joints` says (its
+    /// per-joint signals `robot.joints.q.j1` …, in rad or m).
+    pub fn with_joints(mut self, joints: &[crate::model::JointMotion]) -> ScenarioVocabulary {
+        self.joints = joints.to_vec();
         self
     }
 }
 
 impl Vocabulary for ScenarioVocabulary {
     fn signal(&self, name: &str) -> Option<NameInfo> {
-        if let Some(d) = signals::joint_signal(name, self.joints) {
+        if let Some(d) = signals::joint_signal(name, &self.joints) {
             return Some(NameInfo::Scalar(Some(d)));
         }
         let spec = signals::signal(name).filter(|s| s.available_for(&self.controller))?;
@@ -215,7 +215,7 @@ impl Vocabulary for ScenarioVocabulary {
             .chain(
                 signals::JOINT_SIGNALS
                     .iter()
-                    .flat_map(|(b, _, _)| (1..=self.joints).map(move |i| signals::joint_column(b, i))),
+                    .flat_map(|(b, _, _, _)| (1..=self.joints.len()).map(move |i| signals::joint_column(b, i))),
             )
             .collect()
     }

@@ -368,8 +368,19 @@ pub struct UrdfModel {
     pub text: std::sync::Arc<str>,
     /// SHA-256 of the text, lowercase hex.
     pub sha256: String,
-    /// Movable (revolute, continuous, prismatic) joints from the root to `ee_link`.
-    pub joints: usize,
+    /// Movable joints from the root to `ee_link`, root first (continuous ones count as
+    /// revolute).
+    pub motions: Vec<JointMotion>,
+}
+
+/// How a joint moves: about its axis or along it. It decides the units of the joint's
+/// signals (rad, rad/s, N·m or m, m/s, N).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointMotion {
+    /// About its axis.
+    Revolute,
+    /// Along its axis.
+    Prismatic,
 }
 
 impl RobotModel {
@@ -385,23 +396,39 @@ impl RobotModel {
 
     /// Movable joints (0 for `cartesian`).
     pub fn joints(&self) -> usize {
+        self.joint_motions().len()
+    }
+
+    /// How each movable joint moves, root first (empty for `cartesian`).
+    pub fn joint_motions(&self) -> &[JointMotion] {
         match self {
-            RobotModel::Urdf(u) => u.joints,
+            RobotModel::Urdf(u) => &u.motions,
             _ => arm_joints(self.name()),
         }
     }
 }
 
 /// Robot models this build knows.
-pub const ROBOT_MODELS: &[&str] = &["cartesian", "panda", "ur5", "ur5e", "wam"];
+pub const ROBOT_MODELS: &[&str] = &["cartesian", "panda", "thrusttube-2dof", "ur5", "ur5e", "wam"];
 
-/// The movable joints of each built-in arm (all revolute), which decide the per-joint
-/// signals a formula may name; the engine's tests check them against its URDFs.
-pub const ARM_JOINTS: &[(&str, usize)] = &[("panda", 7), ("ur5", 6), ("ur5e", 6), ("wam", 7)];
+const R: JointMotion = JointMotion::Revolute;
+const P: JointMotion = JointMotion::Prismatic;
 
-/// The movable joints of the robot model named `name` (0 for `cartesian` or an unknown name).
-pub fn arm_joints(name: &str) -> usize {
-    ARM_JOINTS.iter().find(|(n, _)| *n == name).map_or(0, |(_, j)| *j)
+/// The movable joints of each built-in articulated model, which decide the per-joint
+/// signals a formula may name and their units; the engine's tests check them against its
+/// URDFs.
+pub const ARM_JOINTS: &[(&str, &[JointMotion])] = &[
+    ("panda", &[R; 7]),
+    ("thrusttube-2dof", &[P; 2]),
+    ("ur5", &[R; 6]),
+    ("ur5e", &[R; 6]),
+    ("wam", &[R; 7]),
+];
+
+/// The movable joints of the robot model named `name` (none for `cartesian` or an unknown
+/// name).
+pub fn arm_joints(name: &str) -> &'static [JointMotion] {
+    ARM_JOINTS.iter().find(|(n, _)| *n == name).map_or(&[], |(_, j)| j)
 }
 
 /// How the object and robot move.

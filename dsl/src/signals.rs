@@ -231,11 +231,22 @@ pub const SIGNALS: &[SignalSpec] = &[
     ),
 ];
 
-/// Per-joint signals of articulated robots: `BASE.j1` … `BASE.jN`, root to end effector.
-pub const JOINT_SIGNALS: &[(&str, Dim, &str)] = &[
-    ("robot.joints.q", Dim::ANGLE, "joint position"),
-    ("robot.joints.qd", Dim::ANGULAR_VELOCITY, "joint velocity"),
-    ("robot.joints.tau", Dim::TORQUE, "motor torque"),
+/// Per-joint signals of articulated robots: `BASE.j1` … `BASE.jN`, root to end effector,
+/// with their dimension for a revolute and for a prismatic joint.
+pub const JOINT_SIGNALS: &[(&str, Dim, Dim, &str)] = &[
+    ("robot.joints.q", Dim::ANGLE, Dim::LENGTH, "joint position"),
+    (
+        "robot.joints.qd",
+        Dim::ANGULAR_VELOCITY,
+        Dim::VELOCITY,
+        "joint velocity",
+    ),
+    (
+        "robot.joints.tau",
+        Dim::TORQUE,
+        Dim::FORCE,
+        "motor torque (force, for a prismatic joint)",
+    ),
 ];
 
 /// The column of joint `i` (1-based) of a per-joint signal.
@@ -243,14 +254,18 @@ pub fn joint_column(base: &str, i: usize) -> String {
     format!("{base}.j{i}")
 }
 
-/// The per-joint signal and its dimension that `name` is, for a robot with `joints`
-/// movable joints.
-pub fn joint_signal(name: &str, joints: usize) -> Option<Dim> {
+/// The per-joint signal and its dimension that `name` is, for a robot whose movable joints
+/// move as `joints` says.
+pub fn joint_signal(name: &str, joints: &[crate::model::JointMotion]) -> Option<Dim> {
     let (base, j) = name.rsplit_once(".j")?;
     let i: usize = j.parse().ok()?;
-    let spec = JOINT_SIGNALS.iter().find(|(b, _, _)| *b == base)?;
+    let spec = JOINT_SIGNALS.iter().find(|(b, _, _, _)| *b == base)?;
     // Only the column's own spelling (`j3`, not `j03` or `j+3`): the name is the column.
-    ((1..=joints).contains(&i) && joint_column(base, i) == name).then_some(spec.1)
+    let motion = joints.get(i.checked_sub(1)?)?;
+    (joint_column(base, i) == name).then_some(match motion {
+        crate::model::JointMotion::Revolute => spec.1,
+        crate::model::JointMotion::Prismatic => spec.2,
+    })
 }
 
 /// Looks a signal up by name.

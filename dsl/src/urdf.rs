@@ -8,7 +8,7 @@
 //! `package://` mesh path is never opened.
 
 use crate::diag::{Diagnostic, ErrorKind};
-use crate::model::UrdfModel;
+use crate::model::{JointMotion, UrdfModel};
 use crate::raw::RawUrdf;
 use crate::validate::Cx;
 use sha2::{Digest, Sha256};
@@ -118,7 +118,7 @@ pub(crate) fn load(cx: &mut Cx, at: &str, raw: &RawUrdf, files: &Files) -> Optio
         return None;
     }
     // Up from the end effector: each link has at most one parent joint in a tree.
-    let mut joints = 0;
+    let mut motions = Vec::new();
     let mut at_link = raw.ee_link.as_str();
     let mut steps = 0;
     while let Some(j) = robot.joints.iter().find(|j| j.child.link == at_link) {
@@ -131,11 +131,10 @@ pub(crate) fn load(cx: &mut Cx, at: &str, raw: &RawUrdf, files: &Files) -> Optio
             ));
             return None;
         }
-        if matches!(
-            j.joint_type,
-            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous | urdf_rs::JointType::Prismatic
-        ) {
-            joints += 1;
+        match j.joint_type {
+            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => motions.push(JointMotion::Revolute),
+            urdf_rs::JointType::Prismatic => motions.push(JointMotion::Prismatic),
+            _ => {}
         }
         at_link = j.parent.link.as_str();
     }
@@ -144,7 +143,10 @@ pub(crate) fn load(cx: &mut Cx, at: &str, raw: &RawUrdf, files: &Files) -> Optio
         ee_link: raw.ee_link.clone(),
         text: Arc::from(text),
         sha256,
-        joints,
+        motions: {
+            motions.reverse();
+            motions
+        },
     }))
 }
 

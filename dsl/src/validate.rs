@@ -901,8 +901,8 @@ pub(crate) fn validate(
     };
     let joints = match (&r.model, &user_urdf) {
         (raw::RawRobotModel::Named(n), _) => crate::model::arm_joints(n),
-        (raw::RawRobotModel::Urdf(_), Some(u)) => u.joints,
-        (raw::RawRobotModel::Urdf(_), None) => 0,
+        (raw::RawRobotModel::Urdf(_), Some(u)) => &u.motions[..],
+        (raw::RawRobotModel::Urdf(_), None) => &[],
     };
     let vocab = ScenarioVocabulary::for_controller(kind, &tn, &on).with_joints(joints);
 

@@ -54,27 +54,39 @@ fn bench(c: &mut Criterion) {
 }
 
 /// The articulated budget: a 20 s ES2 run (C2) on the UR5 at 1 kHz ≤ 1 s on one core,
-/// next to the same run on the cartesian robot.
+/// next to the same run on the cartesian robot, on the Panda (the UR5 file with its model
+/// swapped: same base, task and human) and at 500 Hz.
 fn arm(c: &mut Criterion) {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let twenty = |f: &str| {
-        let s = dyad_dsl::load_file(&root.join(f)).unwrap().scenario;
+    let twenty = |f: &str, model: &str, rate: &str| {
+        let text = std::fs::read_to_string(root.join(f))
+            .unwrap()
+            .replace("model: ur5\n", &format!("model: {model}\n"))
+            .replace("rate: 1 kHz", &format!("rate: {rate}"));
+        let s = dyad_dsl::load_str(f, &text).unwrap().scenario;
         let mut v = BTreeMap::new();
         v.insert("duration".to_string(), dyad_dsl::Value::Num(20.0));
         s.instantiate_with(1, &v)
     };
-    let (ur5, cartesian) = (
-        twenty("scenarios/conflict/es2-c2-ur5.yaml"),
-        twenty("scenarios/conflict/es2-c2.yaml"),
-    );
+    let ur5 = "scenarios/conflict/es2-c2-ur5.yaml";
     let mut g = c.benchmark_group("arm");
     g.sample_size(10);
-    g.bench_function("es2_c2_20s_1kHz_ur5", |b| {
-        b.iter(|| dyad_engine::Sim::new(&ur5).unwrap().run())
-    });
-    g.bench_function("es2_c2_20s_1kHz_cartesian", |b| {
-        b.iter(|| dyad_engine::Sim::new(&cartesian).unwrap().run())
-    });
+    for (name, file, model, rate) in [
+        ("es2_c2_20s_1kHz_ur5", ur5, "ur5", "1 kHz"),
+        ("es2_c2_20s_500Hz_ur5", ur5, "ur5", "500 Hz"),
+        ("es2_c2_20s_1kHz_panda", ur5, "panda", "1 kHz"),
+        ("es2_c2_20s_500Hz_panda", ur5, "panda", "500 Hz"),
+        (
+            "es2_c2_20s_1kHz_cartesian",
+            "scenarios/conflict/es2-c2.yaml",
+            "cartesian",
+            "1 kHz",
+        ),
+    ] {
+        let inst = twenty(file, model, rate);
+        assert_eq!(inst.robot.model.name(), model, "{name}");
+        g.bench_function(name, |b| b.iter(|| dyad_engine::Sim::new(&inst).unwrap().run()));
+    }
     g.finish();
 }
 

@@ -48,7 +48,7 @@ impl Layout {
                 _ => l.push(s.name.to_string()),
             }
         }
-        for (base, _, _) in dyad_dsl::signals::JOINT_SIGNALS {
+        for (base, _, _, _) in dyad_dsl::signals::JOINT_SIGNALS {
             for i in 1..=inst.robot.model.joints() {
                 l.push(dyad_dsl::signals::joint_column(base, i));
             }

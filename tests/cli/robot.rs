@@ -54,7 +54,8 @@ fn bad_models_and_positions_exit_2_with_the_fix() {
     let r = dyad(&["robot", "fk", "ur10", "--q", "0"]);
     assert_eq!(r.code, 2);
     assert!(
-        r.stderr.contains("built-in models are panda, ur5, ur5e, wam"),
+        r.stderr
+            .contains("built-in models are panda, thrusttube-2dof, ur5, ur5e, wam"),
         "{}",
         r.stderr
     );

@@ -160,7 +160,8 @@ fn the_vocabulary_follows_the_controller() {
 #[test]
 fn joint_signals_follow_the_robot() {
     use dyad_dsl::formula::NameInfo;
-    let ur5 = ScenarioVocabulary::for_controller("apf", &[], &[]).with_joints(6);
+    use dyad_dsl::model::JointMotion::{Prismatic, Revolute};
+    let ur5 = ScenarioVocabulary::for_controller("apf", &[], &[]).with_joints(&[Revolute; 6]);
     assert!(
         matches!(ur5.signal("robot.joints.tau.j6"), Some(NameInfo::Scalar(Some(d))) if d == dyad_dsl::units::Dim::TORQUE)
     );
@@ -174,4 +175,12 @@ fn joint_signals_follow_the_robot() {
     assert!(parse_formula("always robot.joints.q.j1 < 2 rad", &ur5).is_ok());
     let cartesian = ScenarioVocabulary::for_controller("apf", &[], &[]);
     assert!(cartesian.signal("robot.joints.q.j1").is_none());
+    // A prismatic axis (the planar device) moves in m, m/s and N.
+    let device = ScenarioVocabulary::for_controller("sng", &[], &[]).with_joints(&[Prismatic; 2]);
+    assert!(parse_formula("always abs(robot.joints.tau.j1) < 200 N", &device).is_ok());
+    assert!(parse_formula("always abs(robot.joints.tau.j1) < 200 N*m", &device).is_err());
+    assert!(parse_formula("always robot.joints.q.j2 < 0.3 m", &device).is_ok());
+    assert!(parse_formula("always robot.joints.qd.j2 < 2 m/s", &device).is_ok());
+    assert!(parse_formula("always robot.joints.q.j2 < 0.3 rad", &device).is_err());
+    assert!(device.signal("robot.joints.q.j3").is_none());
 }

@@ -37,7 +37,7 @@ fn a_user_urdf_loads_with_its_joints_text_and_hash() {
     let s = load_file(&d.join("s.yaml")).unwrap().scenario;
     let u = urdf(&s.robot.model);
     // elbow6: six revolute joints, then two fixed ones (flange, tool) up to `tcp`.
-    assert_eq!(u.joints, 6);
+    assert_eq!(u.motions, [dyad_dsl::model::JointMotion::Revolute; 6]);
     assert_eq!(s.robot.model.joints(), 6);
     assert_eq!(u.ee_link, "tcp");
     assert!(Path::new(&u.path).is_absolute(), "{}", u.path);
@@ -134,4 +134,25 @@ fn a_relative_urdf_in_text_without_a_folder_is_refused() {
     let r = e.render(false);
     assert_eq!(e.diagnostics[0].kind, ErrorKind::Io, "{r}");
     assert!(r.contains("give an absolute path"), "{r}");
+}
+
+#[test]
+fn a_user_urdf_s_joints_are_listed_root_first_with_their_motion() {
+    use dyad_dsl::model::JointMotion::{Prismatic, Revolute};
+    let d = folder(
+        "pr",
+        "{ urdf: arm.urdf, ee_link: tip }",
+        "always robot.joints.q.j1 < 0.5 m",
+    );
+    // A rail (prismatic) carrying a revolute joint, then a fixed tip.
+    std::fs::write(
+        d.join("arm.urdf"),
+        r#"<robot name="rail"><link name="a"/><link name="b"/><link name="c"/><link name="tip"/>
+<joint name="r" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+<joint name="s" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+<joint name="t" type="fixed"><parent link="c"/><child link="tip"/></joint></robot>"#,
+    )
+    .unwrap();
+    let s = load_file(&d.join("s.yaml")).unwrap().scenario;
+    assert_eq!(s.robot.model.joint_motions(), [Prismatic, Revolute]);
 }

@@ -11,7 +11,10 @@
 //! 2. **Damped least squares** (Nakamura–Hanafusa): q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ on the geometric
 //!    Jacobian from our own forward kinematics, λ² = λ₀² (1 − w/w₀)² below the
 //!    manipulability w₀ (singularity damping), plus the null-space gradient of a joint-limit
-//!    cost for redundant arms. Joint velocities are scaled uniformly to the velocity limits,
+//!    cost for redundant arms. A chain with fewer joints than the twist's six rows (the
+//!    planar `thrusttube-2dof`) is solved as (JᵀJ + λ² I)⁻¹ Jᵀ ẋ with w = √det(JᵀJ): the rows
+//!    no joint moves are left to the frame, not damped into the others. Joint velocities are
+//!    scaled uniformly to the velocity limits,
 //!    and a joint that would pass a position limit within the tick is stopped at it.
 //! 3. **Motors.** τ = τ_ff + M(q)(q̇_ref − q̇)/T_v, clamped to the rated torque, where τ_ff
 //!    cancels gravity and the grasp's load on the flange (J(q)ᵀ of the wrench) and M(q) is
@@ -152,16 +155,28 @@ fn jacobian(chain: &Chain, frames: &[Pose], dofs: &[Dof]) -> DMatrix<f64> {
     jac
 }
 
-/// Damped least squares: q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ x, λ from the manipulability.
+/// Damped least squares: q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ x (or its n × n form for n < 6 joints), λ
+/// from the manipulability.
 fn dls(jac: &DMatrix<f64>, x: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
-    let jjt = jac * jac.transpose();
-    let w = jjt.determinant().max(0.0).sqrt();
+    let (rows, n) = jac.shape();
     let (l0, w0) = DAMPING;
-    let lambda2 = if w < w0 { l0 * l0 * (1.0 - w / w0).powi(2) } else { 0.0 };
+    let damping = |w: f64| if w < w0 { l0 * l0 * (1.0 - w / w0).powi(2) } else { 0.0 };
     // A tiny floor keeps the solve defined when J loses rank exactly.
-    let m = jjt + DMatrix::identity(6, 6) * (lambda2 + 1e-9);
-    let inv = m.try_inverse().unwrap_or_else(|| DMatrix::zeros(6, 6));
-    let pinv = jac.transpose() * inv;
+    let pinv = if n < rows {
+        // Fewer joints than task rows (a planar device): J has full column rank at best, so
+        // the manipulability is √det(JᵀJ) and the solve is (JᵀJ + λ²I)⁻¹Jᵀ (the same
+        // damped inverse by the push-through identity, on the smaller matrix). Rows no joint
+        // moves (the device's z and rotations) are left out, not fought.
+        let jtj = jac.transpose() * jac;
+        let lambda2 = damping(jtj.determinant().max(0.0).sqrt());
+        let m = jtj + DMatrix::identity(n, n) * (lambda2 + 1e-9);
+        m.try_inverse().unwrap_or_else(|| DMatrix::zeros(n, n)) * jac.transpose()
+    } else {
+        let jjt = jac * jac.transpose();
+        let lambda2 = damping(jjt.determinant().max(0.0).sqrt());
+        let m = jjt + DMatrix::identity(rows, rows) * (lambda2 + 1e-9);
+        jac.transpose() * m.try_inverse().unwrap_or_else(|| DMatrix::zeros(rows, rows))
+    };
     (&pinv * x, pinv)
 }
 

@@ -72,6 +72,8 @@ fn arms_follow_a_commanded_circle() {
         ("ur5", V3::new(0.4, 0.1, 0.3)),
         ("panda", V3::new(0.5, 0.0, 0.3)),
         ("wam", V3::new(0.5, 0.0, 0.1)),
+        // The planar device: its handle's plane is its base's z = 0.
+        ("thrusttube-2dof", V3::new(0.1, -0.05, 0.0)),
     ] {
         let mut a = builtin(name, ee);
         let x0 = a.ee().0;
@@ -189,4 +191,38 @@ fn a_ur5_holding_the_box_reads_m_g_at_the_wrist() {
         "{}",
         shoulder[last]
     );
+}
+
+/// The planar 2-DoF device: its prismatic axes carry no weight (the frame does), a
+/// commanded z or turn is not fought (its rows are outside the device's reach), and a grasp
+/// off its plane is refused at set-up with the reason.
+#[test]
+fn the_planar_device_moves_in_its_plane_only() {
+    let mut a = builtin("thrusttube-2dof", V3::new(0.2, 0.1, 0.0));
+    for _ in 0..500 {
+        a.load(V3::new(0.0, 0.0, -50.0), V3::new(1.0, 0.0, 0.0));
+        a.track(V3::new(0.0, 0.0, 0.3), DT);
+    }
+    let j = a.joints().unwrap();
+    // The x and y axes' own masses and the load need no force to hold still: 50 N down and
+    // a 1 N·m turn land on the frame.
+    assert!(j.tau.iter().all(|t| t.abs() < 1e-6), "{:?}", j.tau);
+    let (p, v) = a.ee();
+    assert!((p - V3::new(0.2, 0.1, 0.0)).length() < 1e-9, "{p:?}");
+    assert!(v.length() < 1e-9);
+    // Straight along y past the 0.30 m stroke: stops at the end and says so.
+    for _ in 0..1000 {
+        a.track(V3::new(0.0, 0.5, 0.0), DT);
+    }
+    assert!(
+        (a.joints().unwrap().q[1] - 0.3).abs() < 1e-3,
+        "{:?}",
+        a.joints().unwrap().q
+    );
+    assert!(a.limited() && a.margin() < 0.01);
+    let chain = Chain::builtin("thrusttube-2dof").unwrap().unwrap();
+    let e = Arm::new(chain, Pose::IDENTITY, &[0.0, 0.0], V3::new(0.1, 0.0, 0.05), G, DT)
+        .err()
+        .unwrap();
+    assert!(e.0.contains("cannot put its flange"), "{}", e.0);
 }

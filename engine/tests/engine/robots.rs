@@ -161,6 +161,17 @@ fn limits_and_masses_are_the_cited_ones() {
     let wam = limits("wam");
     assert_eq!((wam[3].0, wam[3].1, wam[3].3), (-0.9, PI, 20.0));
     assert_eq!(masses("wam")[1..], [5.0, 3.875, 1.802, 1.0, 1.124, 0.518, 0.083]);
+    // The device's numbers are Dyad's own [DECISION]s (engine/robots/README.md).
+    let tt = limits("thrusttube-2dof");
+    assert_eq!(tt, vec![(-0.35, 0.35, 2.0, 200.0), (-0.3, 0.3, 2.0, 200.0)]);
+    assert_eq!(masses("thrusttube-2dof"), [20.0, 8.0, 2.0]);
+}
+
+/// The planar device's handle is where its two axes put it, in the base's plane, unturned.
+#[test]
+fn the_planar_device_s_handle_is_its_axes_positions() {
+    let tt = Chain::builtin("thrusttube-2dof").unwrap().unwrap();
+    check(&tt, &|q| Matrix4::new_translation(&Vector3::new(q[0], q[1], 0.0)));
 }
 
 #[test]
@@ -185,8 +196,19 @@ fn bad_descriptions_are_refused_with_the_reason() {
 /// matches the shipped URDFs.
 #[test]
 fn the_dsl_knows_each_arm_s_joints() {
+    use dyad_dsl::model::JointMotion;
+    use dyad_engine::robots::urdf::JointKind;
     for (name, joints) in dyad_dsl::model::ARM_JOINTS {
-        assert_eq!(Chain::builtin(name).unwrap().unwrap().dof(), *joints, "{name}");
+        let kinds: Vec<JointMotion> = Chain::builtin(name)
+            .unwrap()
+            .unwrap()
+            .movable()
+            .map(|j| match j.kind {
+                JointKind::Prismatic => JointMotion::Prismatic,
+                _ => JointMotion::Revolute,
+            })
+            .collect();
+        assert_eq!(kinds, *joints, "{name}");
     }
     for (name, _) in dyad_engine::robots::urdf::BUILTIN {
         assert!(dyad_dsl::model::ARM_JOINTS.iter().any(|(n, _)| n == name), "{name}");
