@@ -33,6 +33,8 @@ pub struct ResolverParams {
     pub force_gate: Num,
     /// R_ws (m), default 0.5 ([DECISION] §8.2).
     pub workspace_radius: Num,
+    /// The workspace circle's centre (m, world); `None`: the robot's base (S3).
+    pub workspace_centre: Option<crate::model::Vec3>,
     /// T_fade (s), default 0.5 ([DECISION] §8.1).
     pub fade: Num,
     /// Voting window (predictions), default 20 (S3 §3.2.1).

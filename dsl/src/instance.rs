@@ -218,6 +218,9 @@ impl Scenario {
                 n(&format!("{cp}.settle_threshold"), &mut c.settle_threshold);
                 n(&format!("{cp}.force_gate"), &mut c.force_gate);
                 n(&format!("{cp}.workspace_radius"), &mut c.workspace_radius);
+                if let Some(w) = &mut c.workspace_centre {
+                    vec3(&mut n, &format!("{cp}.workspace_centre"), w);
+                }
                 n(&format!("{cp}.fade"), &mut c.fade);
                 n(&format!("{cp}.vote_window"), &mut c.vote_window);
                 n(&format!("{cp}.vote_hop"), &mut c.vote_hop);
@@ -541,6 +544,7 @@ impl Instance {
                 settle_threshold: Some(sc(&c.settle_threshold)),
                 force_gate: Some(sc(&c.force_gate)),
                 workspace_radius: Some(sc(&c.workspace_radius)),
+                workspace_centre: c.workspace_centre.as_ref().map(sv),
                 fade: Some(sc(&c.fade)),
                 vote_window: Some(sc(&c.vote_window)),
                 vote_hop: Some(sc(&c.vote_hop)),

@@ -443,6 +443,10 @@ pub struct RawResolver {
     /// R_ws, virtual workspace radius (default 0.5 m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub workspace_radius: Option<Scalar>,
+    /// Centre of the workspace circle (m, world; default the robot's base, as S3). An arm
+    /// mounted behind the task keeps the task's circle with it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub workspace_centre: Option<Vec3>,
     /// T_fade (default 0.5 s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fade: Option<Scalar>,

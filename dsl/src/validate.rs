@@ -1445,6 +1445,15 @@ fn controller(cx: &mut Cx, raw: &raw::RawController, targets: &[String]) -> Cont
                 &WORKSPACE_RADIUS,
                 "the workspace radius R_ws",
             ),
+            workspace_centre: r.workspace_centre.as_ref().map(|c| {
+                cx.vec3(
+                    &format!("{p}.workspace_centre"),
+                    Some(c),
+                    &POSITION,
+                    "the workspace circle's centre",
+                    [0.0; 3],
+                )
+            }),
             fade: cx.num(&format!("{p}.fade"), r.fade.as_ref(), &FADE, "the fade time"),
             vote_window: cx.num(
                 &format!("{p}.vote_window"),

@@ -49,8 +49,8 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         replayed += 1;
     }
     assert_eq!(
-        replayed, 38,
-        "C1-C3 for ES1-ES3 and C2 on the UR5, ES2/C2 on the user URDF elbow6, the planted family, TS1-TS16, the five maze conditions and SNG on the ThrustTube, the door, the out-of-reach UR5"
+        replayed, 41,
+        "C1-C3 for ES1-ES3 and C2, C3 on the UR5, ES2/C2 on the user URDF elbow6, the planted family, TS1-TS16, the five maze conditions and SNG on the ThrustTube, the door, the out-of-reach UR5"
     );
 }
 

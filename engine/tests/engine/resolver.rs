@@ -242,3 +242,36 @@ fn s3_headline_over_simulated_subjects() {
         assert!(l < 1.5, "{}: {l}", tr.scenario);
     }
 }
+
+/// `workspace_centre` moves only the target estimator's circle: ES2 under C3 with the
+/// robot's base 20 cm back and the circle named at the origin runs exactly (every column
+/// of the object's path and the role, bit for bit) as the shipped file with the base at the origin, and
+/// differs from the same moved base without it (the circle then follows the base).
+#[test]
+fn the_workspace_centre_moves_the_circle_and_nothing_else() {
+    let text = std::fs::read_to_string(repo().join("scenarios/conflict/es2-c3.yaml")).unwrap();
+    let variant = |base: &str, controller: &str| {
+        let t = text
+            .replace(
+                "    sensor_rate: 125 Hz\n",
+                &format!("    sensor_rate: 125 Hz\n    base: {base}\n"),
+            )
+            .replace("controller: { kind: conflict-resolver }", controller);
+        super::util::instance(&t)
+    };
+    let path = |inst: &dyad_dsl::Instance| {
+        let r = super::util::run(inst);
+        ["object.pose.x", "object.pose.y", "object.pose.z", "robot.role"]
+            .iter()
+            .flat_map(|c| super::util::col(&r, c).iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+            .collect::<Vec<u64>>()
+    };
+    let shipped = path(&variant("[0, 0, 0]", "controller: { kind: conflict-resolver }"));
+    let centred = path(&variant(
+        "[-0.20 m, 0, 0]",
+        "controller: { kind: conflict-resolver, workspace_centre: [0, 0, 0] }",
+    ));
+    let moved = path(&variant("[-0.20 m, 0, 0]", "controller: { kind: conflict-resolver }"));
+    assert_eq!(shipped, centred);
+    assert_ne!(shipped, moved);
+}

@@ -52,6 +52,7 @@ pub struct ConflictResolver {
     d_t: f64,
     d_s: f64,
     radius: f64,
+    /// The workspace circle's centre: the robot's base unless the scenario names one.
     base: V3,
     r_human: [f64; 3],
     r_robot: [f64; 3],
@@ -113,7 +114,7 @@ impl ConflictResolver {
             d_t: p.apf.catchment.value(),
             d_s: p.apf.start_ramp.value(),
             radius: p.workspace_radius.value(),
-            base: v3(values(&inst.robot.base)),
+            base: v3(values(p.workspace_centre.as_ref().unwrap_or(&inst.robot.base))),
             r_human: values(&inst.human.grasp.point),
             r_robot: values(&inst.robot.grasp.point),
             period: SampleHold::period_for(sensor_hz, inst.rate.value()),
