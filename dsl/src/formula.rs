@@ -198,6 +198,11 @@ impl Vocabulary for ScenarioVocabulary {
         if let Some(d) = signals::joint_signal(name, &self.joints) {
             return Some(NameInfo::Scalar(Some(d)));
         }
+        if let Some((_, d, _)) = signals::ARM_SIGNALS.iter().find(|(n, _, _)| *n == name)
+            && !self.joints.is_empty()
+        {
+            return Some(NameInfo::Scalar(Some(*d)));
+        }
         let spec = signals::signal(name).filter(|s| s.available_for(&self.controller))?;
         Some(match spec.kind {
             SignalKind::Scalar => NameInfo::Scalar(Some(spec.dim)),
@@ -216,6 +221,12 @@ impl Vocabulary for ScenarioVocabulary {
                 signals::JOINT_SIGNALS
                     .iter()
                     .flat_map(|(b, _, _, _)| (1..=self.joints.len()).map(move |i| signals::joint_column(b, i))),
+            )
+            .chain(
+                signals::ARM_SIGNALS
+                    .iter()
+                    .filter(|_| !self.joints.is_empty())
+                    .map(|(n, _, _)| n.to_string()),
             )
             .collect()
     }

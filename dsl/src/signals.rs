@@ -249,6 +249,13 @@ pub const JOINT_SIGNALS: &[(&str, Dim, Dim, &str)] = &[
     ),
 ];
 
+/// Scalar signals only a robot with joints publishes, with their dimension.
+pub const ARM_SIGNALS: &[(&str, Dim, &str)] = &[(
+    "robot.clearance",
+    Dim::LENGTH,
+    "smallest signed distance from the link collision shapes beyond the arm's first joint to an obstacle (negative inside one; +inf without collision shapes)",
+)];
+
 /// The column of joint `i` (1-based) of a per-joint signal.
 pub fn joint_column(base: &str, i: usize) -> String {
     format!("{base}.j{i}")

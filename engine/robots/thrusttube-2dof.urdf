@@ -3,15 +3,12 @@
 <robot name="thrusttube-2dof">
   <link name="base_link">
     <inertial><origin xyz="0 0 0"/><mass value="20.0"/><inertia ixx="1.0833333333333337" ixy="0" ixz="0" iyy="1.366666666666667" iyz="0" izz="2.416666666666667"/></inertial>
-    <collision><geometry><box size="0.9 0.8 0.1"/></geometry></collision>
   </link>
   <link name="carriage_x">
     <inertial><origin xyz="0 0 0"/><mass value="8.0"/><inertia ixx="0.3309333333333333" ixy="0" ixz="0" iyy="0.03093333333333334" iyz="0" izz="0.3533333333333333"/></inertial>
-    <collision><geometry><box size="0.2 0.7 0.08"/></geometry></collision>
   </link>
   <link name="carriage_y">
     <inertial><origin xyz="0 0 0"/><mass value="2.0"/><inertia ixx="0.0034666666666666665" ixy="0" ixz="0" iyy="0.0034666666666666665" iyz="0" izz="0.0048"/></inertial>
-    <collision><geometry><box size="0.12 0.12 0.08"/></geometry></collision>
   </link>
   <link name="flange"/>
   <joint name="x" type="prismatic"><parent link="base_link"/><child link="carriage_x"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="-0.35" upper="0.35" velocity="2.0" effort="200.0"/></joint>

@@ -148,6 +148,8 @@ struct Cols {
     target: usize,
     clearance: usize,
     margin: usize,
+    /// `robot.clearance` (articulated robots only).
+    robot_clearance: usize,
     /// First columns of `robot.joints.q`, `.qd`, `.tau` (j1; the others follow).
     joints: [usize; 3],
 }
@@ -299,6 +301,7 @@ impl Sim {
             target: g("robot.target_estimate.x"),
             clearance: g("clearance(object)"),
             margin: g("robot.limits.margin"),
+            robot_clearance: g("robot.clearance"),
             joints: [
                 g("robot.joints.q.j1"),
                 g("robot.joints.qd.j1"),
@@ -425,6 +428,10 @@ impl Sim {
             let clearance = self.world.clearance();
             row[c.clearance] = clearance;
             row[c.margin] = self.robot.margin();
+            if c.robot_clearance != usize::MAX {
+                let world = &self.world;
+                row[c.robot_clearance] = self.robot.clearance(&|shape, pose| world.clearance_of(shape, pose));
+            }
             if let Some(j) = self.robot.joints() {
                 for (start, values) in c.joints.iter().zip([&j.q, &j.qd, &j.tau]) {
                     if *start != usize::MAX {
@@ -482,7 +489,9 @@ impl Sim {
             trace.push(&row);
             sink(k, &row);
             // clearance is +inf in a world without obstacles; nothing else may be non-finite.
-            if let Some(i) = (0..row.len()).find(|&i| row[i].is_nan() || (row[i].is_infinite() && i != c.clearance)) {
+            if let Some(i) = (0..row.len())
+                .find(|&i| row[i].is_nan() || (row[i].is_infinite() && i != c.clearance && i != c.robot_clearance))
+            {
                 return self.fault(trace, k, t, format!("`{}` became {}", names[i], row[i]));
             }
             if linvel.length() > MAX_SPEED {

@@ -53,6 +53,11 @@ impl Layout {
                 l.push(dyad_dsl::signals::joint_column(base, i));
             }
         }
+        if inst.robot.model.joints() > 0 {
+            for (name, _, _) in dyad_dsl::signals::ARM_SIGNALS {
+                l.push(name.to_string());
+            }
+        }
         l.push("clearance(object)".into());
         for d in derived_columns(inst) {
             if !l.index.contains_key(&d) {

@@ -135,7 +135,13 @@ impl World {
     /// the result is the same as querying every one.
     pub fn clearance(&self) -> f64 {
         let pose = *self.body().position() * self.object_shape.1;
-        let shape = self.object_shape.0.as_ref();
+        self.clearance_of(self.object_shape.0.as_ref(), &pose)
+    }
+
+    /// Signed distance from `shape` at `pose` (world) to the nearest obstacle, as
+    /// [`World::clearance`] measures the object's (an arm's links, `robot.clearance`).
+    pub fn clearance_of(&self, shape: &dyn rapier3d_f64::parry::shape::Shape, pose: &Pose) -> f64 {
+        let pose = *pose;
         let own = shape.compute_aabb(&pose);
         let mut best = f64::INFINITY;
         // The box-nearest obstacle first, so the bound prunes the rest.

@@ -52,3 +52,4 @@ properties:
   - { name: parks-at-B, formula: "eventually[0 s, 13 s] (always[0 s, 2 s] dist(object, B) < 3 cm)" }
   - { name: within-joint-limits, formula: "always robot.limits.margin > 0.05" }
   - { name: shoulder-within-rating, formula: "always abs(robot.joints.tau.j2) < 150 N*m" }
+  - { name: arm-clear, formula: "always robot.clearance > 0 m" }

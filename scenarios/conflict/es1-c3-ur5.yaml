@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
 # expect: outcome=holds
-# why: as es1-c3.yaml: the resolver settles on the human's direction and pulls toward B; the object parks 1.1 cm from B (cartesian: 0.6 cm); the arm stays 0.31 of its range from every limit and the shoulder below 57 N*m.
+# why: as es1-c3.yaml: the resolver settles on the human's direction and pulls toward B; the object parks 1.1 cm from B (cartesian: 0.6 cm); the arm stays 0.15 of a limit away, the shoulder below 43 N*m, its links 3.9 cm above the table.
 # ES1 under C3 (the conflict resolver) carried by the simulated UR5, mounted 20 cm behind the
 # task origin as in es1-c2-ur5.yaml. The resolver's workspace circle stays where the
 # cartesian file has it, around the task origin (`workspace_centre`), rather than around the
@@ -20,3 +20,4 @@ properties:
   - { name: parks-at-B, formula: "eventually[0 s, 13 s] (always[0 s, 2 s] dist(object, B) < 3 cm)" }
   - { name: within-joint-limits, formula: "always robot.limits.margin > 0.05" }
   - { name: shoulder-within-rating, formula: "always abs(robot.joints.tau.j2) < 150 N*m" }
+  - { name: arm-clear, formula: "always robot.clearance > 0 m" }

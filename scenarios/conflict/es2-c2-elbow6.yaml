@@ -23,3 +23,4 @@ properties:
   - { name: conflict-latency, formula: "always (human.intent_changed -> eventually[0 s, 1.5 s] robot.role == follower)" }
   - { name: within-joint-limits, formula: "always robot.limits.margin > 0.05" }
   - { name: shoulder-within-rating, formula: "always abs(robot.joints.tau.j2) < 100 N*m" }
+  - { name: arm-clear, formula: "always robot.clearance > 0 m" }

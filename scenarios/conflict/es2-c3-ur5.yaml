@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
 # expect: outcome=holds
-# why: measured: CD is voted and the robot becomes a follower at 2.53 s and stays one (the human's force direction does not settle again), so the human parks within 1.3 mm of E. The cartesian file's nominal subject fails here because its robot re-estimates twice and settles 18 cm from E; with the arm's own dynamics in the loop the re-estimation never fires: a sensitivity of C3's re-arming, not a property of the UR5.
+# why: measured: CD is voted and the robot yields at 2.53 s, re-estimates once (proactive again at 2.77 s) and its estimate lands 6.6 cm from E, where the cartesian robot's lands 18 cm from E; the object rests 2.0 cm from E, inside the 3 cm. The nominal subject who fails on the cartesian robot passes here: a sensitivity of C3's target estimate to the force directions the arm's dynamics produce, not a property of the UR5.
 # ES2 under C3 (the conflict resolver) carried by the simulated UR5, mounted 20 cm behind the
 # task origin as in es2-c2-ur5.yaml. The resolver's workspace circle stays where the
 # cartesian file has it, around the task origin (`workspace_centre`), rather than around the
@@ -21,3 +21,4 @@ properties:
   - { name: conflict-latency, formula: "always (human.intent_changed -> eventually[0 s, 1.5 s] robot.role == follower)" }
   - { name: within-joint-limits, formula: "always robot.limits.margin > 0.05" }
   - { name: shoulder-within-rating, formula: "always abs(robot.joints.tau.j2) < 150 N*m" }
+  - { name: arm-clear, formula: "always robot.clearance > 0 m" }

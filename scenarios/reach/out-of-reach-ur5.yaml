@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
 # expect: outcome=violated within-reach=violated reaches-far=violated collision-free=violated
-# why: the human leads the box toward a target 1.35 m from the UR5's base, past its 0.85 m reach; the stretched arm's damped least squares trades height for reach (the flange sinks 5 cm, the box touches the table), the grasp spring reaches its 150 N limit, and the reachability property fails — the run itself completes.
+# why: the human leads the box toward a target 1.35 m from the UR5's base, past its 0.85 m reach; the stretched arm's damped least squares trades height for reach (the flange sinks 6 cm, the box touches the table, the arm's links stay 3 mm clear of it), the grasp spring reaches its 150 N limit, and the reachability property fails — the run itself completes.
 # A passive UR5 follower asked to go where it cannot: the reachability check of the
 # articulated robots issue. Same table and box as S3's scenarios; the robot's base is at the
 # origin, the box starts 30 cm in front of it, and the human's only goal, FAR, is 1.2 m out.
@@ -36,3 +36,4 @@ properties:
   - { name: within-reach, formula: "always robot.limits.margin > 0.02" }
   - { name: reaches-far, formula: "eventually dist(object, FAR) < 5 cm" }
   - { name: collision-free, formula: "always clearance(object) > 0 m" }
+  - { name: arm-clear, formula: "always robot.clearance > 0 m" }

@@ -183,4 +183,8 @@ fn joint_signals_follow_the_robot() {
     assert!(parse_formula("always robot.joints.qd.j2 < 2 m/s", &device).is_ok());
     assert!(parse_formula("always robot.joints.q.j2 < 0.3 rad", &device).is_err());
     assert!(device.signal("robot.joints.q.j3").is_none());
+    // An articulated robot's links have a clearance; a cartesian gripper has no links.
+    assert!(parse_formula("always robot.clearance > 0 m", &ur5).is_ok());
+    assert!(parse_formula("always robot.clearance > 0 s", &ur5).is_err());
+    assert!(parse_formula("always robot.clearance > 0 m", &cartesian).is_err());
 }

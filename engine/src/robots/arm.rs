@@ -33,7 +33,7 @@
 //! distal bodies are not needed while the grasp is this compliant coupling.]
 
 use super::Robot;
-use super::urdf::{Chain, JointKind};
+use super::urdf::{Chain, Geometry, JointKind};
 use crate::math::{Pose, Quat, V3};
 use nalgebra::{DMatrix, DVector, Isometry3};
 use rapier3d_f64::prelude::*;
@@ -79,6 +79,9 @@ pub struct Joints {
 
 /// An articulated robot.
 pub struct Arm {
+    /// Collision shapes that `robot.clearance` measures: (body index, pose in the body,
+    /// shape).
+    shapes: Vec<(usize, Pose, SharedShape)>,
     chain: Chain,
     dofs: Vec<Dof>,
     physics: PhysicsWorld,
@@ -101,6 +104,28 @@ fn to_pose(i: &Isometry3<f64>) -> Pose {
     let t = i.translation.vector;
     let q = i.rotation.into_inner();
     Pose::from_parts(V3::new(t.x, t.y, t.z), Quat::from_xyzw(q.i, q.j, q.k, q.w).normalize())
+}
+
+/// parry's shape for a URDF primitive (cylinders and capsules along parry's y; see
+/// [`z_axis_pose`]).
+fn parry_shape(g: &Geometry) -> SharedShape {
+    match *g {
+        Geometry::Sphere(r) => SharedShape::ball(r),
+        Geometry::Box([x, y, z]) => SharedShape::cuboid(0.5 * x, 0.5 * y, 0.5 * z),
+        Geometry::Cylinder(r, h) => SharedShape::cylinder(0.5 * h, r),
+        Geometry::Capsule(r, h) => SharedShape::capsule_y(0.5 * h, r),
+    }
+}
+
+/// URDF cylinders and capsules lie along their origin's z, parry's along y: a quarter turn
+/// about x takes y to z.
+fn z_axis_pose(g: &Geometry) -> Pose {
+    match g {
+        Geometry::Cylinder(..) | Geometry::Capsule(..) => {
+            Pose::from_rotation(Quat::from_rotation_x(std::f64::consts::FRAC_PI_2))
+        }
+        _ => Pose::IDENTITY,
+    }
 }
 
 /// A rotation taking +x to `a` (rapier's revolute and prismatic joints move along their
@@ -291,7 +316,21 @@ impl Arm {
             bodies.push(h);
             links.push(link);
         }
+        // Collision shapes of the links that can swing into something: those beyond the first
+        // movable joint's child (the base and the link turning on it sit on the mount).
+        let mounted = dofs.first().map_or(usize::MAX, |d| d.joint + 1);
+        let mut shapes = Vec::new();
+        for (k, list) in chain.collisions.iter().enumerate().filter(|(k, _)| *k > mounted) {
+            for c in list {
+                shapes.push((
+                    k,
+                    to_pose(&c.origin) * z_axis_pose(&c.geometry),
+                    parry_shape(&c.geometry),
+                ));
+            }
+        }
         let mut arm = Arm {
+            shapes,
             rot0: Quat::IDENTITY,
             x_ref: V3::ZERO,
             rot_ref: Quat::IDENTITY,
@@ -619,5 +658,17 @@ impl Robot for Arm {
 
     fn joints(&self) -> Option<&Joints> {
         Some(&self.joints)
+    }
+
+    fn clearance(&self, to_obstacles: &dyn Fn(&dyn rapier3d_f64::parry::shape::Shape, &Pose) -> f64) -> f64 {
+        self.shapes
+            .iter()
+            .map(|(body, local, shape)| {
+                to_obstacles(
+                    shape.as_ref(),
+                    &(*self.physics.bodies[self.bodies[*body]].position() * *local),
+                )
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 }

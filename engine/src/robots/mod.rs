@@ -11,7 +11,8 @@ pub mod urdf;
 pub use arm::Arm;
 pub use cartesian::Cartesian;
 
-use crate::math::{Quat, V3};
+use crate::math::{Pose, Quat, V3};
+use rapier3d_f64::parry::shape::Shape;
 
 /// A robot as the simulation loop sees it.
 pub trait Robot {
@@ -38,5 +39,10 @@ pub trait Robot {
     /// The joints of an articulated robot (`robot.joints.*`).
     fn joints(&self) -> Option<&arm::Joints> {
         None
+    }
+    /// `robot.clearance`: the smallest of `to_obstacles(shape, pose)` over the robot's link
+    /// collision shapes (world poses); `+inf` for a robot without links.
+    fn clearance(&self, _to_obstacles: &dyn Fn(&dyn Shape, &Pose) -> f64) -> f64 {
+        f64::INFINITY
     }
 }

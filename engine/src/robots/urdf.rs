@@ -20,9 +20,11 @@ pub const BUILTIN: &[(&str, &str)] = &[
 ];
 
 /// The built-in models' home configurations (rad), from which the starting pose is found
-/// by inverse kinematics: the vendors' "ready" poses with the flange pointing down
-/// (UR: shoulder −90°, elbow 90°, wrist −90°/−90°; Panda: Franka's ready pose; WAM: elbow
-/// bent 90°, wrist pitched down [DECISION]).
+/// by inverse kinematics: the vendors' "ready" poses with the flange pointing down and in
+/// front of the base, along its +x where Dyad's tasks lie (UR: base turned 180°, shoulder
+/// −90°, elbow 90°, wrist −90°/−90° — UR's own home, base at 0, reaches behind, along −x,
+/// and the IK then swung the elbow down through the table; Panda: Franka's ready pose; WAM:
+/// elbow bent 90°, wrist pitched down [DECISION]).
 pub const HOMES: &[(&str, &[f64])] = &[
     (
         "panda",
@@ -43,7 +45,7 @@ pub const HOMES: &[(&str, &[f64])] = &[
 
 /// The UR5's and UR5e's home (same kinematic layout).
 const UR_HOME: &[f64] = &[
-    0.0,
+    std::f64::consts::PI,
     -std::f64::consts::FRAC_PI_2,
     std::f64::consts::FRAC_PI_2,
     -std::f64::consts::FRAC_PI_2,
@@ -110,6 +112,29 @@ pub struct Inertial {
     pub inertia: Matrix3<f64>,
 }
 
+/// A primitive collision shape of a link (URDF `<collision>`), centred on its origin; a
+/// cylinder's and a capsule's axis is the origin's z. Meshes are not read.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Geometry {
+    /// Radius (m).
+    Sphere(f64),
+    /// Full sizes along x, y, z (m).
+    Box([f64; 3]),
+    /// Radius and length (m).
+    Cylinder(f64, f64),
+    /// Radius and the length of its straight part (m).
+    Capsule(f64, f64),
+}
+
+/// One collision element of a link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Collision {
+    /// Pose in the link's frame.
+    pub origin: Isometry3<f64>,
+    /// Shape.
+    pub geometry: Geometry,
+}
+
 /// A serial chain from the root link to the end-effector link.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chain {
@@ -126,6 +151,8 @@ pub struct Chain {
     /// The mass properties of the root link and of each joint's child link, in chain order
     /// (`inertials[0]` is the root's, `inertials[i + 1]` that of `joints[i].child`).
     pub inertials: Vec<Inertial>,
+    /// The primitive collision shapes of the same links, in the same order.
+    pub collisions: Vec<Vec<Collision>>,
 }
 
 /// A link's `<inertial>` in its own frame, or why it is not physical.
@@ -162,6 +189,37 @@ fn inertial(l: &urdf_rs::Link) -> Result<Inertial, String> {
         com: o.translation.vector,
         inertia: r * local * r.transpose(),
     })
+}
+
+/// A link's primitive collision shapes; meshes are skipped (Dyad reads no mesh files, so a
+/// `package://` path is never opened).
+fn collisions(l: &urdf_rs::Link) -> Result<Vec<Collision>, String> {
+    let mut out = Vec::new();
+    for c in &l.collision {
+        let geometry = match &c.geometry {
+            urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere(*radius),
+            urdf_rs::Geometry::Box { size } => Geometry::Box([size[0], size[1], size[2]]),
+            urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder(*radius, *length),
+            urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule(*radius, *length),
+            urdf_rs::Geometry::Mesh { .. } => continue,
+        };
+        let dims: Vec<f64> = match &geometry {
+            Geometry::Sphere(r) => vec![*r],
+            Geometry::Box(s) => s.to_vec(),
+            Geometry::Cylinder(r, h) | Geometry::Capsule(r, h) => vec![*r, *h],
+        };
+        if dims.iter().any(|d| !d.is_finite() || *d < 0.0) || dims.iter().all(|d| *d == 0.0) {
+            return Err(format!(
+                "link `{}` has a collision {geometry:?} with a negative, zero or non-finite size",
+                l.name
+            ));
+        }
+        out.push(Collision {
+            origin: iso(&c.origin),
+            geometry,
+        });
+    }
+    Ok(out)
 }
 
 fn iso(p: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -315,8 +373,20 @@ impl Chain {
         for j in &path {
             inertials.push(link(&j.child)?);
         }
+        let collision = |name: &str| {
+            robot
+                .links
+                .iter()
+                .find(|l| l.name == name)
+                .map_or(Ok(Vec::new()), collisions)
+        };
+        let mut shapes = vec![collision(&root)?];
+        for j in &path {
+            shapes.push(collision(&j.child)?);
+        }
         Ok(Chain {
             inertials,
+            collisions: shapes,
             name: robot.name.clone(),
             root,
             ee_link: ee,

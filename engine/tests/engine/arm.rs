@@ -16,13 +16,17 @@ fn builtin(name: &str, ee: V3) -> Arm {
 }
 
 /// Two links pitching about +y: link 1 is 0.5 m with 2 kg at 0.25 m, link 2 carries 1 kg at
-/// 0.2 m and ends at the flange 0.4 m further; joint 1 is limited to ±`limit` rad.
+/// 0.2 m and ends at the flange 0.4 m further (collision: a 5 cm cylinder along link 1, a
+/// 5 cm capsule along link 2 from x = 0.5 to 0.9 m when straight); joint 1 is limited to
+/// ±`limit` rad.
 fn two_link(limit: f64) -> Chain {
     let text = format!(
         r#"<robot name="two-link">
   <link name="base"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
-  <link name="l1"><inertial><origin xyz="0.25 0 0"/><mass value="2"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.04" iyz="0" izz="0.04"/></inertial></link>
-  <link name="l2"><inertial><origin xyz="0.2 0 0"/><mass value="1"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+  <link name="l1"><inertial><origin xyz="0.25 0 0"/><mass value="2"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.04" iyz="0" izz="0.04"/></inertial>
+    <collision><origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.05" length="0.5"/></geometry></collision></link>
+  <link name="l2"><inertial><origin xyz="0.2 0 0"/><mass value="1"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial>
+    <collision><origin xyz="0.2 0 0" rpy="0 1.5707963267948966 0"/><geometry><capsule radius="0.05" length="0.4"/></geometry></collision></link>
   <link name="flange"/>
   <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 1 0"/><limit lower="-{limit}" upper="{limit}" velocity="3" effort="200"/></joint>
   <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.5 0 0"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="3" effort="200"/></joint>
@@ -225,4 +229,43 @@ fn the_planar_device_moves_in_its_plane_only() {
         .err()
         .unwrap();
     assert!(e.0.contains("cannot put its flange"), "{}", e.0);
+}
+
+/// `robot.clearance` measures the links beyond the first joint's: held straight out, the
+/// two-link arm's second link (a 5 cm capsule from x = 0.5 to 0.9 m) is 0.30 − 0.05 = 0.25 m
+/// above a floor whose top is at z = −0.30 m and 1.00 − 0.95 = 0.05 m from a wall at
+/// x = 1.00 m; a block overlapping only the first link (turning on the mount) does not count.
+#[test]
+fn link_clearance_is_the_distance_from_the_moving_links() {
+    use rapier3d_f64::parry::{query, shape::Cuboid};
+    let a = Arm::new(
+        two_link(1.5),
+        Pose::IDENTITY,
+        &[0.0, 0.0],
+        V3::new(0.9, 0.0, 0.0),
+        G,
+        DT,
+    )
+    .unwrap();
+    let obstacle = |half: V3, at: V3| {
+        move |s: &dyn rapier3d_f64::parry::shape::Shape, p: &Pose| {
+            query::distance(p, s, &Pose::from_translation(at), &Cuboid::new(half))
+                .unwrap()
+                .distance
+        }
+    };
+    let floor = obstacle(V3::new(5.0, 5.0, 0.5), V3::new(0.0, 0.0, -0.80));
+    assert!((a.clearance(&floor) - 0.25).abs() < 1e-9, "{}", a.clearance(&floor));
+    let wall = obstacle(V3::new(0.5, 5.0, 5.0), V3::new(1.50, 0.0, 0.0));
+    assert!((a.clearance(&wall) - 0.05).abs() < 1e-9, "{}", a.clearance(&wall));
+    let by_link1 = obstacle(V3::new(0.1, 0.1, 0.1), V3::new(0.25, 0.0, 0.1));
+    // (It overlaps link 1's cylinder; to link 2's capsule it is 0.50 − 0.35 − 0.05 away.)
+    assert!(
+        (a.clearance(&by_link1) - 0.10).abs() < 1e-9,
+        "{}",
+        a.clearance(&by_link1)
+    );
+    // A cartesian robot or a chain without collision shapes has nothing to measure.
+    let tt = builtin("thrusttube-2dof", V3::new(0.0, 0.0, 0.0));
+    assert_eq!(tt.clearance(&floor), f64::INFINITY);
 }

@@ -190,6 +190,20 @@ fn bad_descriptions_are_refused_with_the_reason() {
     assert!(ur5.fk(&[0.0; 5]).unwrap_err().contains("6 joints but 5"));
     assert!(ur5.fk(&[0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0]).is_err());
     assert_eq!(ur5.out_of_limits(&[0.0, 0.0, 4.0, 0.0, 0.0, 0.0]).len(), 1);
+    let e = Chain::from_urdf(
+        "<robot name='z'><link name='a'><collision><geometry><sphere radius='-0.1'/></geometry></collision></link></robot>",
+        None,
+    )
+    .unwrap_err();
+    assert!(e.contains("link `a`") && e.contains("collision"), "{e}");
+    // Meshes are not read (a `package://` path is never opened); primitives are.
+    let c = Chain::from_urdf(
+        "<robot name='m'><link name='a'><collision><geometry><mesh filename='package://nowhere/x.stl'/></geometry></collision>\
+         <collision><geometry><box size='0.1 0.2 0.3'/></geometry></collision></link></robot>",
+        None,
+    )
+    .unwrap();
+    assert_eq!(c.collisions[0].len(), 1);
 }
 
 /// The DSL's table of built-in arms (which decides the per-joint signals a formula may name)
