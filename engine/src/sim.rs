@@ -430,7 +430,9 @@ impl Sim {
             row[c.margin] = self.robot.margin();
             if c.robot_clearance != usize::MAX {
                 let world = &self.world;
-                row[c.robot_clearance] = self.robot.clearance(&|shape, pose| world.clearance_of(shape, pose));
+                row[c.robot_clearance] = self
+                    .robot
+                    .clearance(&|shape, pose, below| world.clearance_of(shape, pose, below));
             }
             if let Some(j) = self.robot.joints() {
                 for (start, values) in c.joints.iter().zip([&j.q, &j.qd, &j.tau]) {

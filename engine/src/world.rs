@@ -135,15 +135,16 @@ impl World {
     /// the result is the same as querying every one.
     pub fn clearance(&self) -> f64 {
         let pose = *self.body().position() * self.object_shape.1;
-        self.clearance_of(self.object_shape.0.as_ref(), &pose)
+        self.clearance_of(self.object_shape.0.as_ref(), &pose, f64::INFINITY)
     }
 
-    /// Signed distance from `shape` at `pose` (world) to the nearest obstacle, as
-    /// [`World::clearance`] measures the object's (an arm's links, `robot.clearance`).
-    pub fn clearance_of(&self, shape: &dyn rapier3d_f64::parry::shape::Shape, pose: &Pose) -> f64 {
+    /// The smaller of `below` and the signed distance from `shape` at `pose` (world) to the
+    /// nearest obstacle, as [`World::clearance`] measures the object's (an arm's links,
+    /// `robot.clearance`, pass the smallest so far so that farther links cost one box test).
+    pub fn clearance_of(&self, shape: &dyn rapier3d_f64::parry::shape::Shape, pose: &Pose, below: f64) -> f64 {
         let pose = *pose;
         let own = shape.compute_aabb(&pose);
-        let mut best = f64::INFINITY;
+        let mut best = below;
         // The box-nearest obstacle first, so the bound prunes the rest.
         let first = (0..self.obstacles.len()).min_by(|a, b| {
             box_distance(&own, &self.obstacle_boxes[*a]).total_cmp(&box_distance(&own, &self.obstacle_boxes[*b]))
@@ -153,7 +154,10 @@ impl World {
             .chain((0..self.obstacles.len()).filter(move |i| Some(*i) != first));
         for i in order {
             let (o, b) = (&self.obstacles[i], &self.obstacle_boxes[i]);
-            if box_distance(&own, b) >= best {
+            // A box gap bounds the distance from below; overlapping boxes (gap 0) may hide a
+            // deeper penetration than the best so far, so they are always queried.
+            let gap = box_distance(&own, b);
+            if gap > 0.0 && gap >= best {
                 continue;
             }
             let d = match rapier3d_f64::parry::query::distance(&pose, shape, &o.pose, o.shape.as_ref()) {

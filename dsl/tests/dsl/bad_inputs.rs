@@ -111,3 +111,10 @@ fn a_missing_file_and_a_folder_are_io_errors() {
     let err = load_file(&bad_dir()).unwrap_err();
     assert_eq!(err.diagnostics[0].kind, ErrorKind::Io);
 }
+
+#[test]
+fn a_device_file_is_refused_by_size_not_read_forever() {
+    // `/dev/zero` reports size 0 and never ends: the reader stops one byte past the limit.
+    let e = load_file(std::path::Path::new("/dev/zero")).unwrap_err();
+    assert_eq!(e.diagnostics[0].kind, ErrorKind::Limit, "{}", e.render(false));
+}

@@ -156,3 +156,12 @@ fn a_user_urdf_s_joints_are_listed_root_first_with_their_motion() {
     let s = load_file(&d.join("s.yaml")).unwrap().scenario;
     assert_eq!(s.robot.model.joint_motions(), [Prismatic, Revolute]);
 }
+
+#[test]
+fn a_device_file_as_urdf_is_refused_not_read_forever() {
+    let d = folder("dev", "{ urdf: /dev/zero, ee_link: tcp }", "");
+    let e = load_file(&d.join("s.yaml")).unwrap_err();
+    let r = e.render(false);
+    assert_eq!(e.diagnostics[0].kind, ErrorKind::Io, "{r}");
+    assert!(r.contains("larger than"), "{r}");
+}

@@ -660,15 +660,18 @@ impl Robot for Arm {
         Some(&self.joints)
     }
 
-    fn clearance(&self, to_obstacles: &dyn Fn(&dyn rapier3d_f64::parry::shape::Shape, &Pose) -> f64) -> f64 {
+    fn clearance(&self, to_obstacles: &dyn Fn(&dyn rapier3d_f64::parry::shape::Shape, &Pose, f64) -> f64) -> f64 {
+        // Distal links first: they work nearest the task, so the bound they set lets the
+        // proximal ones stop at a box test.
         self.shapes
             .iter()
-            .map(|(body, local, shape)| {
+            .rev()
+            .fold(f64::INFINITY, |best, (body, local, shape)| {
                 to_obstacles(
                     shape.as_ref(),
                     &(*self.physics.bodies[self.bodies[*body]].position() * *local),
+                    best,
                 )
             })
-            .fold(f64::INFINITY, f64::min)
     }
 }

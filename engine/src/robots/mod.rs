@@ -40,9 +40,10 @@ pub trait Robot {
     fn joints(&self) -> Option<&arm::Joints> {
         None
     }
-    /// `robot.clearance`: the smallest of `to_obstacles(shape, pose)` over the robot's link
-    /// collision shapes (world poses); `+inf` for a robot without links.
-    fn clearance(&self, _to_obstacles: &dyn Fn(&dyn Shape, &Pose) -> f64) -> f64 {
+    /// `robot.clearance`: the smallest clearance over the robot's link collision shapes,
+    /// `to_obstacles(shape, pose, below)` giving min(below, one shape's clearance) at its
+    /// world pose; `+inf` for a robot without links.
+    fn clearance(&self, _to_obstacles: &dyn Fn(&dyn Shape, &Pose, f64) -> f64) -> f64 {
         f64::INFINITY
     }
 }

@@ -248,10 +248,12 @@ fn link_clearance_is_the_distance_from_the_moving_links() {
     )
     .unwrap();
     let obstacle = |half: V3, at: V3| {
-        move |s: &dyn rapier3d_f64::parry::shape::Shape, p: &Pose| {
-            query::distance(p, s, &Pose::from_translation(at), &Cuboid::new(half))
-                .unwrap()
-                .distance
+        move |s: &dyn rapier3d_f64::parry::shape::Shape, p: &Pose, below: f64| {
+            below.min(
+                query::distance(p, s, &Pose::from_translation(at), &Cuboid::new(half))
+                    .unwrap()
+                    .distance,
+            )
         }
     };
     let floor = obstacle(V3::new(5.0, 5.0, 0.5), V3::new(0.0, 0.0, -0.80));
