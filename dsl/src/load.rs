@@ -91,6 +91,15 @@ fn too_large(n: u64) -> Diagnostic {
     .help("a scenario file is a few kilobytes; split generated content into a family with distributions")
 }
 
+/// A file's bytes, at most one past `limit`: a device file (`/dev/zero`) reports size 0 and
+/// never ends, so the size the metadata gives is not enough.
+pub(crate) fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
+    Ok(bytes)
+}
+
 fn read_text(path: &Path) -> Result<String, Diagnostic> {
     let io = |e: std::io::Error| {
         Diagnostic::whole_file(ErrorKind::Io, format!("cannot read {}: {e}", path.display())).help("check the path")
@@ -106,13 +115,7 @@ fn read_text(path: &Path) -> Result<String, Diagnostic> {
     if meta.len() > MAX_FILE_BYTES {
         return Err(too_large(meta.len()));
     }
-    // Read at most one byte past the limit: a device file (`/dev/zero`) reports size 0.
-    let mut bytes = Vec::new();
-    std::io::Read::read_to_end(
-        &mut std::io::Read::take(std::fs::File::open(path).map_err(io)?, MAX_FILE_BYTES + 1),
-        &mut bytes,
-    )
-    .map_err(io)?;
+    let bytes = read_bounded(path, MAX_FILE_BYTES).map_err(io)?;
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(too_large(bytes.len() as u64));
     }

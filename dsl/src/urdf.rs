@@ -163,13 +163,7 @@ fn read(path: &Path) -> Result<String, String> {
             meta.len()
         ));
     }
-    // Read at most one byte past the limit: a device file (`/dev/zero`) reports size 0.
-    let mut bytes = Vec::new();
-    std::io::Read::read_to_end(
-        &mut std::io::Read::take(std::fs::File::open(path).map_err(io)?, MAX_URDF_BYTES + 1),
-        &mut bytes,
-    )
-    .map_err(io)?;
+    let bytes = crate::load::read_bounded(path, MAX_URDF_BYTES).map_err(io)?;
     if bytes.len() as u64 > MAX_URDF_BYTES {
         return Err(format!(
             "{} is larger than the {MAX_URDF_BYTES} bytes a URDF may be",
