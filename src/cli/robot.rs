@@ -59,6 +59,31 @@ fn load(m: &Model) -> Result<Chain, String> {
     ))
 }
 
+/// A collision shape as its kind and named sizes (m).
+type ShapeRow = (&'static str, Vec<(&'static str, f64)>);
+
+/// The chain's links in chain order (the root, then each joint's child) with their collision
+/// shapes.
+fn collision_rows(chain: &Chain) -> Vec<(String, Vec<ShapeRow>)> {
+    use dyad_engine::robots::urdf::Geometry;
+    let links = std::iter::once(chain.root.clone()).chain(chain.joints.iter().map(|j| j.child.clone()));
+    links
+        .zip(&chain.collisions)
+        .map(|(link, shapes)| {
+            let rows = shapes
+                .iter()
+                .map(|c| match c.geometry {
+                    Geometry::Sphere(r) => ("sphere", vec![("radius", r)]),
+                    Geometry::Box([x, y, z]) => ("box", vec![("x", x), ("y", y), ("z", z)]),
+                    Geometry::Cylinder(r, h) => ("cylinder", vec![("radius", r), ("length", h)]),
+                    Geometry::Capsule(r, h) => ("capsule", vec![("radius", r), ("length", h)]),
+                })
+                .collect();
+            (link, rows)
+        })
+        .collect()
+}
+
 fn num(x: f64) -> serde_json::Value {
     if x.is_finite() {
         serde_json::json!(x)
@@ -92,6 +117,17 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                         "lower": num(j.lower), "upper": num(j.upper), "velocity": j.velocity, "effort": j.effort,
                     })).collect::<Vec<_>>(),
                     "links": chain.masses.iter().map(|(n, x)| serde_json::json!({"name": n, "mass_kg": x})).collect::<Vec<_>>(),
+                    "collisions": collision_rows(&chain).iter().map(|(link, shapes)| serde_json::json!({
+                        "link": link,
+                        "shapes": shapes.iter().map(|(kind, dims)| {
+                            let mut o = serde_json::Map::new();
+                            o.insert("kind".into(), serde_json::json!(kind));
+                            for (k, v) in dims {
+                                o.insert(format!("{k}_m"), serde_json::json!(v));
+                            }
+                            serde_json::Value::Object(o)
+                        }).collect::<Vec<_>>(),
+                    })).collect::<Vec<_>>(),
                 });
                 println!("{}", serde_json::to_string_pretty(&j)?);
             } else {
@@ -135,6 +171,19 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 );
                 for (n, x) in &chain.masses {
                     println!("  link {n:<14} {x:>8.4} kg");
+                }
+                // What `robot.clearance` measures: primitives only, from the second moving link.
+                for (link, shapes) in collision_rows(&chain) {
+                    for (kind, dims) in shapes {
+                        let d: Vec<String> = dims.iter().map(|(k, v)| format!("{k} {v:.4} m")).collect();
+                        println!("  collision {link:<14} {kind:<8} {}", d.join(", "));
+                    }
+                }
+                if let Some(first) = chain.movable().next() {
+                    println!(
+                        "  robot.clearance measures the links after `{}` (it and the base sit on the mount); meshes are not read",
+                        first.child
+                    );
                 }
             }
         }

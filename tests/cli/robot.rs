@@ -13,6 +13,20 @@ fn show_lists_joints_limits_and_masses() {
     assert_eq!(j["joints"][6]["effort"], 12.0);
     let text = dyad(&["robot", "show", "ur5"]).stdout;
     assert!(text.contains("robot     ur5 (6 DoF, 21.049 kg)"), "{text}");
+    // The collision primitives robot.clearance measures: the UR5's upper arm is a 5 cm
+    // capsule as long as a2 (0.425 m).
+    assert!(
+        text.contains("collision link2          capsule  radius 0.0500 m, length 0.4250 m"),
+        "{text}"
+    );
+    assert!(
+        text.contains("robot.clearance measures the links after `link1`"),
+        "{text}"
+    );
+    let j: serde_json::Value = serde_json::from_str(&dyad(&["robot", "show", "ur5", "--json"]).stdout).unwrap();
+    assert_eq!(j["collisions"][2]["link"], "link2");
+    assert_eq!(j["collisions"][2]["shapes"][0]["kind"], "capsule");
+    assert_eq!(j["collisions"][2]["shapes"][0]["length_m"], 0.425);
 }
 
 #[test]
