@@ -40,8 +40,9 @@ pub(crate) fn load(cx: &mut Cx, at: &str, raw: &RawUrdf, files: &Files) -> Optio
     let written = Path::new(&raw.urdf);
     let path = match files.dir {
         Some(dir) if written.is_relative() => {
+            // `..` resolved when the file exists, so a saved instance names it plainly.
             let joined = dir.join(written);
-            std::path::absolute(&joined).unwrap_or(joined)
+            std::fs::canonicalize(&joined).unwrap_or_else(|_| std::path::absolute(&joined).unwrap_or(joined))
         }
         _ => written.to_path_buf(),
     };
