@@ -3,7 +3,8 @@
 checks what DESIGN.md promises: message counts equal the summary statistics, log times are
 monotone and equal each payload's timestamp, sequences are contiguous per channel, schema
 names and encodings are the documented ones, `dyad.run` and `dyad.result` are present, and
-the attachment's SHA-256 is the one `dyad.run` records.
+the attachment's SHA-256 is the one `dyad.run` records (and a `robot.urdf` attachment's
+the one the instance names).
 
 Usage: tools/mcap_check.py TRACE.mcap   (needs `pip install mcap==1.6.0`)
 """
@@ -75,10 +76,17 @@ def main():
         sha = hashlib.sha256(atts.get("instance.yaml", b"")).hexdigest()
         if meta.get("dyad.run", {}).get("instance_sha256") != sha:
             failures.append("instance.yaml SHA-256 does not match dyad.run")
+        # A user URDF travels as `robot.urdf`; the instance names its SHA-256 (`sha256:`).
+        if "robot.urdf" in atts:
+            urdf_sha = hashlib.sha256(atts["robot.urdf"]).hexdigest()
+            if f"sha256: {urdf_sha}" not in atts["instance.yaml"].decode():
+                failures.append(f"robot.urdf SHA-256 {urdf_sha} is not the instance's")
+            if not atts["robot.urdf"].lstrip().startswith(b"<?xml"):
+                failures.append("robot.urdf is not the URDF text")
     for f in failures[:20]:
         print("FAIL", f)
     n = sum(counts.values())
-    print(f"{path}: {n} messages on {len(counts)} channels read by python mcap; attachment sha256 {sha[:12]}")
+    print(f"{path}: {n} messages on {len(counts)} channels read by python mcap; attachments {sorted(atts)}, instance sha256 {sha[:12]}")
     print(f"{1 if not failures else 0} passed, {1 if failures else 0} failed")
     sys.exit(1 if failures else 0)
 
