@@ -36,21 +36,26 @@ fn two_link(limit: f64) -> Chain {
     Chain::from_urdf(&text, None).unwrap()
 }
 
-/// Holding the two-link arm straight out with a 0.5 kg payload at the flange, the motors
-/// apply the gravity torques computed by hand: τ₁ = −g (2·0.25 + 1·0.7 + 0.5·0.9),
-/// τ₂ = −g (1·0.2 + 0.5·0.4) (about +y, which gravity along −z turns positive), and rapier's
-/// multibody under those torques holds still.
-#[test]
-fn two_link_gravity_torques_hold_a_payload() {
-    let mut a = Arm::new(
-        two_link(1.5),
+/// The two-link arm held straight out along +x, its flange at (0.9, 0, 0).
+fn straight_out(limit: f64) -> Arm {
+    Arm::new(
+        two_link(limit),
         Pose::IDENTITY,
         &[0.0, 0.0],
         V3::new(0.9, 0.0, 0.0),
         G,
         DT,
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// Holding the two-link arm straight out with a 0.5 kg payload at the flange, the motors
+/// apply the gravity torques computed by hand: τ₁ = −g (2·0.25 + 1·0.7 + 0.5·0.9),
+/// τ₂ = −g (1·0.2 + 0.5·0.4) (about +y, which gravity along −z turns positive), and rapier's
+/// multibody under those torques holds still.
+#[test]
+fn two_link_gravity_torques_hold_a_payload() {
+    let mut a = straight_out(1.5);
     let start = a.ee().0;
     for _ in 0..1000 {
         a.load(V3::new(0.0, 0.0, -0.5 * 9.81), V3::ZERO);
@@ -106,15 +111,7 @@ fn arms_follow_a_commanded_circle() {
 /// the limit and reports it: `limited` and a margin of 0.
 #[test]
 fn commanding_past_a_joint_limit_saturates_and_reports() {
-    let mut a = Arm::new(
-        two_link(0.5),
-        Pose::IDENTITY,
-        &[0.0, 0.0],
-        V3::new(0.9, 0.0, 0.0),
-        G,
-        DT,
-    )
-    .unwrap();
+    let mut a = straight_out(0.5);
     let mut saw_limit = false;
     for _ in 0..4000 {
         // Straight down in z: joint 1 pitches positive about +y until its limit.
@@ -238,15 +235,7 @@ fn the_planar_device_moves_in_its_plane_only() {
 #[test]
 fn link_clearance_is_the_distance_from_the_moving_links() {
     use rapier3d_f64::parry::{query, shape::Cuboid};
-    let a = Arm::new(
-        two_link(1.5),
-        Pose::IDENTITY,
-        &[0.0, 0.0],
-        V3::new(0.9, 0.0, 0.0),
-        G,
-        DT,
-    )
-    .unwrap();
+    let a = straight_out(1.5);
     let obstacle = |half: V3, at: V3| {
         move |s: &dyn rapier3d_f64::parry::shape::Shape, p: &Pose, below: f64| {
             below.min(
