@@ -9,7 +9,8 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
         let p = e.path();
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
         if p.is_dir() {
-            if name != "target" && !name.starts_with('.') {
+            // vendor/ is third-party code (a patched crate) with its own conventions.
+            if name != "target" && name != "vendor" && !name.starts_with('.') {
                 rust_files(&p, out);
             }
         } else if name.ends_with(".rs") {

@@ -10,11 +10,14 @@ fn record(file: &str, out: &std::path::Path) -> super::util::Run {
 fn every_runnable_shipped_scenario_replays_bit_for_bit() {
     let d = tmp("replay-all");
     let mut replayed = 0;
+    let mut refused = Vec::new();
     for f in shipped() {
         let out = d.join(format!("{}.mcap", f.replace('/', "_")));
         let r = record(&f, &out);
         if r.code == 2 {
-            continue; // refused by this build (its header says so; see scenarios.rs)
+            // Refused by this build (its header says so; see scenarios.rs).
+            refused.push(format!("{f}: {}", r.stderr.lines().next().unwrap_or("")));
+            continue;
         }
         // A multi-trial scenario records one file per trial. Replaying trial k re-runs the
         // k − 1 before it, so one file replays trial 7 (the second assisted trial of the
@@ -50,7 +53,7 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
     }
     assert_eq!(
         replayed, 41,
-        "C1-C3 for ES1-ES3 and C2, C3 on the UR5, ES2/C2 on the user URDF elbow6, the planted family, TS1-TS16, the five maze conditions and SNG on the ThrustTube, the door, the out-of-reach UR5"
+        "C1-C3 for ES1-ES3 and C2, C3 on the UR5, ES2/C2 on the user URDF elbow6, the planted family, TS1-TS16, the five maze conditions and SNG on the ThrustTube, the door, the out-of-reach UR5; refused: {refused:#?}"
     );
 }
 
@@ -104,6 +107,22 @@ fn damaged_changed_and_foreign_traces_give_the_right_errors() {
     let r = dyad(&["replay", f.to_str().unwrap()]);
     assert_eq!(r.code, 2, "{}", r.stdout);
     assert!(r.stderr.contains("damaged"), "{}", r.stderr);
+    // A flipped byte anywhere is a finding, never a crash: inspect reads what it can and
+    // exits 0 or 2. (A flip that decompressed to a record length of 3e18 once made the mcap
+    // reader allocate that much and abort; vendor/mcap/PATCHES.md.)
+    for i in 1..64 {
+        let mut bad = bytes.clone();
+        let at = i * bytes.len() / 64;
+        bad[at] ^= 0x55;
+        std::fs::write(&f, &bad).unwrap();
+        let r = dyad(&["inspect", f.to_str().unwrap()]);
+        assert!(
+            r.code == 0 || r.code == 2,
+            "byte {at} flipped: exit {}\n{}",
+            r.code,
+            r.stderr
+        );
+    }
     // Truncated: inspect shows what is readable and where it breaks; replay refuses it.
     let t = d.join("truncated.mcap");
     std::fs::write(&t, &bytes[..bytes.len() / 2]).unwrap();

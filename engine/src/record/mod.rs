@@ -179,8 +179,10 @@ pub fn write_options() -> mcap::WriteOptions {
         // on es2-c2, and the file came out smaller (8.4 MB against 9.1 MB for 15 s).
         .compression_level(1)
         .profile("")
+        // The writer is mcap-rust patched for one compression call a chunk
+        // (vendor/mcap/PATCHES.md).
         .library(format!(
-            "dyad/{} mcap-rust/{}",
+            "dyad/{} mcap-rust/{}+dyad-patch",
             env!("CARGO_PKG_VERSION"),
             mcap::VERSION
         ))
