@@ -26,6 +26,11 @@
 //! on. Files are written to `NAME.mcap.tmp` and renamed after a checked `finish()`; the
 //! recorder flushes a chunk at least every simulated second, so a run that is killed leaves
 //! a `.tmp` readable up to its last chunk.
+//!
+//! The writer is the mcap crate patched in `vendor/mcap/` (PATCHES.md there): a chunk is
+//! compressed in one zstd call when it closes, not streamed write by write, which is most of
+//! what brought a tick's recording to the 10 µs budget. Each tick's row is formatted once
+//! ([`json::Buffer::set_row`]); the typed topics copy their numbers from it.
 
 mod json;
 pub mod read;
@@ -108,6 +113,7 @@ struct Channel {
 }
 
 /// Column indices the topics read.
+#[derive(Clone, Copy)]
 struct Cols {
     pose: usize,
     rpy: usize,
@@ -137,8 +143,10 @@ pub struct Recorder<W: Write + Seek> {
     goal_labels: Vec<String>,
     role_labels: Vec<String>,
     prediction_labels: Vec<String>,
-    static_scene: Vec<(String, Shape, [f64; 3], [f64; 4])>,
-    targets: Vec<(String, [f64; 3])>,
+    /// The scene's entities that never move (obstacles, targets), each as its JSON after
+    /// its stamp (see [`static_entity`]): written once, copied into every `/scene`.
+    static_obstacles: Vec<Vec<u8>>,
+    static_targets: Vec<Vec<u8>>,
     object: Shape,
     /// Joint names and the first column of `robot.joints.q`, `.qd`, `.tau`.
     joints: Option<(Vec<String>, [usize; 3])>,
@@ -306,24 +314,22 @@ impl<W: Write + Seek> Recorder<W> {
             goal_labels: layout.labels.get("human.goal").cloned().unwrap_or_default(),
             role_labels: layout.labels.get("robot.role").cloned().unwrap_or_default(),
             prediction_labels: layout.labels.get("robot.prediction").cloned().unwrap_or_default(),
-            static_scene: inst
+            static_obstacles: inst
                 .environment
                 .obstacles
                 .iter()
                 .map(|o| {
-                    (
-                        o.name.clone(),
-                        o.shape.clone(),
-                        values(&o.at),
-                        quat(values(&o.rotation)),
-                    )
+                    static_entity(|j| {
+                        let (p, q) = (values(&o.at), quat(values(&o.rotation)));
+                        body_entity(j, 0, &format!("obstacle/{}", o.name), &o.shape, p, q, OBSTACLE_COLOR);
+                    })
                 })
                 .collect(),
-            targets: inst
+            static_targets: inst
                 .environment
                 .targets
                 .iter()
-                .map(|t| (t.name.clone(), values(&t.at)))
+                .map(|t| static_entity(|j| target_entity(j, 0, &t.name, values(&t.at))))
                 .collect(),
             object: inst.object.shape.clone(),
             last_qd: vec![0.0; joints.as_ref().map_or(0, |(n, _)| n.len())],
@@ -352,8 +358,7 @@ impl<W: Write + Seek> Recorder<W> {
         let v3 = |i: usize| [row[i], row[i + 1], row[i + 2]];
         let q = quat_from_rpy(v3(c.rpy));
         let q = [q.x, q.y, q.z, q.w];
-        let (pose, ee, hand) = (v3(c.pose), v3(c.ee), v3(c.hand));
-        let (hf, ht, wf, wt, cmd) = (v3(c.hforce), v3(c.htorque), v3(c.wforce), v3(c.wtorque), v3(c.command));
+        let (pose, ee, hand, hf, wf) = (v3(c.pose), v3(c.ee), v3(c.hand), v3(c.hforce), v3(c.wforce));
         let (role_i, pred_i, goal_i) = (row[c.role], row[c.prediction], row[c.goal]);
         let label = |labels: &[String], v: f64| labels.get(v as usize).map_or(0, |_| v as usize);
         let (ri, pi, gi) = (
@@ -371,14 +376,13 @@ impl<W: Write + Seek> Recorder<W> {
             k,
             ns,
             row,
-            [pose, ee, hand, hf, ht, wf, wt, cmd],
+            [pose, ee, hand, hf, wf],
             q,
             [
                 roles.get(ri).map_or("", String::as_str),
                 predictions.get(pi).map_or("", String::as_str),
                 goals.get(gi).map_or("", String::as_str),
             ],
-            [role_i, pred_i],
         );
         self.role_labels = roles;
         self.prediction_labels = predictions;
@@ -392,50 +396,47 @@ impl<W: Write + Seek> Recorder<W> {
         k: u64,
         ns: u64,
         row: &[f64],
-        v: [[f64; 3]; 8],
+        v: [[f64; 3]; 5],
         q: [f64; 4],
         labels: [&str; 3],
-        idx: [f64; 2],
     ) -> Result<(), RecordError> {
-        let c = &self.cols;
-        let [pose, ee, hand, hf, ht, wf, wt, cmd] = v;
+        let c = self.cols;
+        let [pose, ee, hand, hf, wf] = v;
         let [role, prediction, goal] = labels;
-        let [role_i, pred_i] = idx;
         let (changed, grasping) = (row[c.changed] == 1.0, row[c.grasping] == 1.0);
         // /signals
         {
             // Values only, in the order of the channel's `columns` metadata: a message per tick
             // must stay small (names would triple it).
+            // Each column is formatted once a tick (`set_row`); the typed topics below copy
+            // the columns they show, so their numbers are the same text as here.
+            self.buf.set_row(row);
             let mut j = Json::new(&mut self.buf);
-            j.open().time("timestamp", ns).open_array("values");
-            for v in row {
-                j.item(*v);
-            }
-            j.close_array().close();
+            j.open().time("timestamp", ns).row("values").close();
         }
         self.emit(topic("/signals"), ns)?;
-        for (t, p, o) in [("/object/pose", pose, q), ("/robot/ee", ee, [0.0, 0.0, 0.0, 1.0])] {
+        for (t, p, o) in [("/object/pose", c.pose, q), ("/robot/ee", c.ee, [0.0, 0.0, 0.0, 1.0])] {
             let mut j = Json::new(&mut self.buf);
             j.open()
                 .time("timestamp", ns)
                 .str("frame_id", "world")
                 .open_key("pose")
-                .vec3("position", p)
+                .cell_vec3("position", p)
                 .quat("orientation", o)
                 .close()
                 .close();
             self.emit(topic(t), ns)?;
         }
         for (t, f, tq, frame) in [
-            ("/human/wrench", hf, ht, "human_hand"),
-            ("/robot/wrench", wf, wt, "robot_ee"),
+            ("/human/wrench", c.hforce, c.htorque, "human_hand"),
+            ("/robot/wrench", c.wforce, c.wtorque, "robot_ee"),
         ] {
             let mut j = Json::new(&mut self.buf);
             j.open()
                 .time("timestamp", ns)
                 .str("frame_id", frame)
-                .vec3("force", f)
-                .vec3("torque", tq)
+                .cell_vec3("force", f)
+                .cell_vec3("torque", tq)
                 .close();
             self.emit(topic(t), ns)?;
         }
@@ -444,7 +445,7 @@ impl<W: Write + Seek> Recorder<W> {
             j.open()
                 .time("timestamp", ns)
                 .str("role", role)
-                .num("index", role_i)
+                .cell("index", c.role)
                 .close();
         }
         self.emit(topic("/robot/role"), ns)?;
@@ -453,7 +454,7 @@ impl<W: Write + Seek> Recorder<W> {
             j.open()
                 .time("timestamp", ns)
                 .str("label", prediction)
-                .num("index", pred_i)
+                .cell("index", c.prediction)
                 .close();
         }
         self.emit(topic("/robot/prediction"), ns)?;
@@ -472,7 +473,7 @@ impl<W: Write + Seek> Recorder<W> {
             j.open()
                 .time("timestamp", ns)
                 .str("frame_id", "world")
-                .vec3("vector", cmd)
+                .cell_vec3("vector", c.command)
                 .close();
         }
         self.emit(topic("/robot/command"), ns)?;
@@ -486,10 +487,10 @@ impl<W: Write + Seek> Recorder<W> {
                 self.last_qd[i] = row[qd + i];
                 j.open()
                     .str("name", name)
-                    .num("position", row[q + i])
-                    .num("velocity", row[qd + i])
+                    .cell("position", q + i)
+                    .cell("velocity", qd + i)
                     .num("acceleration", acc)
-                    .num("effort", row[tau + i])
+                    .cell("effort", tau + i)
                     .close();
             }
             j.close_array().close();
@@ -539,54 +540,12 @@ impl<W: Write + Seek> Recorder<W> {
     ) -> Result<(), RecordError> {
         let mut j = Json::new(&mut self.buf);
         j.open().empty_array("deletions").open_array("entities");
-        let mut bodies: Vec<Body> = self
-            .static_scene
-            .iter()
-            .map(|(n, s, p, o)| (format!("obstacle/{n}"), s.clone(), *p, *o, [0.6, 0.6, 0.6, 0.8]))
-            .collect();
-        bodies.push(("object".into(), self.object.clone(), pose, q, [0.95, 0.55, 0.75, 0.9]));
-        for (id, shape, p, o, color) in &bodies {
-            entity_open(&mut j, ns, id);
-            let (kind, size) = match shape {
-                Shape::Box(v) => ("cubes", values(v)),
-                Shape::Sphere(r) => ("spheres", [2.0 * r.value(); 3]),
-                Shape::Cylinder { radius, height } | Shape::Capsule { radius, height } => (
-                    "cylinders",
-                    [2.0 * radius.value(), 2.0 * radius.value(), height.value()],
-                ),
-            };
-            for k in ["arrows", "cubes", "spheres", "cylinders"] {
-                if k == kind {
-                    j.open_array(k).open();
-                    j.open_key("pose").vec3("position", *p).quat("orientation", *o).close();
-                    if k == "cylinders" {
-                        j.vec3("size", size).num("bottom_scale", 1.0).num("top_scale", 1.0);
-                    } else {
-                        j.vec3("size", size);
-                    }
-                    j.color("color", *color).close().close_array();
-                } else {
-                    j.empty_array(k);
-                }
-            }
-            entity_close(&mut j);
+        for rest in &self.static_obstacles {
+            j.stamped(ns, rest);
         }
-        for (name, p) in &self.targets {
-            entity_open(&mut j, ns, &format!("target/{name}"));
-            j.empty_array("arrows")
-                .empty_array("cubes")
-                .open_array("spheres")
-                .open();
-            j.open_key("pose")
-                .vec3("position", *p)
-                .quat("orientation", [0.0, 0.0, 0.0, 1.0])
-                .close();
-            j.vec3("size", [0.03, 0.03, 0.03])
-                .color("color", [0.2, 0.8, 0.3, 0.8])
-                .close()
-                .close_array();
-            j.empty_array("cylinders");
-            entity_close(&mut j);
+        body_entity(&mut j, ns, "object", &self.object, pose, q, [0.95, 0.55, 0.75, 0.9]);
+        for rest in &self.static_targets {
+            j.stamped(ns, rest);
         }
         for (id, at, f, color) in [
             ("force/human", hand, hf, [0.2, 0.4, 1.0, 1.0]),
@@ -698,8 +657,65 @@ impl<W: Write + Seek> Recorder<W> {
     }
 }
 
-/// A body of the scene: id, shape, position, orientation, colour.
-type Body = (String, Shape, [f64; 3], [f64; 4], [f64; 4]);
+/// The colour of obstacles in `/scene`.
+const OBSTACLE_COLOR: [f64; 4] = [0.6, 0.6, 0.6, 0.8];
+
+/// A static entity's JSON after its stamp: what `write` gives at t = 0 less the leading
+/// `{"timestamp":{"sec":0,"nsec":0}` (nothing else in an entity depends on the time).
+fn static_entity(write: impl FnOnce(&mut Json)) -> Vec<u8> {
+    const AT_ZERO: &[u8] = b"{\"timestamp\":{\"sec\":0,\"nsec\":0}";
+    let mut buf = json::Buffer::default();
+    write(&mut Json::new(&mut buf));
+    debug_assert!(buf.text.starts_with(AT_ZERO));
+    buf.text[AT_ZERO.len()..].to_vec()
+}
+
+/// A body of the scene (obstacle or object): a cube, sphere or cylinder entity.
+fn body_entity(j: &mut Json, ns: u64, id: &str, shape: &Shape, p: [f64; 3], o: [f64; 4], color: [f64; 4]) {
+    entity_open(j, ns, id);
+    let (kind, size) = match shape {
+        Shape::Box(v) => ("cubes", values(v)),
+        Shape::Sphere(r) => ("spheres", [2.0 * r.value(); 3]),
+        Shape::Cylinder { radius, height } | Shape::Capsule { radius, height } => (
+            "cylinders",
+            [2.0 * radius.value(), 2.0 * radius.value(), height.value()],
+        ),
+    };
+    for k in ["arrows", "cubes", "spheres", "cylinders"] {
+        if k == kind {
+            j.open_array(k).open();
+            j.open_key("pose").vec3("position", p).quat("orientation", o).close();
+            if k == "cylinders" {
+                j.vec3("size", size).num("bottom_scale", 1.0).num("top_scale", 1.0);
+            } else {
+                j.vec3("size", size);
+            }
+            j.color("color", color).close().close_array();
+        } else {
+            j.empty_array(k);
+        }
+    }
+    entity_close(j);
+}
+
+/// A target: a small green sphere.
+fn target_entity(j: &mut Json, ns: u64, name: &str, p: [f64; 3]) {
+    entity_open(j, ns, &format!("target/{name}"));
+    j.empty_array("arrows")
+        .empty_array("cubes")
+        .open_array("spheres")
+        .open();
+    j.open_key("pose")
+        .vec3("position", p)
+        .quat("orientation", [0.0, 0.0, 0.0, 1.0])
+        .close();
+    j.vec3("size", [0.03, 0.03, 0.03])
+        .color("color", [0.2, 0.8, 0.3, 0.8])
+        .close()
+        .close_array();
+    j.empty_array("cylinders");
+    entity_close(j);
+}
 
 fn entity_open(j: &mut Json, ns: u64, id: &str) {
     j.open().time("timestamp", ns).str("frame_id", "world").str("id", id);
