@@ -14,6 +14,26 @@ fn instance(duration: f64) -> dyad_dsl::Instance {
     s.instantiate_with(1, &v)
 }
 
+/// Runs `inst` recorded into `out` and finishes the file.
+fn recorded_run<W: std::io::Write + std::io::Seek>(
+    inst: &dyad_dsl::Instance,
+    layout: &dyad_engine::Layout,
+    build: &dyad_engine::record::Build,
+    out: W,
+) -> W {
+    let mut rec = dyad_engine::record::Recorder::new(out, inst, layout, build).unwrap();
+    let r = dyad_engine::Sim::new(inst)
+        .unwrap()
+        .run_with(&mut |k, row| rec.tick(k, row).unwrap());
+    let summary = dyad_engine::record::RunSummary {
+        outcome: "holds".into(),
+        ticks: r.trace.len() as u64,
+        failed: vec![],
+        first_failure_ns: None,
+    };
+    rec.finish(&summary, &[], 0).unwrap()
+}
+
 fn bench(c: &mut Criterion) {
     let one = instance(1.0);
     // 1001 ticks: divide by 1001 for the per-tick cost (setup included, ~1 % of it).
@@ -27,21 +47,30 @@ fn bench(c: &mut Criterion) {
         commit: "bench".into(),
     };
     c.bench_function("engine/run_1s_1kHz_recorded (1001 ticks)", |b| {
-        b.iter(|| {
-            let mut rec =
-                dyad_engine::record::Recorder::new(std::io::Cursor::new(Vec::new()), &one, &layout, &build).unwrap();
-            let r = dyad_engine::Sim::new(&one)
-                .unwrap()
-                .run_with(&mut |k, row| rec.tick(k, row).unwrap());
-            let summary = dyad_engine::record::RunSummary {
-                outcome: "holds".into(),
-                ticks: r.trace.len() as u64,
-                failed: vec![],
-                first_failure_ns: None,
-            };
-            rec.finish(&summary, &[], 0).unwrap()
-        })
+        b.iter(|| recorded_run(&one, &layout, &build, std::io::Cursor::new(Vec::new())))
     });
+    // The same into a file, as `dyad run --record` writes it (a `BufWriter` over the file:
+    // no growing in-memory buffer, the kernel's page cache instead).
+    let path = std::env::temp_dir().join(format!("dyad-bench-{}.mcap", std::process::id()));
+    let file = || std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
+    c.bench_function("engine/run_1s_1kHz_recorded_file (1001 ticks)", |b| {
+        b.iter(|| recorded_run(&one, &layout, &build, file()))
+    });
+    // A 10 s run bare and recorded to a file: their difference over 10 000 ticks is the
+    // recording's cost per tick without the per-file setup (schemas, attachments, summary)
+    // that the 1 s runs above spread over 1001 ticks.
+    let ten = instance(10.0);
+    let layout10 = dyad_engine::Layout::for_instance(&ten);
+    let mut g = c.benchmark_group("engine");
+    g.sample_size(20);
+    g.bench_function("run_10s_1kHz", |b| {
+        b.iter(|| dyad_engine::Sim::new(&ten).unwrap().run())
+    });
+    g.bench_function("run_10s_1kHz_recorded_file", |b| {
+        b.iter(|| recorded_run(&ten, &layout10, &build, file()))
+    });
+    g.finish();
+    let _ = std::fs::remove_file(&path);
     let twenty = instance(20.0);
     let mut g = c.benchmark_group("engine");
     g.sample_size(10);
