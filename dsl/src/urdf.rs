@@ -4,8 +4,8 @@
 //! joints lie between the root and it — the per-joint signals a formula may name. Building
 //! the chain (inertias, axes, limits) is the engine's, which refuses what it cannot simulate.
 //!
-//! Mesh geometry is not read: Dyad simulates arms without link colliders, so a
-//! `package://` mesh path is never opened.
+//! Mesh geometry is not read (the engine measures links by their primitive collision
+//! shapes only), so a `package://` mesh path is never opened.
 
 use crate::diag::{Diagnostic, ErrorKind};
 use crate::model::{JointMotion, UrdfModel};

@@ -6,6 +6,13 @@ fn record(file: &str, out: &std::path::Path) -> super::util::Run {
     dyad(&["run", file, "--record", out.to_str().unwrap()])
 }
 
+/// Writes `bytes` with byte `at` XOR-ed with `mask` to `path` (a hand-damaged trace).
+fn write_flipped(bytes: &[u8], at: usize, mask: u8, path: &std::path::Path) {
+    let mut bad = bytes.to_vec();
+    bad[at] ^= mask;
+    std::fs::write(path, &bad).unwrap();
+}
+
 #[test]
 fn every_runnable_shipped_scenario_replays_bit_for_bit() {
     let d = tmp("replay-all");
@@ -99,11 +106,10 @@ fn damaged_changed_and_foreign_traces_give_the_right_errors() {
     let good = d.join("good.mcap");
     assert_eq!(record("scenarios/conflict/es1-c2.yaml", &good).code, 0);
     let bytes = std::fs::read(&good).unwrap();
-    // A flipped payload byte: the chunk CRC fails; replay refuses the file (2).
-    let mut bad = bytes.clone();
-    bad[bytes.len() / 2] ^= 0x55;
+    // A flipped byte in a chunk: a CRC or a record length no longer holds; replay refuses
+    // the file (2).
     let f = d.join("flipped.mcap");
-    std::fs::write(&f, &bad).unwrap();
+    write_flipped(&bytes, bytes.len() / 2, 0x55, &f);
     let r = dyad(&["replay", f.to_str().unwrap()]);
     assert_eq!(r.code, 2, "{}", r.stdout);
     assert!(r.stderr.contains("damaged"), "{}", r.stderr);
@@ -111,10 +117,8 @@ fn damaged_changed_and_foreign_traces_give_the_right_errors() {
     // exits 0 or 2. (A flip that decompressed to a record length of 3e18 once made the mcap
     // reader allocate that much and abort; vendor/mcap/PATCHES.md.)
     for i in 1..64 {
-        let mut bad = bytes.clone();
         let at = i * bytes.len() / 64;
-        bad[at] ^= 0x55;
-        std::fs::write(&f, &bad).unwrap();
+        write_flipped(&bytes, at, 0x55, &f);
         let r = dyad(&["inspect", f.to_str().unwrap()]);
         assert!(
             r.code == 0 || r.code == 2,
@@ -135,10 +139,8 @@ fn damaged_changed_and_foreign_traces_give_the_right_errors() {
     assert_eq!(dyad(&["replay", t.to_str().unwrap()]).code, 2);
     // A changed attachment: its SHA-256 no longer matches dyad.run.
     let yaml_at = bytes.windows(9).position(|w| w == b"scenario:").unwrap();
-    let mut changed = bytes.clone();
-    changed[yaml_at + 10] ^= 0x01;
     let c = d.join("changed.mcap");
-    std::fs::write(&c, &changed).unwrap();
+    write_flipped(&bytes, yaml_at + 10, 0x01, &c);
     let r = dyad(&["replay", c.to_str().unwrap()]);
     assert_eq!(r.code, 2);
     assert!(
@@ -195,10 +197,8 @@ fn a_user_urdf_travels_with_its_trace() {
     assert_eq!(v["status"], "identical");
     // One byte of the attached URDF changed (its name): refused, not re-simulated.
     let at = bytes.windows(13).position(|w| w == b"name=\"elbow6\"").unwrap();
-    let mut changed = bytes.clone();
-    changed[at + 7] ^= 0x01;
     let c = d.join("changed.mcap");
-    std::fs::write(&c, &changed).unwrap();
+    write_flipped(&bytes, at + 7, 0x01, &c);
     let r = dyad(&["replay", c.to_str().unwrap()]);
     assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
 }

@@ -1,7 +1,7 @@
 //! Message payloads as JSON text, written into a reused buffer (no allocation per message).
 //!
 //! Floats are written in ryu's shortest round-trip form (formatted by zmij, which gives the
-//! same digits in about half the time; see [`Memo::push`]), so a reader with
+//! same digits in about half the time; see [`Slot::push`]), so a reader with
 //! `float_roundtrip` (serde_json) or Python's `json` gets the exact f64 back; non-finite
 //! values are written as `null`. Times are `{"sec", "nsec"}` objects from the integer
 //! nanosecond clock.
@@ -61,13 +61,11 @@ impl Buffer {
 /// Entries of the number memo (a power of two).
 const MEMO_SIZE: usize = 512;
 
-/// A direct-mapped memo of ryu's text by the f64's bits.
-///
-/// A tick's typed topics repeat the values `/signals` has just written, and many columns
-/// (targets, flags, a resting body's coordinates) keep their value from tick to tick; ryu
-/// was the largest single cost of recording (13 % of a recorded run's instructions). A hit
-/// copies the stored text, a miss formats and overwrites the slot: the output is the same
-/// text either way, so the memo cannot change a file's bytes.
+/// A direct-mapped memo of number text by the f64's bits, for the numbers that are not a
+/// column of the row (an orientation from roll–pitch–yaw, a joint's acceleration, the
+/// scene's arrows): many keep their value from tick to tick. A hit copies the stored text, a
+/// miss formats and overwrites the slot: the output is the same text either way, so the
+/// memo cannot change a file's bytes.
 struct Memo {
     slots: Vec<Slot>,
 }
@@ -404,8 +402,8 @@ mod tests {
         }
     }
 
-    /// The memo gives the text a fresh ryu gives, through hits, misses and slot collisions:
-    /// serde_json (`float_roundtrip`) reads back every value bit for bit.
+    /// The row's column slots and the hashed memo give text that serde_json
+    /// (`float_roundtrip`) reads back bit for bit, through hits, misses and slot collisions.
     #[test]
     fn memoized_numbers_read_back_exactly() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
@@ -434,6 +432,19 @@ mod tests {
             assert_eq!(back.len(), values.len());
             for (a, b) in values.iter().zip(&back) {
                 assert_eq!(a.to_bits(), b.to_bits(), "{a} came back as {b}");
+            }
+            // The same values through the hashed memo (`num`, for numbers that are not
+            // columns), whose 3 × 512 pooled values collide and evict.
+            let keys: Vec<String> = (0..values.len()).map(|i| format!("k{i}")).collect();
+            let mut j = Json::new(&mut buf);
+            j.open();
+            for (k, v) in keys.iter().zip(&values) {
+                j.num(k, *v);
+            }
+            j.close();
+            let back: serde_json::Value = serde_json::from_slice(&buf.text).unwrap();
+            for (k, a) in keys.iter().zip(&values) {
+                assert_eq!(back[k].as_f64().unwrap().to_bits(), a.to_bits(), "{k}: {a}");
             }
             // A column copied on its own (what the typed topics do) reads back the same.
             for (i, a) in values.iter().enumerate().step_by(37) {
