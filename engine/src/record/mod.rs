@@ -173,8 +173,24 @@ const TOPICS: &[(&str, &str)] = &[
     ("/robot/joint_states", "foxglove.JointStates"),
 ];
 
-fn topic(name: &str) -> usize {
-    TOPICS.iter().position(|(t, _)| *t == name).unwrap_or(0)
+/// The index of `name` in [`TOPICS`]. Called in `const` blocks, so the tick does no string
+/// search and a misspelt topic does not compile.
+const fn topic(name: &str) -> usize {
+    let mut i = 0;
+    while i < TOPICS.len() {
+        if TOPICS[i].0.len() == name.len() {
+            let (a, b) = (TOPICS[i].0.as_bytes(), name.as_bytes());
+            let mut j = 0;
+            while j < a.len() && a[j] == b[j] {
+                j += 1;
+            }
+            if j == a.len() {
+                return i;
+            }
+        }
+        i += 1;
+    }
+    panic!("not a topic in TOPICS")
 }
 
 /// The writer options every recording (and every replay) uses.
@@ -186,6 +202,10 @@ pub fn write_options() -> mcap::WriteOptions {
         // Level 1 ("fast" strategy): measured 17 µs/tick against 21 µs at the default level 3
         // on es2-c2, and the file came out smaller (8.4 MB against 9.1 MB for 15 s).
         .compression_level(1)
+        // A 4,096-entry hash table (16 KiB, in L1) instead of level 1's larger one: on 160 MB
+        // of a 60 s run's chunks, 4.0 µs a tick against 4.35, the file 2 % larger
+        // (25.7 MB against 25.2 MB). A patched option (vendor/mcap/PATCHES.md, change 5).
+        .zstd_hash_log(12)
         .profile("")
         // The writer is mcap-rust patched for one compression call a chunk
         // (vendor/mcap/PATCHES.md).
@@ -414,8 +434,11 @@ impl<W: Write + Seek> Recorder<W> {
             let mut j = Json::new(&mut self.buf);
             j.open().time("timestamp", ns).row("values").close();
         }
-        self.emit(topic("/signals"), ns)?;
-        for (t, p, o) in [("/object/pose", c.pose, q), ("/robot/ee", c.ee, [0.0, 0.0, 0.0, 1.0])] {
+        self.emit(const { topic("/signals") }, ns)?;
+        for (t, p, o) in [
+            (const { topic("/object/pose") }, c.pose, q),
+            (const { topic("/robot/ee") }, c.ee, [0.0, 0.0, 0.0, 1.0]),
+        ] {
             let mut j = Json::new(&mut self.buf);
             j.open()
                 .time("timestamp", ns)
@@ -425,11 +448,11 @@ impl<W: Write + Seek> Recorder<W> {
                 .quat("orientation", o)
                 .close()
                 .close();
-            self.emit(topic(t), ns)?;
+            self.emit(t, ns)?;
         }
         for (t, f, tq, frame) in [
-            ("/human/wrench", c.hforce, c.htorque, "human_hand"),
-            ("/robot/wrench", c.wforce, c.wtorque, "robot_ee"),
+            (const { topic("/human/wrench") }, c.hforce, c.htorque, "human_hand"),
+            (const { topic("/robot/wrench") }, c.wforce, c.wtorque, "robot_ee"),
         ] {
             let mut j = Json::new(&mut self.buf);
             j.open()
@@ -438,7 +461,7 @@ impl<W: Write + Seek> Recorder<W> {
                 .cell_vec3("force", f)
                 .cell_vec3("torque", tq)
                 .close();
-            self.emit(topic(t), ns)?;
+            self.emit(t, ns)?;
         }
         {
             let mut j = Json::new(&mut self.buf);
@@ -448,7 +471,7 @@ impl<W: Write + Seek> Recorder<W> {
                 .cell("index", c.role)
                 .close();
         }
-        self.emit(topic("/robot/role"), ns)?;
+        self.emit(const { topic("/robot/role") }, ns)?;
         {
             let mut j = Json::new(&mut self.buf);
             j.open()
@@ -457,7 +480,7 @@ impl<W: Write + Seek> Recorder<W> {
                 .cell("index", c.prediction)
                 .close();
         }
-        self.emit(topic("/robot/prediction"), ns)?;
+        self.emit(const { topic("/robot/prediction") }, ns)?;
         {
             let mut j = Json::new(&mut self.buf);
             j.open()
@@ -467,7 +490,7 @@ impl<W: Write + Seek> Recorder<W> {
                 .bool("grasping", grasping)
                 .close();
         }
-        self.emit(topic("/human/intent"), ns)?;
+        self.emit(const { topic("/human/intent") }, ns)?;
         {
             let mut j = Json::new(&mut self.buf);
             j.open()
@@ -476,7 +499,7 @@ impl<W: Write + Seek> Recorder<W> {
                 .cell_vec3("vector", c.command)
                 .close();
         }
-        self.emit(topic("/robot/command"), ns)?;
+        self.emit(const { topic("/robot/command") }, ns)?;
         if let Some((names, [q, qd, tau])) = &self.joints {
             let mut j = Json::new(&mut self.buf);
             j.open().time("timestamp", ns).open_array("joints");
@@ -494,7 +517,7 @@ impl<W: Write + Seek> Recorder<W> {
                     .close();
             }
             j.close_array().close();
-            self.emit(topic("/robot/joint_states"), ns)?;
+            self.emit(const { topic("/robot/joint_states") }, ns)?;
         }
         if k.is_multiple_of(self.scene_every) {
             self.tf(ns, pose, q, ee, hand)?;
@@ -523,7 +546,7 @@ impl<W: Write + Seek> Recorder<W> {
                 .close();
         }
         j.close_array().close();
-        self.emit(topic("/tf"), ns)
+        self.emit(const { topic("/tf") }, ns)
     }
 
     #[allow(clippy::too_many_arguments)] // one scene: every body it draws
@@ -589,7 +612,7 @@ impl<W: Write + Seek> Recorder<W> {
             j.close();
         }
         j.close_array().close();
-        self.emit(topic("/scene"), ns)
+        self.emit(const { topic("/scene") }, ns)
     }
 
     /// Writes the verdicts, the log and `dyad.result`, then finishes the file.
@@ -607,7 +630,7 @@ impl<W: Write + Seek> Recorder<W> {
                 j.str("robustness", if v.robustness > 0.0 { "inf" } else { "-inf" });
             }
             j.num("at_s", v.at_s).bool("window_cut", v.window_cut).close();
-            self.emit(topic("/verdicts"), end_ns)?;
+            self.emit(const { topic("/verdicts") }, end_ns)?;
         }
         let mut logs: Vec<(u64, u8, String)> = verdicts
             .iter()
@@ -638,7 +661,7 @@ impl<W: Write + Seek> Recorder<W> {
                 .str("file", "")
                 .int("line", 0)
                 .close();
-            self.emit(topic("/log"), end_ns)?;
+            self.emit(const { topic("/log") }, end_ns)?;
         }
         let mut meta = BTreeMap::new();
         meta.insert("outcome".to_string(), summary.outcome.clone());
