@@ -171,6 +171,8 @@ pub struct ScenarioVocabulary {
     targets: Vec<String>,
     obstacles: Vec<String>,
     joints: Vec<crate::model::JointMotion>,
+    /// Whether the robot has a body (`BODY_SIGNALS`).
+    body: bool,
 }
 
 impl ScenarioVocabulary {
@@ -182,6 +184,7 @@ impl ScenarioVocabulary {
             targets: targets.iter().map(|s| s.to_string()).collect(),
             obstacles: obstacles.iter().map(|s| s.to_string()).collect(),
             joints: Vec::new(),
+            body: false,
         }
     }
 
@@ -189,6 +192,13 @@ impl ScenarioVocabulary {
     /// per-joint signals `robot.joints.q.j1` …, in rad or m).
     pub fn with_joints(mut self, joints: &[crate::model::JointMotion]) -> ScenarioVocabulary {
         self.joints = joints.to_vec();
+        self.body |= !joints.is_empty();
+        self
+    }
+
+    /// The vocabulary of a robot that has a body even without joints (a mobile base).
+    pub fn with_body(mut self, body: bool) -> ScenarioVocabulary {
+        self.body |= body;
         self
     }
 }
@@ -198,8 +208,8 @@ impl Vocabulary for ScenarioVocabulary {
         if let Some(d) = signals::joint_signal(name, &self.joints) {
             return Some(NameInfo::Scalar(Some(d)));
         }
-        if let Some((_, d, _)) = signals::ARM_SIGNALS.iter().find(|(n, _, _)| *n == name)
-            && !self.joints.is_empty()
+        if let Some((_, d, _)) = signals::BODY_SIGNALS.iter().find(|(n, _, _)| *n == name)
+            && self.body
         {
             return Some(NameInfo::Scalar(Some(*d)));
         }
@@ -223,9 +233,9 @@ impl Vocabulary for ScenarioVocabulary {
                     .flat_map(|(b, _, _, _)| (1..=self.joints.len()).map(move |i| signals::joint_column(b, i))),
             )
             .chain(
-                signals::ARM_SIGNALS
+                signals::BODY_SIGNALS
                     .iter()
-                    .filter(|_| !self.joints.is_empty())
+                    .filter(|_| self.body)
                     .map(|(n, _, _)| n.to_string()),
             )
             .collect()

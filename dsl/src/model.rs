@@ -349,6 +349,9 @@ pub enum RobotModel {
     /// A built-in articulated arm (`ur5`, `ur5e`, `panda`, `wam`): the engine's URDF model,
     /// a multibody with joint, velocity and torque limits.
     Arm(&'static str),
+    /// `telepresence`: S1's differential-drive base, kinematic, holding the grasp on a
+    /// handle ahead of its axle (no joints).
+    Telepresence,
     /// The user's own URDF (`{ urdf: PATH, ee_link: NAME }`), read when the scenario is
     /// loaded: its text travels with the instance, so a run (and its replay) does not depend
     /// on the file staying as it was.
@@ -389,9 +392,16 @@ impl RobotModel {
     pub fn name(&self) -> &'static str {
         match self {
             RobotModel::Cartesian => "cartesian",
+            RobotModel::Telepresence => "telepresence",
             RobotModel::Arm(name) => name,
             RobotModel::Urdf(_) => "urdf",
         }
+    }
+
+    /// Whether the robot has a body that `robot.clearance` measures (links or a base):
+    /// every model but `cartesian`.
+    pub fn has_body(&self) -> bool {
+        self.joints() > 0 || matches!(self, RobotModel::Telepresence)
     }
 
     /// Movable joints (0 for `cartesian`).
@@ -409,7 +419,16 @@ impl RobotModel {
 }
 
 /// Robot models this build knows.
-pub const ROBOT_MODELS: &[&str] = &["cartesian", "panda", "thrusttube-2dof", "ur5", "ur5e", "wam"];
+pub const ROBOT_MODELS: &[&str] = &[
+    "cartesian",
+    "mobile-2x7",
+    "panda",
+    "telepresence",
+    "thrusttube-2dof",
+    "ur5",
+    "ur5e",
+    "wam",
+];
 
 const R: JointMotion = JointMotion::Revolute;
 const P: JointMotion = JointMotion::Prismatic;
@@ -418,6 +437,8 @@ const P: JointMotion = JointMotion::Prismatic;
 /// signals a formula may name and their units; the engine's tests check them against its
 /// URDFs.
 pub const ARM_JOINTS: &[(&str, &[JointMotion])] = &[
+    // Base x, y, yaw, then the left arm's seven and the right arm's seven.
+    ("mobile-2x7", &[P, P, R, R, R, R, R, R, R, R, R, R, R, R, R, R, R]),
     ("panda", &[R; 7]),
     ("thrusttube-2dof", &[P; 2]),
     ("ur5", &[R; 6]),

@@ -237,7 +237,8 @@ pub struct RawIntent {
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(untagged)]
 pub enum RawRobotModel {
-    /// A built-in model: `cartesian`, `ur5`, `ur5e`, `panda`, `wam`, `thrusttube-2dof`.
+    /// A built-in model: `cartesian`, `ur5`, `ur5e`, `panda`, `wam`, `thrusttube-2dof`,
+    /// `telepresence`.
     Named(String),
     /// `{ urdf: PATH, ee_link: NAME }`: the user's own robot.
     Urdf(RawUrdf),

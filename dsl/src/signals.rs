@@ -249,11 +249,12 @@ pub const JOINT_SIGNALS: &[(&str, Dim, Dim, &str)] = &[
     ),
 ];
 
-/// Scalar signals only a robot with joints publishes, with their dimension.
-pub const ARM_SIGNALS: &[(&str, Dim, &str)] = &[(
+/// Scalar signals only a robot with a body (links or a base) publishes, with their
+/// dimension.
+pub const BODY_SIGNALS: &[(&str, Dim, &str)] = &[(
     "robot.clearance",
     Dim::LENGTH,
-    "smallest signed distance from the link collision shapes beyond the arm's first joint to an obstacle (negative inside one; +inf without collision shapes)",
+    "smallest signed distance from the robot's body to an obstacle: an arm's link collision shapes beyond its first joint, a base's body (negative inside one; +inf without collision shapes)",
 )];
 
 /// The column of joint `i` (1-based) of a per-joint signal.

@@ -904,7 +904,10 @@ pub(crate) fn validate(
         (raw::RawRobotModel::Urdf(_), Some(u)) => &u.motions[..],
         (raw::RawRobotModel::Urdf(_), None) => &[],
     };
-    let vocab = ScenarioVocabulary::for_controller(kind, &tn, &on).with_joints(joints);
+    let base = matches!(&r.model, raw::RawRobotModel::Named(n) if n == "telepresence");
+    let vocab = ScenarioVocabulary::for_controller(kind, &tn, &on)
+        .with_joints(joints)
+        .with_body(base);
 
     // Human.
     let h = &raw.partners.human;
@@ -1005,6 +1008,7 @@ pub(crate) fn validate(
     let rp = "partners.robot";
     let model = match &r.model {
         raw::RawRobotModel::Named(n) if n == "cartesian" => RobotModel::Cartesian,
+        raw::RawRobotModel::Named(n) if n == "telepresence" => RobotModel::Telepresence,
         raw::RawRobotModel::Named(n) if let Some((m, _)) = crate::model::ARM_JOINTS.iter().find(|(m, _)| m == n) => {
             RobotModel::Arm(m)
         }

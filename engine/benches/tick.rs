@@ -84,7 +84,7 @@ fn bench(c: &mut Criterion) {
 
 /// The articulated budget: a 20 s ES2 run (C2) on the UR5 at 1 kHz ≤ 1 s on one core,
 /// next to the same run on the cartesian robot, on the Panda (the UR5 file with its model
-/// swapped: same base, task and human) and at 500 Hz.
+/// swapped: same base, task and human), on S0's mobile manipulator, and at 500 Hz.
 fn arm(c: &mut Criterion) {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let twenty = |f: &str, model: &str, rate: &str| {
@@ -98,6 +98,7 @@ fn arm(c: &mut Criterion) {
         s.instantiate_with(1, &v)
     };
     let ur5 = "scenarios/conflict/es2-c2-ur5.yaml";
+    let mobile = "scenarios/conflict/es2-c2-mobile.yaml";
     let mut g = c.benchmark_group("arm");
     g.sample_size(10);
     for (name, file, model, rate) in [
@@ -105,6 +106,9 @@ fn arm(c: &mut Criterion) {
         ("es2_c2_20s_500Hz_ur5", ur5, "ur5", "500 Hz"),
         ("es2_c2_20s_1kHz_panda", ur5, "panda", "1 kHz"),
         ("es2_c2_20s_500Hz_panda", ur5, "panda", "500 Hz"),
+        // S0's platform: its own file (the base stands beside the table, not on its origin).
+        ("es2_c2_20s_1kHz_mobile-2x7", mobile, "mobile-2x7", "1 kHz"),
+        ("es2_c2_20s_500Hz_mobile-2x7", mobile, "mobile-2x7", "500 Hz"),
         (
             "es2_c2_20s_1kHz_cartesian",
             "scenarios/conflict/es2-c2.yaml",

@@ -20,7 +20,7 @@ use crate::math::Pose;
 use crate::math::{V3, quat_from_rpy, rpy_from_quat, v3};
 use crate::plant::{Admittance, PoseAdmittance, VirtualAdmittance};
 use crate::robots::urdf::Chain;
-use crate::robots::{Arm, Cartesian, Robot};
+use crate::robots::{Arm, Cartesian, DiffDrive, DualArm, Robot};
 use crate::sensors::SampleHold;
 use crate::trace::{Layout, Trace};
 use crate::world::World;
@@ -238,6 +238,19 @@ impl Sim {
                 lim.acceleration.value(),
                 lim.workspace.value(),
             )),
+            RobotModel::Telepresence => {
+                Box::new(DiffDrive::new(ee0, base).map_err(|e| fail(e.0, inst.robot.base[0].span))?)
+            }
+            RobotModel::Arm(name) if name == crate::robots::dual::MODEL => {
+                let text = crate::robots::urdf::BUILTIN
+                    .iter()
+                    .find(|(n, _)| *n == name)
+                    .map_or("", |(_, t)| t);
+                Box::new(
+                    DualArm::new(text, Pose::from_translation(base), ee0, gravity, dt)
+                        .map_err(|e| fail(e.0, inst.robot.base[0].span))?,
+                )
+            }
             RobotModel::Arm(_) | RobotModel::Urdf(_) => {
                 let chain = Chain::for_model(&inst.robot.model)
                     .unwrap_or_else(|| Err("not an articulated robot".into()))

@@ -53,8 +53,8 @@ impl Layout {
                 l.push(dyad_dsl::signals::joint_column(base, i));
             }
         }
-        if inst.robot.model.joints() > 0 {
-            for (name, _, _) in dyad_dsl::signals::ARM_SIGNALS {
+        if inst.robot.model.has_body() {
+            for (name, _, _) in dyad_dsl::signals::BODY_SIGNALS {
                 l.push(name.to_string());
             }
         }

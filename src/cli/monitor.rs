@@ -123,7 +123,8 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
     let targets = inst.target_names();
     let tn: Vec<&str> = targets.iter().map(String::as_str).collect();
     let vocab = dyad_dsl::formula::ScenarioVocabulary::for_controller(inst.robot.controller.kind(), &tn, &[])
-        .with_joints(inst.robot.model.joint_motions());
+        .with_joints(inst.robot.model.joint_motions())
+        .with_body(inst.robot.model.has_body());
     let f = match dyad_dsl::formula::parse_formula(&args.formula, &vocab) {
         Ok(f) => f,
         Err(e) => {

@@ -32,7 +32,7 @@ pub enum RobotCommand {
 /// Which model.
 #[derive(clap::Args, Debug)]
 pub struct Model {
-    /// A built-in model (panda, ur5, ur5e, wam) or a URDF file.
+    /// A built-in model (panda, ur5, ur5e, wam, thrusttube-2dof, telepresence) or a URDF file.
     pub model: String,
     /// The end-effector link (default: the single leaf link).
     #[arg(long)]
@@ -44,14 +44,22 @@ pub struct Model {
 
 fn load(m: &Model) -> Result<Chain, String> {
     if let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == m.model) {
-        return Chain::from_urdf(text, m.ee_link.as_deref()).map_err(|e| format!("built-in model `{}`: {e}", m.model));
+        return Chain::from_urdf(text, m.ee_link.as_deref()).map_err(|e| {
+            // A model with two arms (`mobile-2x7`) is shown one arm at a time.
+            let hint = if m.ee_link.is_none() && e.contains("leaf links") {
+                " (--ee-link NAME)"
+            } else {
+                ""
+            };
+            format!("built-in model `{}`: {e}{hint}", m.model)
+        });
     }
     let path = PathBuf::from(&m.model);
     if path.extension().is_some_and(|e| e == "urdf") || path.exists() {
         let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         return Chain::from_urdf(&text, m.ee_link.as_deref()).map_err(|e| format!("{}: {e}", path.display()));
     }
-    let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+    let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).chain(["telepresence"]).collect();
     Err(format!(
         "unknown robot `{}`: the built-in models are {}; or give the path of a .urdf file",
         m.model,
@@ -92,11 +100,51 @@ fn num(x: f64) -> serde_json::Value {
     }
 }
 
+/// `telepresence` has no URDF and no joints: `show` gives its base's parameters, `fk` has
+/// nothing to compute.
+fn telepresence(command: &RobotCommand, json: bool) -> anyhow::Result<Outcome> {
+    use dyad_engine::robots::diffdrive::{BODY, HANDLE, MAST, MAX_WHEEL_ACCELERATION, MAX_WHEEL_SPEED, TRACK};
+    if let RobotCommand::Fk { .. } = command {
+        eprintln!(
+            "error: `telepresence` has no joints: its handle is {HANDLE} m ahead of the wheel axle, at the \
+             grasp's height ({}–{} m)",
+            MAST.0, MAST.1
+        );
+        return Ok(Outcome::Invalid);
+    }
+    if json {
+        let j = serde_json::json!({
+            "name": "telepresence", "kind": "differential drive, kinematic", "dof": 0,
+            "track_m": TRACK, "max_wheel_speed_m_per_s": MAX_WHEEL_SPEED,
+            "max_wheel_acceleration_m_per_s2": MAX_WHEEL_ACCELERATION, "handle_ahead_m": HANDLE,
+            "handle_height_m": [MAST.0, MAST.1],
+            "body": {"kind": "cylinder", "radius_m": BODY.0, "bottom_m": BODY.1, "top_m": BODY.2},
+        });
+        println!("{}", serde_json::to_string_pretty(&j)?);
+    } else {
+        println!("robot     telepresence (differential drive, kinematic, no joints)");
+        println!("  track                {TRACK} m between the wheels");
+        println!("  wheel speed          ≤ {MAX_WHEEL_SPEED} m/s at the rim, change ≤ {MAX_WHEEL_ACCELERATION} m/s²");
+        println!(
+            "  handle               {HANDLE} m ahead of the axle, at the grasp's height ({}–{} m)",
+            MAST.0, MAST.1
+        );
+        println!(
+            "  body                 cylinder, radius {} m, {}–{} m above the floor (what robot.clearance measures)",
+            BODY.0, BODY.1, BODY.2
+        );
+    }
+    Ok(Outcome::Ok)
+}
+
 /// Runs `dyad robot`.
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let m = match &args.command {
         RobotCommand::Show(m) | RobotCommand::Fk { model: m, .. } => m,
     };
+    if m.model == "telepresence" {
+        return telepresence(&args.command, m.json);
+    }
     let chain = match load(m) {
         Ok(c) => c,
         Err(e) => {

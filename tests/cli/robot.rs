@@ -92,3 +92,63 @@ fn bad_models_and_positions_exit_2_with_the_fix() {
         r.stderr
     );
 }
+
+/// `telepresence` has no URDF: `show` gives the base's parameters, `fk` refuses with the
+/// reason, and a base that cannot face the grasp is refused before the run.
+#[test]
+fn telepresence_is_a_base_without_joints() {
+    let r = dyad(&["robot", "show", "telepresence", "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(j["dof"], 0);
+    assert_eq!(j["track_m"], 0.4);
+    assert_eq!(j["handle_ahead_m"], 0.3);
+    let r = dyad(&["robot", "fk", "telepresence", "--q", "0"]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("has no joints"), "{}", r.stderr);
+    // The base straight below the handle: no direction to face.
+    let dir = tmp("telepresence-base");
+    let text = std::fs::read_to_string(super::util::repo().join("scenarios/robots/telepresence-tray.yaml"))
+        .unwrap()
+        .replace("base: [-1.0 m, 0, 0]", "base: [-0.25 m, 0, 0]");
+    let f = dir.join("below.yaml");
+    std::fs::write(&f, text).unwrap();
+    let r = dyad(&["run", f.to_str().unwrap()]);
+    assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
+    assert!(r.stderr.contains("put the base behind the grasp"), "{}", r.stderr);
+    assert!(r.stderr.contains("below.yaml"), "{}", r.stderr);
+}
+
+/// `mobile-2x7` has two end effectors: `show` and `fk` take one arm's chain (the base's
+/// three joints, then the arm's seven) by `--ee-link`.
+#[test]
+fn the_dual_arm_platform_is_shown_one_arm_at_a_time() {
+    let r = dyad(&["robot", "show", "mobile-2x7"]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("left_flange, right_flange") && r.stderr.contains("--ee-link"),
+        "{}",
+        r.stderr
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&dyad(&["robot", "show", "mobile-2x7", "--ee-link", "left_flange", "--json"]).stdout)
+            .unwrap();
+    assert_eq!(j["dof"], 10);
+    assert_eq!(j["joints"][0]["name"], "base_x");
+    // All joints at zero: the right mount (0.2, −0.22, 0.42) m, then the Panda's zero pose —
+    // x = a4 + a5 + a7 = 0.088 m, z = d1 + d3 + d5 − d_flange = 0.926 m, the flange turned
+    // half a turn about x (pointing down). (J4 = 0 is outside its range: a warning.)
+    let r = dyad(&[
+        "robot",
+        "fk",
+        "mobile-2x7",
+        "--ee-link",
+        "right_flange",
+        "--q",
+        "0,0,0,0,0,0,0,0,0,0",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: Vec<f64> = r.stdout.split_whitespace().map(|s| s.parse().unwrap()).collect();
+    let want = [0.288, -0.22, 1.346, 0.0, 1.0, 0.0, 0.0];
+    assert!(v.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12), "{v:?}");
+}

@@ -187,4 +187,8 @@ fn joint_signals_follow_the_robot() {
     assert!(parse_formula("always robot.clearance > 0 m", &ur5).is_ok());
     assert!(parse_formula("always robot.clearance > 0 s", &ur5).is_err());
     assert!(parse_formula("always robot.clearance > 0 m", &cartesian).is_err());
+    // A mobile base has a body but no joints.
+    let base = ScenarioVocabulary::for_controller("passive", &[], &[]).with_body(true);
+    assert!(parse_formula("always robot.clearance > 0.1 m", &base).is_ok());
+    assert!(base.signal("robot.joints.q.j1").is_none());
 }

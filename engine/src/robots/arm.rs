@@ -56,14 +56,14 @@ pub const LIMIT_GAIN: f64 = 2.0;
 pub const MIN_MASS: f64 = 1e-3;
 
 /// A movable joint's place in the multibody.
-struct Dof {
+pub(super) struct Dof {
     /// Index of the joint in the chain.
-    joint: usize,
-    lower: f64,
-    upper: f64,
-    velocity: f64,
-    effort: f64,
-    prismatic: bool,
+    pub(super) joint: usize,
+    pub(super) lower: f64,
+    pub(super) upper: f64,
+    pub(super) velocity: f64,
+    pub(super) effort: f64,
+    pub(super) prismatic: bool,
 }
 
 /// The state of every movable joint after a tick.
@@ -81,7 +81,7 @@ pub struct Joints {
 pub struct Arm {
     /// Collision shapes that `robot.clearance` measures: (body index, pose in the body,
     /// shape).
-    shapes: Vec<(usize, Pose, SharedShape)>,
+    shapes: Vec<(RigidBodyHandle, Pose, SharedShape)>,
     chain: Chain,
     dofs: Vec<Dof>,
     physics: PhysicsWorld,
@@ -89,6 +89,8 @@ pub struct Arm {
     bodies: Vec<RigidBodyHandle>,
     /// The multibody link of each chain joint's child.
     links: Vec<MultibodyJointHandle>,
+    /// Each link's body and the joints that move it (for [`composite_dynamics`]).
+    movers: Vec<(RigidBodyHandle, Vec<usize>)>,
     base: Pose,
     rot0: Quat,
     x_ref: V3,
@@ -100,7 +102,7 @@ pub struct Arm {
     margin: f64,
 }
 
-fn to_pose(i: &Isometry3<f64>) -> Pose {
+pub(super) fn to_pose(i: &Isometry3<f64>) -> Pose {
     let t = i.translation.vector;
     let q = i.rotation.into_inner();
     Pose::from_parts(V3::new(t.x, t.y, t.z), Quat::from_xyzw(q.i, q.j, q.k, q.w).normalize())
@@ -108,7 +110,7 @@ fn to_pose(i: &Isometry3<f64>) -> Pose {
 
 /// parry's shape for a URDF primitive (cylinders and capsules along parry's y; see
 /// [`z_axis_pose`]).
-fn parry_shape(g: &Geometry) -> SharedShape {
+pub(super) fn parry_shape(g: &Geometry) -> SharedShape {
     match *g {
         Geometry::Sphere(r) => SharedShape::ball(r),
         Geometry::Box([x, y, z]) => SharedShape::cuboid(0.5 * x, 0.5 * y, 0.5 * z),
@@ -119,7 +121,7 @@ fn parry_shape(g: &Geometry) -> SharedShape {
 
 /// URDF cylinders and capsules lie along their origin's z, parry's along y: a quarter turn
 /// about x takes y to z.
-fn z_axis_pose(g: &Geometry) -> Pose {
+pub(super) fn z_axis_pose(g: &Geometry) -> Pose {
     match g {
         Geometry::Cylinder(..) | Geometry::Capsule(..) => {
             Pose::from_rotation(Quat::from_rotation_x(std::f64::consts::FRAC_PI_2))
@@ -130,13 +132,13 @@ fn z_axis_pose(g: &Geometry) -> Pose {
 
 /// A rotation taking +x to `a` (rapier's revolute and prismatic joints move along their
 /// frame's x axis).
-fn x_to(a: V3) -> Quat {
+pub(super) fn x_to(a: V3) -> Quat {
     Quat::from_rotation_arc(V3::X, a.normalize())
 }
 
 /// Pose of every chain joint's frame (= its child link's frame) and the flange, in the base
 /// frame, at joint positions `q`.
-fn frames(chain: &Chain, q: &[f64]) -> Vec<Pose> {
+pub(super) fn frames(chain: &Chain, q: &[f64]) -> Vec<Pose> {
     let mut t = Pose::IDENTITY;
     let mut out = Vec::with_capacity(chain.joints.len());
     let mut k = 0;
@@ -161,7 +163,7 @@ fn frames(chain: &Chain, q: &[f64]) -> Vec<Pose> {
 
 /// The geometric Jacobian (6 × n: linear rows, then angular) of the end-effector link's
 /// origin, in the frame the `frames` are given in.
-fn jacobian(chain: &Chain, frames: &[Pose], dofs: &[Dof]) -> DMatrix<f64> {
+pub(super) fn jacobian(chain: &Chain, frames: &[Pose], dofs: &[Dof]) -> DMatrix<f64> {
     let p_e = frames.last().map_or(V3::ZERO, |f| f.translation);
     let mut jac = DMatrix::zeros(6, dofs.len());
     for (c, d) in dofs.iter().enumerate() {
@@ -182,7 +184,7 @@ fn jacobian(chain: &Chain, frames: &[Pose], dofs: &[Dof]) -> DMatrix<f64> {
 
 /// Damped least squares: q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ x (or its n × n form for n < 6 joints), λ
 /// from the manipulability.
-fn dls(jac: &DMatrix<f64>, x: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
+pub(super) fn dls(jac: &DMatrix<f64>, x: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
     let (rows, n) = jac.shape();
     let (l0, w0) = DAMPING;
     let damping = |w: f64| if w < w0 { l0 * l0 * (1.0 - w / w0).powi(2) } else { 0.0 };
@@ -206,10 +208,236 @@ fn dls(jac: &DMatrix<f64>, x: &DVector<f64>) -> (DVector<f64>, DMatrix<f64>) {
 }
 
 /// The orientation error e_R with R_target = exp(e_R) · R (axis × angle, world).
-fn rot_error(target: Quat, current: Quat) -> V3 {
+pub(super) fn rot_error(target: Quat, current: Quat) -> V3 {
     let d = (target * current.inverse()).normalize();
     let d = if d.w < 0.0 { -d } else { d };
     d.to_scaled_axis()
+}
+
+/// A link's rigid body with its URDF inertial (`movable`: on a movable joint, so given at
+/// least [`MIN_MASS`]).
+pub(super) fn link_body(b: RigidBodyBuilder, inertial: &super::urdf::Inertial, movable: bool) -> RigidBody {
+    let i = inertial.inertia;
+    let inertia = rapier3d_f64::math::Matrix::from_cols_array(&[
+        i[(0, 0)],
+        i[(1, 0)],
+        i[(2, 0)],
+        i[(0, 1)],
+        i[(1, 1)],
+        i[(2, 1)],
+        i[(0, 2)],
+        i[(1, 2)],
+        i[(2, 2)],
+    ]);
+    let light = movable && inertial.mass < MIN_MASS;
+    let mass = if light { MIN_MASS } else { inertial.mass };
+    let inertia = if light {
+        rapier3d_f64::math::Matrix::from_diagonal(V3::splat(1e-6))
+    } else {
+        inertia
+    };
+    let com = V3::new(inertial.com.x, inertial.com.y, inertial.com.z);
+    b.additional_mass_properties(MassProperties::with_inertia_matrix(com, mass, inertia))
+        .can_sleep(false)
+        .build()
+}
+
+/// Scales the joint velocities `qd` uniformly to the velocity limits and stops a joint that
+/// would pass a position limit within the tick at it; whether either bound.
+pub(super) fn within_joint_limits(dofs: &[Dof], q: &[f64], qd: &mut DVector<f64>, dt: f64) -> bool {
+    let mut limited = false;
+    let scale = dofs
+        .iter()
+        .zip(qd.iter())
+        .map(|(d, v)| v.abs() / d.velocity)
+        .fold(1.0, f64::max);
+    if scale > 1.0 {
+        *qd /= scale;
+        limited = true;
+    }
+    for (i, d) in dofs.iter().enumerate() {
+        let next = q[i] + qd[i] * dt;
+        if next > d.upper || next < d.lower {
+            qd[i] = ((next.clamp(d.lower, d.upper) - q[i]) / dt).clamp(-d.velocity, d.velocity);
+            limited = true;
+        }
+    }
+    limited
+}
+
+/// The motor torques `want` clamped at the rated ones; whether any was.
+pub(super) fn clamp_torques(dofs: &[Dof], want: &DVector<f64>) -> (Vec<f64>, bool) {
+    let saturated = dofs.iter().zip(want.iter()).any(|(d, w)| w.abs() > d.effort);
+    let tau = dofs
+        .iter()
+        .zip(want.iter())
+        .map(|(d, w)| w.clamp(-d.effort, d.effort))
+        .collect();
+    (tau, saturated)
+}
+
+/// Reads each movable joint's position and velocity off the multibody, `links` being the
+/// joints' multibody links in the robot's joint order.
+pub(super) fn read_joints(physics: &PhysicsWorld, links: &[MultibodyJointHandle], dofs: &[Dof], joints: &mut Joints) {
+    let Some((mb, _)) = links.first().and_then(|l| physics.multibody_joints.get(*l)) else {
+        return;
+    };
+    let v = mb.generalized_velocity();
+    for (i, (l, d)) in links.iter().zip(dofs).enumerate() {
+        let Some(link) = physics.multibody_joints.get(*l).and_then(|(_, id)| mb.link(id)) else {
+            continue;
+        };
+        let c = link.joint.coords();
+        // Revolute joints move about their frame's x axis (angular coordinate 3), prismatic
+        // ones along it (coordinate 0).
+        joints.q[i] = if d.prismatic { c[0] } else { c[3] };
+        joints.qd[i] = v.get(link.assembly_id()).copied().unwrap_or(0.0);
+    }
+}
+
+/// `robot.limits.margin`: the smallest distance of any joint to a position limit (as a
+/// fraction of half its range), its velocity limit or its torque limit.
+pub(super) fn limit_margin(dofs: &[Dof], joints: &Joints) -> f64 {
+    let mut m: f64 = 1.0;
+    for (i, d) in dofs.iter().enumerate() {
+        if d.upper.is_finite() && d.lower.is_finite() && d.upper > d.lower {
+            let half = 0.5 * (d.upper - d.lower);
+            let q = joints.q[i];
+            m = m.min((q - d.lower) / half).min((d.upper - q) / half);
+        }
+        m = m.min(1.0 - joints.qd[i].abs() / d.velocity);
+        m = m.min(1.0 - joints.tau[i].abs() / d.effort);
+    }
+    m.max(0.0)
+}
+
+/// `robot.clearance` of `shapes` (a body, the shape's pose in it, the shape), distal ones
+/// last: they are measured first, since they work nearest the task and the bound they set
+/// lets the proximal ones stop at a box test.
+pub(super) fn shapes_clearance(
+    physics: &PhysicsWorld,
+    shapes: &[(RigidBodyHandle, Pose, SharedShape)],
+    to_obstacles: &dyn Fn(&dyn rapier3d_f64::parry::shape::Shape, &Pose, f64) -> f64,
+) -> f64 {
+    shapes.iter().rev().fold(f64::INFINITY, |best, (body, local, shape)| {
+        to_obstacles(shape.as_ref(), &(*physics.bodies[*body].position() * *local), best)
+    })
+}
+
+/// Gives every body the mass it was built with now: rapier folds a builder's
+/// `additional_mass_properties` in at the first step, so until then `mass()` is 0 and the
+/// first tick's motors would hold nothing against gravity.
+pub(super) fn with_masses(physics: &mut PhysicsWorld) {
+    let PhysicsWorld { bodies, colliders, .. } = physics;
+    for (_, b) in bodies.iter_mut() {
+        b.recompute_mass_properties_from_colliders(colliders);
+    }
+}
+
+/// The multibody joint of a chain joint: its origin, motion about or along its axis
+/// (rapier's move about or along x: `x_to` turns x onto the axis), its limits.
+pub(super) fn chain_joint(j: &super::urdf::Joint) -> GenericJoint {
+    let axis = V3::new(j.axis.x, j.axis.y, j.axis.z);
+    let s = Pose::from_rotation(x_to(axis));
+    let origin = to_pose(&j.origin);
+    match j.kind {
+        JointKind::Fixed => GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
+            .local_frame1(origin)
+            .local_frame2(Pose::IDENTITY),
+        JointKind::Revolute | JointKind::Continuous => {
+            let b = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                .local_frame1(origin * s)
+                .local_frame2(s);
+            if j.kind == JointKind::Revolute {
+                b.limits(JointAxis::AngX, [j.lower, j.upper])
+            } else {
+                b
+            }
+        }
+        JointKind::Prismatic => GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
+            .local_frame1(origin * s)
+            .local_frame2(s)
+            .limits(JointAxis::LinX, [j.lower, j.upper]),
+    }
+    .contacts_enabled(false)
+    .build()
+}
+
+/// Each movable joint's axis and a point on it (world), and whether it slides: what the
+/// Jacobian columns and the generalised forces are made of.
+pub(super) fn joint_axes(chain: &Chain, dofs: &[Dof], frames: &[Pose]) -> Vec<(V3, V3, bool)> {
+    dofs.iter()
+        .map(|d| {
+            let j = &chain.joints[d.joint];
+            let f = frames[d.joint];
+            (
+                f.rotation * V3::new(j.axis.x, j.axis.y, j.axis.z),
+                f.translation,
+                d.prismatic,
+            )
+        })
+        .collect()
+}
+
+/// The joint-space mass matrix M(q) of a tree of links and the torques that hold it against
+/// gravity, by composite bodies: M_ij = Σ_k m_k J_v,kᵢ·J_v,kⱼ + J_ω,kᵢ·I_k J_ω,kⱼ, where
+/// `movers` lists each link's body with the joints (indices into `axes`) that move it — all
+/// of them for the links of a chain past the last joint, the base's only for a base carrying
+/// two arms.
+pub(super) fn composite_dynamics(
+    physics: &PhysicsWorld,
+    movers: &[(RigidBodyHandle, Vec<usize>)],
+    axes: &[(V3, V3, bool)],
+) -> (DMatrix<f64>, DVector<f64>) {
+    let n = axes.len();
+    let g = physics.gravity;
+    let mut mass = DMatrix::zeros(n, n);
+    let mut bias = DVector::zeros(n);
+    let mut jv = vec![V3::ZERO; n];
+    let mut jw = vec![V3::ZERO; n];
+    for (h, moved) in movers {
+        let b = &physics.bodies[*h];
+        let (m, c) = (b.mass(), b.center_of_mass());
+        let local = b.mass_properties().local_mprops;
+        let rot = b.position().rotation * local.principal_inertia_local_frame;
+        let pi = local.principal_inertia();
+        let inertia = |w: V3| {
+            let l = rot.inverse() * w;
+            rot * V3::new(l.x * pi.x, l.y * pi.y, l.z * pi.z)
+        };
+        for &i in moved {
+            let (a, p, prismatic) = axes[i];
+            (jv[i], jw[i]) = if prismatic { (a, V3::ZERO) } else { (a.cross(c - p), a) };
+        }
+        for &i in moved {
+            bias[i] -= jv[i].dot(g * m);
+            let iw = inertia(jw[i]);
+            for &j in moved {
+                mass[(i, j)] += m * jv[i].dot(jv[j]) + jw[j].dot(iw);
+            }
+        }
+    }
+    (mass, bias)
+}
+
+/// Subtracts the generalised forces of a wrench (`force` at `at`, `torque`) on the link the
+/// joints `moving` carry, so that the motors hold it.
+pub(super) fn add_load(
+    bias: &mut DVector<f64>,
+    axes: &[(V3, V3, bool)],
+    moving: impl IntoIterator<Item = usize>,
+    force: V3,
+    torque: V3,
+    at: V3,
+) {
+    for i in moving {
+        let (a, p, prismatic) = axes[i];
+        bias[i] -= if prismatic {
+            a.dot(force)
+        } else {
+            a.dot((at - p).cross(force) + torque)
+        };
+    }
 }
 
 /// Why an arm cannot be set up.
@@ -250,68 +478,25 @@ impl Arm {
         // One solver substep: the arm world has no contacts, only joint limits, and the
         // multibody's mass matrix is rebuilt every substep (most of a tick's cost).
         physics.integration_parameters.num_solver_iterations = 1;
-        let body = |b: RigidBodyBuilder, inertial: &super::urdf::Inertial, movable: bool| {
-            let i = inertial.inertia;
-            let inertia = rapier3d_f64::math::Matrix::from_cols_array(&[
-                i[(0, 0)],
-                i[(1, 0)],
-                i[(2, 0)],
-                i[(0, 1)],
-                i[(1, 1)],
-                i[(2, 1)],
-                i[(0, 2)],
-                i[(1, 2)],
-                i[(2, 2)],
-            ]);
-            let light = movable && inertial.mass < MIN_MASS;
-            let mass = if light { MIN_MASS } else { inertial.mass };
-            let inertia = if light {
-                rapier3d_f64::math::Matrix::from_diagonal(V3::splat(1e-6))
-            } else {
-                inertia
-            };
-            let com = V3::new(inertial.com.x, inertial.com.y, inertial.com.z);
-            b.additional_mass_properties(MassProperties::with_inertia_matrix(com, mass, inertia))
-                .can_sleep(false)
-                .build()
-        };
         let world0 = frames(&chain, &vec![0.0; dofs.len()]);
-        let root = physics.insert_body(body(RigidBodyBuilder::fixed().pose(base), &chain.inertials[0], false));
+        let root = physics.insert_body(link_body(
+            RigidBodyBuilder::fixed().pose(base),
+            &chain.inertials[0],
+            false,
+        ));
         let mut bodies = vec![root];
         let mut links = Vec::new();
         for (i, j) in chain.joints.iter().enumerate() {
-            let h = physics.insert_body(body(
+            let h = physics.insert_body(link_body(
                 RigidBodyBuilder::dynamic().pose(base * world0[i]),
                 &chain.inertials[i + 1],
                 j.kind != JointKind::Fixed,
             ));
-            let axis = V3::new(j.axis.x, j.axis.y, j.axis.z);
-            let s = Pose::from_rotation(x_to(axis));
-            let origin = to_pose(&j.origin);
-            let joint = match j.kind {
-                JointKind::Fixed => GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
-                    .local_frame1(origin)
-                    .local_frame2(Pose::IDENTITY),
-                JointKind::Revolute | JointKind::Continuous => {
-                    let b = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
-                        .local_frame1(origin * s)
-                        .local_frame2(s);
-                    if j.kind == JointKind::Revolute {
-                        b.limits(JointAxis::AngX, [j.lower, j.upper])
-                    } else {
-                        b
-                    }
-                }
-                JointKind::Prismatic => GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
-                    .local_frame1(origin * s)
-                    .local_frame2(s)
-                    .limits(JointAxis::LinX, [j.lower, j.upper]),
-            }
-            .contacts_enabled(false);
+            let joint = chain_joint(j);
             let parent = bodies[i];
             let link = physics
                 .multibody_joints
-                .insert(parent, h, joint.build(), true)
+                .insert(parent, h, joint, true)
                 .ok_or_else(|| ArmError(format!("joint `{}` closes a loop", j.name)))?;
             bodies.push(h);
             links.push(link);
@@ -323,13 +508,25 @@ impl Arm {
         for (k, list) in chain.collisions.iter().enumerate().filter(|(k, _)| *k > mounted) {
             for c in list {
                 shapes.push((
-                    k,
+                    bodies[k],
                     to_pose(&c.origin) * z_axis_pose(&c.geometry),
                     parry_shape(&c.geometry),
                 ));
             }
         }
+        let movers = (0..chain.joints.len())
+            .map(|k| {
+                let moved = dofs
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, d)| d.joint <= k)
+                    .map(|(i, _)| i)
+                    .collect();
+                (bodies[k + 1], moved)
+            })
+            .collect();
         let mut arm = Arm {
+            movers,
             shapes,
             rot0: Quat::IDENTITY,
             x_ref: V3::ZERO,
@@ -350,13 +547,14 @@ impl Arm {
             links,
             base,
         };
+        with_masses(&mut arm.physics);
         arm.set_configuration(&q0);
         let flange = arm.flange();
         arm.rot0 = flange.rotation;
         arm.x_ref = flange.translation;
         arm.rot_ref = flange.rotation;
         arm.read_joints();
-        arm.margin = arm.limit_margin();
+        arm.margin = limit_margin(&arm.dofs, &arm.joints);
         Ok(arm)
     }
 
@@ -385,96 +583,16 @@ impl Arm {
     }
 
     fn read_joints(&mut self) {
-        let Some(first) = self.links.first() else {
-            return;
-        };
-        let Some((mb, _)) = self.physics.multibody_joints.get(*first) else {
-            return;
-        };
-        let v = mb.generalized_velocity();
-        for (i, d) in self.dofs.iter().enumerate() {
-            let link = mb.link(d.joint + 1).map(|l| l.joint.coords());
-            // Revolute joints move about their frame's x axis (angular coordinate 3),
-            // prismatic ones along it (coordinate 0).
-            self.joints.q[i] = link.map_or(0.0, |c| if d.prismatic { c[0] } else { c[3] });
-            // One generalised velocity per movable joint, root to tip.
-            self.joints.qd[i] = v.get(i).copied().unwrap_or(0.0);
-        }
+        let links: Vec<MultibodyJointHandle> = self.dofs.iter().map(|d| self.links[d.joint]).collect();
+        read_joints(&self.physics, &links, &self.dofs, &mut self.joints);
     }
 
-    fn limit_margin(&self) -> f64 {
-        let mut m: f64 = 1.0;
-        for (i, d) in self.dofs.iter().enumerate() {
-            if d.upper.is_finite() && d.lower.is_finite() && d.upper > d.lower {
-                let half = 0.5 * (d.upper - d.lower);
-                let q = self.joints.q[i];
-                m = m.min((q - d.lower) / half).min((d.upper - q) / half);
-            }
-            m = m.min(1.0 - self.joints.qd[i].abs() / d.velocity);
-            m = m.min(1.0 - self.joints.tau[i].abs() / d.effort);
-        }
-        m.max(0.0)
-    }
-
-    /// The joint-space mass matrix M(q) (composite bodies: M_ij = Σ_k m_k J_v,kᵢ·J_v,kⱼ +
-    /// J_ωᵢ·I_k J_ωⱼ over the links k beyond both joints) and the torques that hold gravity
-    /// and the load `force`/`torque` at `at` (minus their generalised forces).
+    /// The joint-space mass matrix M(q) and the torques that hold gravity and the load
+    /// `force`/`torque` at `at` (see [`composite_dynamics`]).
     fn dynamics(&self, frames: &[Pose], force: V3, torque: V3, at: V3) -> (DMatrix<f64>, DVector<f64>) {
-        let n = self.dofs.len();
-        let g = self.physics.gravity;
-        let axes: Vec<(V3, V3)> = self
-            .dofs
-            .iter()
-            .map(|d| {
-                let j = &self.chain.joints[d.joint];
-                let f = frames[d.joint];
-                (f.rotation * V3::new(j.axis.x, j.axis.y, j.axis.z), f.translation)
-            })
-            .collect();
-        let mut mass = DMatrix::zeros(n, n);
-        let mut bias = DVector::zeros(n);
-        let mut jv = vec![V3::ZERO; n];
-        let mut jw = vec![V3::ZERO; n];
-        for k in 0..self.chain.joints.len() {
-            let b = &self.physics.bodies[self.bodies[k + 1]];
-            let (m, c) = (b.mass(), b.center_of_mass());
-            let local = b.mass_properties().local_mprops;
-            let rot = b.position().rotation * local.principal_inertia_local_frame;
-            let pi = local.principal_inertia();
-            let inertia = |w: V3| {
-                let l = rot.inverse() * w;
-                rot * V3::new(l.x * pi.x, l.y * pi.y, l.z * pi.z)
-            };
-            // Columns of the joints before link k (those that move it).
-            let mut moved = 0;
-            for (i, d) in self.dofs.iter().enumerate() {
-                if d.joint > k {
-                    break;
-                }
-                let (a, p) = axes[i];
-                (jv[i], jw[i]) = if d.prismatic {
-                    (a, V3::ZERO)
-                } else {
-                    (a.cross(c - p), a)
-                };
-                moved = i + 1;
-            }
-            for i in 0..moved {
-                bias[i] -= jv[i].dot(g * m);
-                let iw = inertia(jw[i]);
-                for j in 0..moved {
-                    mass[(i, j)] += m * jv[i].dot(jv[j]) + jw[j].dot(iw);
-                }
-            }
-        }
-        for (i, d) in self.dofs.iter().enumerate() {
-            let (a, p) = axes[i];
-            bias[i] -= if d.prismatic {
-                a.dot(force)
-            } else {
-                a.dot((at - p).cross(force) + torque)
-            };
-        }
+        let axes = joint_axes(&self.chain, &self.dofs, frames);
+        let (mass, mut bias) = composite_dynamics(&self.physics, &self.movers, &axes);
+        add_load(&mut bias, &axes, 0..self.dofs.len(), force, torque, at);
         (mass, bias)
     }
 
@@ -489,7 +607,7 @@ impl Arm {
 
 /// Joint positions that put the end-effector link at `target` (base frame) with `home`'s
 /// orientation, by damped least squares from `home`.
-fn solve_ik(chain: &Chain, dofs: &[Dof], home: &[f64], target: V3) -> Result<Vec<f64>, ArmError> {
+pub(super) fn solve_ik(chain: &Chain, dofs: &[Dof], home: &[f64], target: V3) -> Result<Vec<f64>, ArmError> {
     let f0 = frames(chain, home);
     let Some(start) = f0.last().copied() else {
         return Err(ArmError(format!("{} has no joints", chain.name)));
@@ -566,24 +684,7 @@ impl Robot for Arm {
             let null = DMatrix::identity(n, n) - &pinv * &jac;
             qd += null * grad * LIMIT_GAIN;
         }
-        let mut limited = false;
-        let scale = self
-            .dofs
-            .iter()
-            .zip(qd.iter())
-            .map(|(d, v)| v.abs() / d.velocity)
-            .fold(1.0, f64::max);
-        if scale > 1.0 {
-            qd /= scale;
-            limited = true;
-        }
-        for (i, d) in self.dofs.iter().enumerate() {
-            let next = self.joints.q[i] + qd[i] * dt;
-            if next > d.upper || next < d.lower {
-                qd[i] = ((next.clamp(d.lower, d.upper) - self.joints.q[i]) / dt).clamp(-d.velocity, d.velocity);
-                limited = true;
-            }
-        }
+        let mut limited = within_joint_limits(&self.dofs, &self.joints.q, &mut qd, dt);
         // (3) Motors: feedforward for gravity and the grasp's load, velocity loop through the
         // joint-space mass matrix, clamp.
         let (f_load, t_load) = self.load;
@@ -591,13 +692,8 @@ impl Robot for Arm {
         let (mass, bias) = self.dynamics(&frames, f_load, t_load, p_flange);
         let err = DVector::from_iterator(n, (0..n).map(|i| (qd[i] - self.joints.qd[i]) / VELOCITY_TIME));
         let want = mass * err + bias;
-        let mut tau = vec![0.0; n];
-        for (i, d) in self.dofs.iter().enumerate() {
-            if want[i].abs() > d.effort {
-                limited = true;
-            }
-            tau[i] = want[i].clamp(-d.effort, d.effort);
-        }
+        let (tau, saturated) = clamp_torques(&self.dofs, &want);
+        limited |= saturated;
         // Apply: the joint torques as pairs on child and parent, the load on the flange.
         for b in &self.bodies {
             let rb = &mut self.physics.bodies[*b];
@@ -624,7 +720,7 @@ impl Robot for Arm {
         self.joints.tau = tau;
         self.read_joints();
         self.limited = limited;
-        self.margin = self.limit_margin();
+        self.margin = limit_margin(&self.dofs, &self.joints);
     }
 
     fn wrist(&self) -> (Quat, V3) {
@@ -661,17 +757,6 @@ impl Robot for Arm {
     }
 
     fn clearance(&self, to_obstacles: &dyn Fn(&dyn rapier3d_f64::parry::shape::Shape, &Pose, f64) -> f64) -> f64 {
-        // Distal links first: they work nearest the task, so the bound they set lets the
-        // proximal ones stop at a box test.
-        self.shapes
-            .iter()
-            .rev()
-            .fold(f64::INFINITY, |best, (body, local, shape)| {
-                to_obstacles(
-                    shape.as_ref(),
-                    &(*self.physics.bodies[self.bodies[*body]].position() * *local),
-                    best,
-                )
-            })
+        shapes_clearance(&self.physics, &self.shapes, to_obstacles)
     }
 }

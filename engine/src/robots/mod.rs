@@ -6,10 +6,14 @@
 
 pub mod arm;
 mod cartesian;
+pub mod diffdrive;
+pub mod dual;
 pub mod urdf;
 
 pub use arm::Arm;
 pub use cartesian::Cartesian;
+pub use diffdrive::DiffDrive;
+pub use dual::DualArm;
 
 use crate::math::{Pose, Quat, V3};
 use rapier3d_f64::parry::shape::Shape;

@@ -12,6 +12,7 @@ use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
 /// The built-in models: name and URDF text.
 pub const BUILTIN: &[(&str, &str)] = &[
+    ("mobile-2x7", include_str!("../../robots/mobile-2x7.urdf")),
     ("panda", include_str!("../../robots/panda.urdf")),
     ("thrusttube-2dof", include_str!("../../robots/thrusttube-2dof.urdf")),
     ("ur5", include_str!("../../robots/ur5.urdf")),
@@ -238,11 +239,12 @@ impl Chain {
     }
 
     /// The chain of a scenario's articulated robot: a built-in model, or the user's URDF
-    /// text as the instance carries it. `None` for `cartesian`.
+    /// text as the instance carries it. `None` for the models without joints (`cartesian`,
+    /// `telepresence`).
     pub fn for_model(model: &dyad_dsl::model::RobotModel) -> Option<Result<Chain, String>> {
         use dyad_dsl::model::RobotModel;
         match model {
-            RobotModel::Cartesian => None,
+            RobotModel::Cartesian | RobotModel::Telepresence => None,
             RobotModel::Arm(name) => {
                 Some(Chain::builtin(name).unwrap_or_else(|| Err(format!("no built-in robot `{name}`"))))
             }

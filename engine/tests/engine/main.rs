@@ -3,6 +3,7 @@
 
 mod arm;
 mod determinism;
+mod dual;
 mod physics;
 mod record;
 mod resolver;

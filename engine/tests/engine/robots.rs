@@ -167,6 +167,41 @@ fn limits_and_masses_are_the_cited_ones() {
     assert_eq!(masses("thrusttube-2dof"), [20.0, 8.0, 2.0]);
 }
 
+/// The two chains of `mobile-2x7` (world anchor to each flange): the base's x, y and yaw,
+/// the arm's mount on the chassis, then the Panda's modified DH product.
+#[test]
+fn mobile_2x7_is_two_pandas_on_an_omnidirectional_base() {
+    let text = dyad_engine::robots::urdf::BUILTIN
+        .iter()
+        .find(|(n, _)| *n == "mobile-2x7")
+        .unwrap()
+        .1;
+    let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
+    let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
+    let alpha = [0.0, -PI / 2.0, PI / 2.0, PI / 2.0, -PI / 2.0, PI / 2.0, PI / 2.0];
+    for (flange, y) in [("left_flange", 0.22), ("right_flange", -0.22)] {
+        let chain = Chain::from_urdf(text, Some(flange)).unwrap();
+        assert_eq!(chain.dof(), 10);
+        check(&chain, &|q| {
+            Matrix4::new_translation(&Vector3::new(q[0], q[1], 0.0))
+                * rz(q[2])
+                * Matrix4::new_translation(&Vector3::new(0.2, y, 0.42))
+                * mdh(&a, &d, &alpha, &q[3..], 0.107)
+        });
+        let lim: Vec<(f64, f64, f64, f64)> = chain
+            .movable()
+            .map(|j| (j.lower, j.upper, j.velocity, j.effort))
+            .collect();
+        assert_eq!(lim[0], (-10.0, 10.0, 1.0, 1000.0));
+        assert_eq!((lim[2].2, lim[2].3), (1.0, 500.0));
+        assert_eq!(lim[3 + 3], (-3.0718, -0.0698, 2.175, 87.0));
+    }
+    let left = Chain::from_urdf(text, Some("left_flange")).unwrap();
+    let mass = |n: &str| left.masses.iter().find(|(l, _)| l == n).unwrap().1;
+    assert_eq!(mass("chassis"), 120.0);
+    assert_eq!(mass("right_link4"), 3.588);
+}
+
 /// The planar device's handle is where its two axes put it, in the base's plane, unturned.
 #[test]
 fn the_planar_device_s_handle_is_its_axes_positions() {
@@ -212,16 +247,25 @@ fn bad_descriptions_are_refused_with_the_reason() {
 fn the_dsl_knows_each_arm_s_joints() {
     use dyad_dsl::model::JointMotion;
     use dyad_engine::robots::urdf::JointKind;
+    let motion = |j: &dyad_engine::robots::urdf::Joint| match j.kind {
+        JointKind::Prismatic => JointMotion::Prismatic,
+        _ => JointMotion::Revolute,
+    };
     for (name, joints) in dyad_dsl::model::ARM_JOINTS {
-        let kinds: Vec<JointMotion> = Chain::builtin(name)
-            .unwrap()
-            .unwrap()
-            .movable()
-            .map(|j| match j.kind {
-                JointKind::Prismatic => JointMotion::Prismatic,
-                _ => JointMotion::Revolute,
-            })
-            .collect();
+        let kinds: Vec<JointMotion> = if *name == dyad_engine::robots::dual::MODEL {
+            // The base's three, then each arm's own seven, left first.
+            let text = dyad_engine::robots::urdf::BUILTIN
+                .iter()
+                .find(|(n, _)| n == name)
+                .unwrap()
+                .1;
+            let [l, r] = dyad_engine::robots::dual::HANDS.map(|h| Chain::from_urdf(text, Some(h)).unwrap());
+            let mut k: Vec<JointMotion> = l.movable().map(motion).collect();
+            k.extend(r.movable().skip(3).map(motion));
+            k
+        } else {
+            Chain::builtin(name).unwrap().unwrap().movable().map(motion).collect()
+        };
         assert_eq!(kinds, *joints, "{name}");
     }
     for (name, _) in dyad_engine::robots::urdf::BUILTIN {
