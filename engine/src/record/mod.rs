@@ -275,10 +275,7 @@ impl<W: Write + Seek> Recorder<W> {
                 data: std::borrow::Cow::Borrowed(u.text.as_bytes()),
             })?;
         }
-        let names: Vec<String> = crate::robots::urdf::Chain::for_model(&inst.robot.model)
-            .and_then(Result::ok)
-            .map(|c| c.movable().map(|j| j.name.clone()).collect())
-            .unwrap_or_default();
+        let names: Vec<String> = crate::robots::joint_names(&inst.robot.model);
         let joints = match (
             layout.get("robot.joints.q.j1"),
             layout.get("robot.joints.qd.j1"),

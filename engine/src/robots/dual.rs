@@ -34,7 +34,10 @@
 //! coupling's explicit rotational damping drove the light wrist unstable within 10 ms.
 //! The hands' internal force (the two arms squeezing or pulling the bar) is not regulated:
 //! both hands track consistent references, and what tracking error remains is carried by
-//! the loop joint. `robot.limits.margin` and `robot.joints.*` cover all 17 joints (base x,
+//! the loop joint. The F/T reading (`robot.wrench`) is the grasp coupling's wrench at the
+//! bar's midpoint, both hands together: S0's two JR3 sensors would each read their hand's
+//! share plus their gripper's weight and inertia (not modelled: no per-hand signal).
+//! `robot.limits.margin` and `robot.joints.*` cover all 17 joints (base x,
 //! y, yaw, left J1–J7, right J1–J7); `robot.clearance` measures the chassis and each arm's
 //! links beyond its first joint.
 
@@ -81,6 +84,26 @@ pub const BASE_WEIGHTS: [f64; 3] = [1.0, 1.0, 25.0];
 
 /// Gain of the posture gradient in the null space of the two hands' task (1/s).
 pub const POSTURE_GAIN: f64 = 2.0;
+
+/// The 17 joints' names in the robot's order: the base's, the left arm's, the right arm's.
+pub fn joint_names() -> Vec<String> {
+    let Some((_, text)) = super::urdf::BUILTIN.iter().find(|(n, _)| *n == MODEL) else {
+        return Vec::new();
+    };
+    let chains = HANDS.map(|h| Chain::from_urdf(text, Some(h)));
+    let [Ok(left), Ok(right)] = chains else {
+        return Vec::new();
+    };
+    let mut names: Vec<String> = left.movable().map(|j| j.name.clone()).collect();
+    names.extend(
+        right
+            .movable()
+            .map(|j| j.name.clone())
+            .filter(|n| !names.contains(n))
+            .collect::<Vec<_>>(),
+    );
+    names
+}
 
 /// Why the dual-arm robot cannot be set up.
 #[derive(Debug, PartialEq)]

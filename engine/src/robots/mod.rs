@@ -18,6 +18,20 @@ pub use dual::DualArm;
 use crate::math::{Pose, Quat, V3};
 use rapier3d_f64::parry::shape::Shape;
 
+/// The names of a model's movable joints in the order of `robot.joints.*.jK` (empty for a
+/// model without joints or one whose description does not load).
+pub fn joint_names(model: &dyad_dsl::model::RobotModel) -> Vec<String> {
+    if let dyad_dsl::model::RobotModel::Arm(name) = model
+        && *name == dual::MODEL
+    {
+        return dual::joint_names();
+    }
+    urdf::Chain::for_model(model)
+        .and_then(Result::ok)
+        .map(|c| c.movable().map(|j| j.name.clone()).collect())
+        .unwrap_or_default()
+}
+
 /// A robot as the simulation loop sees it.
 pub trait Robot {
     /// Gripper position (m) and velocity (m/s), world frame.

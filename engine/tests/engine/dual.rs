@@ -106,3 +106,13 @@ fn the_base_takes_up_a_long_motion() {
     let [l, rr] = hands(&r);
     assert!(((l + rr) * 0.5 - p).length() < 1e-3);
 }
+
+/// The names `/robot/joint_states` carries: the base's three, then each arm's seven.
+#[test]
+fn joints_are_named_base_then_left_then_right() {
+    let names = dyad_engine::robots::joint_names(&dyad_dsl::model::RobotModel::Arm(MODEL));
+    assert_eq!(names.len(), 17);
+    assert_eq!(&names[..4], ["base_x", "base_y", "base_yaw", "left_joint1"]);
+    assert_eq!(names[10], "right_joint1");
+    assert_eq!(names[16], "right_joint7");
+}
