@@ -69,7 +69,7 @@ fn bad_models_and_positions_exit_2_with_the_fix() {
     assert_eq!(r.code, 2);
     assert!(
         r.stderr
-            .contains("built-in models are panda, thrusttube-2dof, ur5, ur5e, wam"),
+            .contains("built-in models are mobile-2x7, panda, thrusttube-2dof, ur5, ur5e, wam, telepresence"),
         "{}",
         r.stderr
     );
