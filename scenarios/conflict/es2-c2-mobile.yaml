@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../../dyad.schema.json
 # expect: outcome=violated parks-at-E=violated conflict-latency=violated
-# why: as on the UR5 and the Cartesian robot: the fixed-target APF keeps pulling toward B with 10 N and never yields, so the human, a spring toward its reference, stops short of E by F_ATT/K (about 3.6 cm at the nominal 275 N/m). The platform's base carries the motion: it follows the box 0.36 m sideways while the arms hold their posture (joint margin ≥ 0.38).
+# why: as on the UR5 and the Cartesian robot: the fixed-target APF keeps pulling toward B with 10 N and never yields, so the human, a spring toward its reference, stops short of E by F_ATT/K (about 3.6 cm at the nominal 275 N/m). The platform's base carries the motion: it follows the box 0.36 m sideways while the arms hold their posture (joint margin ≥ 0.43).
 # The same as es2-c2.yaml with the robot S0's mobile manipulator (`mobile-2x7`: an omnidirectional
 # base and two 7-DoF arms holding the box together through a grasp bar), its base 0.65 m behind and
 # 0.5 m below the task's origin (the table is the floor's furniture, the chassis stands beside it).

@@ -56,6 +56,7 @@ pub const LIMIT_GAIN: f64 = 2.0;
 pub const MIN_MASS: f64 = 1e-3;
 
 /// A movable joint's place in the multibody.
+#[derive(Clone, Copy, Debug)]
 pub(super) struct Dof {
     /// Index of the joint in the chain.
     pub(super) joint: usize,
@@ -440,6 +441,25 @@ pub(super) fn add_load(
     }
 }
 
+/// The chain's movable joints in order, with their limits (a velocity or effort of 0 in the
+/// URDF means none).
+pub(super) fn movable_dofs(chain: &Chain) -> Vec<Dof> {
+    chain
+        .joints
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| j.kind != JointKind::Fixed)
+        .map(|(i, j)| Dof {
+            joint: i,
+            lower: j.lower,
+            upper: j.upper,
+            velocity: if j.velocity > 0.0 { j.velocity } else { f64::INFINITY },
+            effort: if j.effort > 0.0 { j.effort } else { f64::INFINITY },
+            prismatic: j.kind == JointKind::Prismatic,
+        })
+        .collect()
+}
+
 /// Why an arm cannot be set up.
 #[derive(Debug, PartialEq)]
 pub struct ArmError(pub String);
@@ -448,20 +468,7 @@ impl Arm {
     /// The arm `chain` with its base at `base` (world), its flange brought to `ee` by inverse
     /// kinematics from `home`, holding `home`'s flange orientation.
     pub fn new(chain: Chain, base: Pose, home: &[f64], ee: V3, gravity: V3, dt: f64) -> Result<Arm, ArmError> {
-        let dofs: Vec<Dof> = chain
-            .joints
-            .iter()
-            .enumerate()
-            .filter(|(_, j)| j.kind != JointKind::Fixed)
-            .map(|(i, j)| Dof {
-                joint: i,
-                lower: j.lower,
-                upper: j.upper,
-                velocity: if j.velocity > 0.0 { j.velocity } else { f64::INFINITY },
-                effort: if j.effort > 0.0 { j.effort } else { f64::INFINITY },
-                prismatic: j.kind == JointKind::Prismatic,
-            })
-            .collect();
+        let dofs = movable_dofs(&chain);
         if home.len() != dofs.len() {
             return Err(ArmError(format!(
                 "{} has {} joints but its home configuration has {}",

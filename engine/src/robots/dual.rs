@@ -44,8 +44,8 @@
 use super::Robot;
 use super::arm::{
     Dof, Joints, MAX_LAG, ORIENTATION_GAIN, POSITION_GAIN, VELOCITY_TIME, add_load, chain_joint, clamp_torques,
-    composite_dynamics, dls, frames, jacobian, joint_axes, limit_margin, link_body, parry_shape, read_joints,
-    rot_error, shapes_clearance, solve_ik, to_pose, within_joint_limits, z_axis_pose,
+    composite_dynamics, dls, frames, jacobian, joint_axes, limit_margin, link_body, movable_dofs, parry_shape,
+    read_joints, rot_error, shapes_clearance, solve_ik, to_pose, within_joint_limits, z_axis_pose,
 };
 use super::urdf::{Chain, JointKind};
 use crate::math::{Pose, Quat, V3};
@@ -151,23 +151,6 @@ pub struct DualArm {
     margin: f64,
 }
 
-fn movable(chain: &Chain) -> Vec<Dof> {
-    chain
-        .joints
-        .iter()
-        .enumerate()
-        .filter(|(_, j)| j.kind != JointKind::Fixed)
-        .map(|(i, j)| Dof {
-            joint: i,
-            lower: j.lower,
-            upper: j.upper,
-            velocity: if j.velocity > 0.0 { j.velocity } else { f64::INFINITY },
-            effort: if j.effort > 0.0 { j.effort } else { f64::INFINITY },
-            prismatic: j.kind == JointKind::Prismatic,
-        })
-        .collect()
-}
-
 impl DualArm {
     /// The robot from its URDF text, its world anchor at `base`, the bar's midpoint
     /// brought to `grasp` with both hands level across it (the arms' spacing apart, along
@@ -185,7 +168,7 @@ impl DualArm {
             .zip(&chains[1].joints)
             .take_while(|(a, b)| a.name == b.name)
             .count();
-        let [ldofs, rdofs] = [movable(&chains[0]), movable(&chains[1])];
+        let [ldofs, rdofs] = [movable_dofs(&chains[0]), movable_dofs(&chains[1])];
         let nbase = ldofs.iter().filter(|d| d.joint < shared).count();
         let lmap: Vec<usize> = (0..ldofs.len()).collect();
         let rmap: Vec<usize> = (0..rdofs.len())
@@ -204,7 +187,7 @@ impl DualArm {
         // Initial configuration: each arm by itself, the base held at its home.
         let mut q0 = HOME.to_vec();
         let mount_gap = {
-            let f = [&chains[0], &chains[1]].map(|c| frames(c, &vec![0.0; movable(c).len()])[shared].translation);
+            let f = [&chains[0], &chains[1]].map(|c| frames(c, &vec![0.0; movable_dofs(c).len()])[shared].translation);
             (f[0] - f[1]).length()
         };
         for (s, (chain, (cdofs, map))) in chains.iter().zip([(&ldofs, &lmap), (&rdofs, &rmap)]).enumerate() {
@@ -220,7 +203,7 @@ impl DualArm {
                             ..*d
                         }
                     } else {
-                        Dof { ..*d }
+                        *d
                     }
                 })
                 .collect();
@@ -239,7 +222,7 @@ impl DualArm {
         physics.integration_parameters.length_unit = 0.1;
         // One solver iteration, as the single arm's world: the loop joint is the only
         // constraint besides joint limits, and it carries only the hands' tracking error.
-        physics.integration_parameters.num_solver_iterations = 2;
+        physics.integration_parameters.num_solver_iterations = 1;
         let root = physics.insert_body(link_body(
             RigidBodyBuilder::fixed().pose(base),
             &chains[0].inertials[0],
@@ -249,7 +232,7 @@ impl DualArm {
         let mut bodies: [Vec<RigidBodyHandle>; 2] = [vec![root], vec![root]];
         for s in 0..2 {
             let chain = &chains[s];
-            let zero = frames(chain, &vec![0.0; movable(chain).len()]);
+            let zero = frames(chain, &vec![0.0; movable_dofs(chain).len()]);
             let (cdofs, map) = if s == 0 { (&ldofs, &lmap) } else { (&rdofs, &rmap) };
             for (i, j) in chain.joints.iter().enumerate() {
                 if s == 1 && i < shared {
@@ -323,7 +306,7 @@ impl DualArm {
             let (cdofs, map) = if s == 0 { (&ldofs, &lmap) } else { (&rdofs, &rmap) };
             Side {
                 chain: chains[s].clone(),
-                dofs: cdofs.iter().map(|d| Dof { ..*d }).collect(),
+                dofs: cdofs.clone(),
                 map: map.clone(),
                 bodies: bodies[s].clone(),
                 offset: V3::ZERO,
