@@ -570,6 +570,8 @@ impl Instance {
                     urdf: u.path.clone(),
                     ee_link: u.ee_link.clone(),
                     sha256: Some(u.sha256.clone()),
+                    mesh_sha256: (!u.meshes.is_empty())
+                        .then(|| u.meshes.iter().map(|m| (m.uri.clone(), m.sha256.clone())).collect()),
                 }),
                 m => raw::RawRobotModel::Named(m.name().into()),
             },

@@ -30,6 +30,7 @@ pub mod diag;
 pub mod formula;
 pub mod instance;
 pub mod load;
+pub mod mesh;
 pub mod model;
 pub mod parse;
 pub mod raw;

@@ -13,6 +13,7 @@ use crate::raw::RawScenario;
 use crate::source::{FileId, SourceMap, Span};
 use crate::spans::SpanIndex;
 use serde_yaml::Value;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Largest scenario file (and include) read.
@@ -74,13 +75,24 @@ pub fn load_str(name: &str, text: &str) -> Result<Loaded, Error> {
 /// [`load_str`], with the robot's URDF text given rather than read from the path the
 /// scenario names (replay: a trace carries the URDF it ran as its `robot.urdf` attachment).
 pub fn load_str_with_urdf(name: &str, text: &str, urdf: Option<&str>) -> Result<Loaded, Error> {
+    load_str_with_files(name, text, urdf, &BTreeMap::new())
+}
+
+/// [`load_str_with_urdf`], with the URDF's collision meshes given too (by the `filename` the
+/// URDF writes; a trace's `robot.mesh:…` attachments).
+pub fn load_str_with_files(
+    name: &str,
+    text: &str,
+    urdf: Option<&str>,
+    meshes: &BTreeMap<String, Vec<u8>>,
+) -> Result<Loaded, Error> {
     let mut sources = SourceMap::new();
     if text.len() as u64 > MAX_FILE_BYTES {
         sources.add(name, None, String::new());
         return Err(Error::single(sources, too_large(text.len() as u64)));
     }
     let file = sources.add(name, None, text.to_string());
-    finish(sources, file, None, urdf.map(str::to_string))
+    finish(sources, file, None, urdf.map(|u| (u.to_string(), meshes)))
 }
 
 fn too_large(n: u64) -> Diagnostic {
@@ -131,7 +143,12 @@ fn read_text(path: &Path) -> Result<String, Diagnostic> {
     })
 }
 
-fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>, urdf: Option<String>) -> Result<Loaded, Error> {
+fn finish(
+    mut sources: SourceMap,
+    file: FileId,
+    dir: Option<PathBuf>,
+    urdf: Option<(String, &BTreeMap<String, Vec<u8>>)>,
+) -> Result<Loaded, Error> {
     let mut spans = SpanIndex::default();
     let mut chain = Vec::new();
     let value = match read_tree(&mut sources, file, dir.as_deref(), &mut spans, &mut chain, 0) {
@@ -152,7 +169,8 @@ fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>, urdf: Opti
     };
     let files = crate::urdf::Files {
         dir: dir.as_deref(),
-        urdf: urdf.as_deref(),
+        urdf: urdf.as_ref().map(|(u, _)| u.as_str()),
+        meshes: urdf.as_ref().map(|(_, m)| *m),
     };
     match crate::validate::validate(&raw, &spans, &sources, &files) {
         Ok(mut scenario) => {

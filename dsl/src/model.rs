@@ -374,6 +374,8 @@ pub struct UrdfModel {
     /// Movable joints from the root to `ee_link`, root first (continuous ones count as
     /// revolute).
     pub motions: Vec<JointMotion>,
+    /// The collision meshes the file names, as read (`crate::mesh`).
+    pub meshes: Vec<crate::mesh::UrdfMesh>,
 }
 
 /// How a joint moves: about its axis or along it. It decides the units of the joint's

@@ -256,6 +256,11 @@ pub struct RawUrdf {
     /// Instances written back by Dyad carry it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sha256: Option<String>,
+    /// SHA-256 of each collision mesh (lowercase hex), keyed by the `filename` the URDF
+    /// writes: when given, a mesh whose bytes differ is refused. Instances written back by
+    /// Dyad carry it for a URDF with meshes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh_sha256: Option<std::collections::BTreeMap<String, String>>,
 }
 
 /// How the object and the robot move.

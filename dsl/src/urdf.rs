@@ -4,14 +4,16 @@
 //! joints lie between the root and it — the per-joint signals a formula may name. Building
 //! the chain (inertias, axes, limits) is the engine's, which refuses what it cannot simulate.
 //!
-//! Mesh geometry is not read (the engine measures links by their primitive collision
-//! shapes only), so a `package://` mesh path is never opened.
+//! Its collision meshes are read here too (`crate::mesh`: `package://` resolution, STL and
+//! OBJ), and carried the same way: bytes, hash and vertices.
 
 use crate::diag::{Diagnostic, ErrorKind};
+use crate::mesh::UrdfMesh;
 use crate::model::{JointMotion, UrdfModel};
 use crate::raw::RawUrdf;
 use crate::validate::Cx;
 use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -26,6 +28,9 @@ pub struct Files<'a> {
     /// The robot's URDF text when it does not come from disk (a trace's `robot.urdf`
     /// attachment, for replay).
     pub urdf: Option<&'a str>,
+    /// With `urdf`, its collision meshes' bytes by the `filename` the URDF writes (the
+    /// trace's `robot.mesh:…` attachments); no mesh is then read from disk.
+    pub meshes: Option<&'a BTreeMap<String, Vec<u8>>>,
 }
 
 /// Lowercase hex SHA-256.
@@ -139,7 +144,9 @@ pub(crate) fn load(cx: &mut Cx, at: &str, raw: &RawUrdf, files: &Files) -> Optio
         }
         at_link = j.parent.link.as_str();
     }
+    let meshes = load_meshes(cx, at, raw, &robot, &path, files)?;
     Some(Arc::new(UrdfModel {
+        meshes,
         path: path.to_string_lossy().into_owned(),
         ee_link: raw.ee_link.clone(),
         text: Arc::from(text),
@@ -149,6 +156,79 @@ pub(crate) fn load(cx: &mut Cx, at: &str, raw: &RawUrdf, files: &Files) -> Optio
             motions
         },
     }))
+}
+
+/// The URDF's collision meshes: from the trace when it carries them, otherwise from disk,
+/// each checked against `mesh_sha256` when the scenario gives it.
+fn load_meshes(
+    cx: &mut Cx,
+    at: &str,
+    raw: &RawUrdf,
+    robot: &urdf_rs::Robot,
+    urdf: &Path,
+    files: &Files,
+) -> Option<Vec<UrdfMesh>> {
+    let file_span = cx.span(&format!("{at}.urdf"));
+    let mut out = Vec::new();
+    for (link, uri) in crate::mesh::collision_uris(robot) {
+        let what = format!("link `{link}`'s collision mesh `{uri}`");
+        let got = if files.urdf.is_some() {
+            match files.meshes.and_then(|m| m.get(&uri)) {
+                Some(bytes) => crate::mesh::from_bytes(&uri, String::new(), bytes.clone())
+                    .map_err(|e| (ErrorKind::BadUrdf, e, "the trace is damaged: record the run again")),
+                None => Err((
+                    ErrorKind::Io,
+                    "the trace carries no copy of it".into(),
+                    "record the run again with this build, which attaches every mesh",
+                )),
+            }
+        } else {
+            match crate::mesh::resolve(&uri, urdf) {
+                Err(e) => Err((
+                    ErrorKind::Io,
+                    e,
+                    "a package:// path is found from the URDF's folder upwards, or on ROS_PACKAGE_PATH",
+                )),
+                Ok(p) if !p.exists() => Err((
+                    ErrorKind::Io,
+                    format!("{} does not exist", p.display()),
+                    "fix the filename in the URDF, or put the mesh there",
+                )),
+                Ok(p) => crate::mesh::read(&uri, &p).map_err(|e| {
+                    (
+                        ErrorKind::BadUrdf,
+                        e,
+                        "export the collision mesh again as STL or OBJ, or replace it by a primitive",
+                    )
+                }),
+            }
+        };
+        let mesh = match got {
+            Ok(m) => m,
+            Err((kind, e, help)) => {
+                cx.push(Diagnostic::new(kind, file_span, format!("{what}: {e}")).help(help));
+                return None;
+            }
+        };
+        if let Some(want) = raw.mesh_sha256.as_ref().and_then(|m| m.get(&uri))
+            && !want.eq_ignore_ascii_case(&mesh.sha256)
+        {
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::BadUrdf,
+                    cx.span(&format!("{at}.mesh_sha256")),
+                    format!(
+                        "{what} ({}) has SHA-256 {}, not the {want} this scenario was written with",
+                        mesh.path, mesh.sha256
+                    ),
+                )
+                .help("the mesh changed since the instance was saved: restore it, or delete its `mesh_sha256:` entry"),
+            );
+            return None;
+        }
+        out.push(mesh);
+    }
+    Some(out)
 }
 
 fn read(path: &Path) -> Result<String, String> {

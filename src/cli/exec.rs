@@ -166,7 +166,8 @@ pub(crate) fn record_file(
 }
 
 /// The concrete instance a trace carries (`instance.yaml`), loaded with the URDF it ran
-/// (`robot.urdf`, when the robot is the user's own) instead of whatever the path now holds.
+/// (`robot.urdf`, when the robot is the user's own) and its collision meshes
+/// (`robot.mesh:FILENAME`) instead of whatever the paths now hold.
 /// `None` when the trace has no instance.
 pub(crate) fn attached_instance(
     rec: &dyad_engine::record::read::Inspection,
@@ -176,9 +177,18 @@ pub(crate) fn attached_instance(
         .attachments
         .get("robot.urdf")
         .map(|u| String::from_utf8_lossy(u).into_owned());
-    Some(dyad_dsl::load::load_str_with_urdf(
+    let meshes: std::collections::BTreeMap<String, Vec<u8>> = rec
+        .attachments
+        .iter()
+        .filter_map(|(name, bytes)| {
+            name.strip_prefix(dyad_engine::record::MESH_PREFIX)
+                .map(|uri| (uri.to_string(), bytes.clone()))
+        })
+        .collect();
+    Some(dyad_dsl::load::load_str_with_files(
         "instance.yaml (attached)",
         &String::from_utf8_lossy(yaml),
         urdf.as_deref(),
+        &meshes,
     ))
 }

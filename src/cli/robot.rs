@@ -57,7 +57,10 @@ fn load(m: &Model) -> Result<Chain, String> {
     let path = PathBuf::from(&m.model);
     if path.extension().is_some_and(|e| e == "urdf") || path.exists() {
         let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        return Chain::from_urdf(&text, m.ee_link.as_deref()).map_err(|e| format!("{}: {e}", path.display()));
+        let at = |e: String| format!("{}: {e}", path.display());
+        // The collision meshes, found and read as a scenario reads them.
+        let meshes = dyad_dsl::mesh::read_all(&text, &path).map_err(at)?;
+        return Chain::from_urdf_meshes(&text, m.ee_link.as_deref(), &meshes).map_err(at);
     }
     let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).chain(["telepresence"]).collect();
     Err(format!(
@@ -85,6 +88,16 @@ fn collision_rows(chain: &Chain) -> Vec<(String, Vec<ShapeRow>)> {
                     Geometry::Box([x, y, z]) => ("box", vec![("x", x), ("y", y), ("z", z)]),
                     Geometry::Cylinder(r, h) => ("cylinder", vec![("radius", r), ("length", h)]),
                     Geometry::Capsule(r, h) => ("capsule", vec![("radius", r), ("length", h)]),
+                    // A mesh is measured as its convex hull: its extent along the origin's axes.
+                    Geometry::Mesh { ref hull, .. } => {
+                        let extent = |i: usize| {
+                            let (lo, hi) = hull.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                                (lo.min(p[i]), hi.max(p[i]))
+                            });
+                            hi - lo
+                        };
+                        ("hull", vec![("x", extent(0)), ("y", extent(1)), ("z", extent(2))])
+                    }
                 })
                 .collect();
             (link, rows)
@@ -220,7 +233,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 for (n, x) in &chain.masses {
                     println!("  link {n:<14} {x:>8.4} kg");
                 }
-                // What `robot.clearance` measures: primitives only, from the second moving link.
+                // What `robot.clearance` measures: primitives and meshes' hulls, from the
+                // second moving link.
                 for (link, shapes) in collision_rows(&chain) {
                     for (kind, dims) in shapes {
                         let d: Vec<String> = dims.iter().map(|(k, v)| format!("{k} {v:.4} m")).collect();
@@ -229,7 +243,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 }
                 if let Some(first) = chain.movable().next() {
                     println!(
-                        "  robot.clearance measures the links after `{}` (it and the base sit on the mount); meshes are not read",
+                        "  robot.clearance measures the links after `{}` (it and the base sit on the mount); a mesh as its convex hull",
                         first.child
                     );
                 }

@@ -152,3 +152,39 @@ fn the_dual_arm_platform_is_shown_one_arm_at_a_time() {
     let want = [0.288, -0.22, 1.346, 0.0, 1.0, 0.0, 0.0];
     assert!(v.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12), "{v:?}");
 }
+
+/// A URDF with mesh collisions: `robot show` finds its meshes through `package://` and lists
+/// each as the extent of its convex hull — for elbow6's upper arm, a tessellated 5 cm
+/// capsule 0.40 m long, 0.10 × 0.10 × 0.50 m; a missing mesh exits 2 naming link and file.
+#[test]
+fn show_measures_mesh_collisions_as_their_hulls() {
+    let repo = super::util::repo();
+    let urdf = repo.join("scenarios/robots/elbow6_description/urdf/elbow6.urdf");
+    let r = dyad(&["robot", "show", urdf.to_str().unwrap(), "--ee-link", "tcp", "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let upper = &j["collisions"][2];
+    assert_eq!(upper["link"], "upper_arm");
+    assert_eq!(upper["shapes"][0]["kind"], "hull");
+    for (axis, want) in [("x_m", 0.10), ("y_m", 0.10), ("z_m", 0.50)] {
+        let got = upper["shapes"][0][axis].as_f64().unwrap();
+        assert!((got - want).abs() < 1e-6, "{axis}: {got}");
+    }
+    let d = tmp("robot-mesh");
+    let pkg = d.join("elbow6_description");
+    std::fs::create_dir_all(pkg.join("urdf")).unwrap();
+    std::fs::copy(&urdf, pkg.join("urdf/elbow6.urdf")).unwrap();
+    let r = dyad(&[
+        "robot",
+        "show",
+        pkg.join("urdf/elbow6.urdf").to_str().unwrap(),
+        "--ee-link",
+        "tcp",
+    ]);
+    assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stderr.contains("link `base_link`") && r.stderr.contains("meshes/base.stl"),
+        "{}",
+        r.stderr
+    );
+}

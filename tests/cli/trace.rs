@@ -59,8 +59,8 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         replayed += 1;
     }
     assert_eq!(
-        replayed, 43,
-        "C1-C3 for ES1-ES3 and C2, C3 on the UR5, ES2/C2 on the user URDF elbow6 and on mobile-2x7, the planted family, TS1-TS16, the five maze conditions and SNG on the ThrustTube, the door, the out-of-reach UR5, the telepresence tray; refused: {refused:#?}"
+        replayed, 44,
+        "C1-C3 for ES1-ES3 and C2, C3 on the UR5, ES2/C2 on the user URDF elbow6 (primitives and meshes) and on mobile-2x7, the planted family, TS1-TS16, the five maze conditions and SNG on the ThrustTube, the door, the out-of-reach UR5, the telepresence tray; refused: {refused:#?}"
     );
 }
 
@@ -157,6 +157,77 @@ fn damaged_changed_and_foreign_traces_give_the_right_errors() {
 
 /// A user URDF travels with its trace: `robot.urdf` is attached byte for byte, and replay
 /// runs from it even after the file on disk is gone; a changed copy is refused.
+/// A user URDF whose collision meshes are found through `package://`: the trace attaches
+/// every mesh under its filename, and replay runs from those copies with the meshes gone.
+#[test]
+fn a_user_urdf_s_meshes_travel_with_its_trace() {
+    let d = tmp("mesh-trace");
+    let repo = super::util::repo();
+    let pkg = d.join("robots/elbow6_description");
+    for sub in ["urdf", "meshes"] {
+        std::fs::create_dir_all(pkg.join(sub)).unwrap();
+        for f in std::fs::read_dir(repo.join("scenarios/robots/elbow6_description").join(sub)).unwrap() {
+            let f = f.unwrap().path();
+            std::fs::copy(&f, pkg.join(sub).join(f.file_name().unwrap())).unwrap();
+        }
+    }
+    std::fs::create_dir_all(d.join("conflict")).unwrap();
+    std::fs::copy(
+        repo.join("scenarios/conflict/es2-c2-ur5.yaml"),
+        d.join("conflict/es2-c2-ur5.yaml"),
+    )
+    .unwrap();
+    let s = "include: es2-c2-ur5.yaml\nscenario: e6m\nduration: 2 s\n\
+             partners:\n  robot:\n    model: { urdf: ../robots/elbow6_description/urdf/elbow6.urdf, ee_link: tcp }\n    base: [-0.35 m, 0, -0.30 m]\n\
+             properties:\n  - { name: clear, formula: \"always robot.clearance > 0 m\" }\n";
+    let file = d.join("conflict/e6m.yaml");
+    std::fs::write(&file, s).unwrap();
+    let out = d.join("e6m.mcap");
+    let r = record(file.to_str().unwrap(), &out);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let r = dyad(&["inspect", out.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let names: Vec<&str> = v["attachments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect();
+    let want: Vec<String> = [
+        "base.stl",
+        "forearm.stl",
+        "upper_arm.stl",
+        "wrist_flange.obj",
+        "wrist_roll.stl",
+    ]
+    .iter()
+    .map(|m| format!("robot.mesh:package://elbow6_description/meshes/{m}"))
+    .chain(["instance.yaml".into(), "robot.urdf".into()])
+    .collect();
+    let mut sorted = want.clone();
+    sorted.sort();
+    assert_eq!(names, sorted, "{v}");
+    let obj = std::fs::read(pkg.join("meshes/wrist_flange.obj")).unwrap();
+    let bytes = std::fs::read(&out).unwrap();
+    assert!(
+        bytes.windows(obj.len()).any(|w| w == obj.as_slice()),
+        "the mesh's exact bytes"
+    );
+    std::fs::remove_dir_all(pkg.join("meshes")).unwrap();
+    let p = dyad(&["replay", out.to_str().unwrap(), "--json"]);
+    assert_eq!(p.code, 0, "{}{}", p.stdout, p.stderr);
+    let v: serde_json::Value = serde_json::from_str(&p.stdout).unwrap();
+    assert_eq!(v["status"], "identical");
+    // With the meshes gone the scenario itself cannot run: exit 2, naming the link and file.
+    let r = dyad(&["validate", file.to_str().unwrap()]);
+    assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stderr.contains("base_link") && r.stderr.contains("elbow6_description"),
+        "{}",
+        r.stderr
+    );
+}
+
 #[test]
 fn a_user_urdf_travels_with_its_trace() {
     let d = tmp("urdf-trace");

@@ -47,6 +47,9 @@ use std::io::{Seek, Write};
 
 /// The trace layout version written in `dyad.run`.
 pub const LAYOUT_VERSION: &str = "dyad-trace/1";
+
+/// Attachment-name prefix of a user URDF's collision mesh (`robot.mesh:` + its filename).
+pub const MESH_PREFIX: &str = "robot.mesh:";
 /// Rate of `/tf` and `/scene` (Hz).
 pub const SCENE_RATE: f64 = 50.0;
 
@@ -274,6 +277,16 @@ impl<W: Write + Seek> Recorder<W> {
                 media_type: "application/xml".into(),
                 data: std::borrow::Cow::Borrowed(u.text.as_bytes()),
             })?;
+            // Its collision meshes too, each under the filename the URDF writes.
+            for m in &u.meshes {
+                writer.attach(&mcap::Attachment {
+                    log_time: 0,
+                    create_time: 0,
+                    name: format!("{MESH_PREFIX}{}", m.uri),
+                    media_type: "application/octet-stream".into(),
+                    data: std::borrow::Cow::Borrowed(&m.bytes),
+                })?;
+            }
         }
         let names: Vec<String> = crate::robots::joint_names(&inst.robot.model);
         let joints = match (

@@ -29,8 +29,14 @@
 //!
 //! The F/T reading is the grasp coupling's wrench (`coupling.rs`), which acts on the object
 //! and, reversed, on the flange: a wrist sensor between the flange and a massless gripper
-//! reads exactly that. [Deviation: the issue's fixed joint to the object and Newton–Euler on
-//! distal bodies are not needed while the grasp is this compliant coupling.]
+//! reads exactly that. It is the Newton–Euler wrench on the distal body: the test
+//! `the_wrist_reading_is_newton_euler_on_the_held_object` rebuilds m(a − g) − F_human from
+//! the object's velocities in a UR5 trace and finds the reading to 3e-13 N.
+//! [Deviation from issue #9, within DESIGN.md "Signals", which allows "an explicit compliant
+//! wrist coupling": the object is not held by a fixed joint. The object lives in the scene's
+//! world with its contacts and the human's force; the arm in its own. A fixed joint would put
+//! them in one rapier world, and the force limit (`limits.force`, the stall of
+//! `coupling.rs`) would have to become a matter of motor torques for every robot model.]
 
 use super::Robot;
 use super::urdf::{Chain, Geometry, JointKind};
@@ -117,6 +123,12 @@ pub(super) fn parry_shape(g: &Geometry) -> SharedShape {
         Geometry::Box([x, y, z]) => SharedShape::cuboid(0.5 * x, 0.5 * y, 0.5 * z),
         Geometry::Cylinder(r, h) => SharedShape::cylinder(0.5 * h, r),
         Geometry::Capsule(r, h) => SharedShape::capsule_y(0.5 * h, r),
+        // The points are already a hull (`urdf::Chain` built it), so this cannot fail; the
+        // fallback keeps a malformed one from panicking.
+        Geometry::Mesh { ref hull, .. } => {
+            let pts: Vec<Vector> = hull.iter().map(|p| Vector::new(p[0], p[1], p[2])).collect();
+            SharedShape::convex_hull(&pts).unwrap_or_else(|| SharedShape::ball(0.0))
+        }
     }
 }
 

@@ -8,6 +8,7 @@
 //! spec says: R = Rz(yaw)·Ry(pitch)·Rx(roll)) with its motion about or along `<axis>`.
 //! [`super::Arm`] builds a rapier multibody from the chain.
 
+use dyad_dsl::mesh::UrdfMesh;
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
 /// The built-in models: name and URDF text.
@@ -113,8 +114,10 @@ pub struct Inertial {
     pub inertia: Matrix3<f64>,
 }
 
-/// A primitive collision shape of a link (URDF `<collision>`), centred on its origin; a
-/// cylinder's and a capsule's axis is the origin's z. Meshes are not read.
+/// A collision shape of a link (URDF `<collision>`), centred on its origin; a cylinder's and
+/// a capsule's axis is the origin's z. A mesh is measured as its convex hull (the usual
+/// collision stand-in for a link mesh; it never lies inside the mesh, so a clearance is
+/// never overstated).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Geometry {
     /// Radius (m).
@@ -125,6 +128,13 @@ pub enum Geometry {
     Cylinder(f64, f64),
     /// Radius and the length of its straight part (m).
     Capsule(f64, f64),
+    /// A mesh's convex hull.
+    Mesh {
+        /// The `filename` the URDF writes.
+        uri: String,
+        /// The hull's vertices in the collision origin's frame, scaled (m).
+        hull: std::sync::Arc<[[f64; 3]]>,
+    },
 }
 
 /// One collision element of a link.
@@ -192,9 +202,52 @@ fn inertial(l: &urdf_rs::Link) -> Result<Inertial, String> {
     })
 }
 
-/// A link's primitive collision shapes; meshes are skipped (Dyad reads no mesh files, so a
-/// `package://` path is never opened).
-fn collisions(l: &urdf_rs::Link) -> Result<Vec<Collision>, String> {
+/// A mesh's convex hull, scaled, or why it has none.
+fn hull(link: &str, uri: &str, scale: [f64; 3], meshes: &[UrdfMesh]) -> Result<Geometry, String> {
+    let what = format!("link `{link}`'s collision mesh `{uri}`");
+    let mesh = meshes.iter().find(|m| m.uri == uri).ok_or_else(|| {
+        format!("{what} was not read: load the URDF from its file (a scenario or `dyad robot show PATH`)")
+    })?;
+    if scale.iter().any(|s| !s.is_finite() || *s == 0.0) {
+        return Err(format!(
+            "{what} has scale {scale:?}: each factor is a finite, non-zero number"
+        ));
+    }
+    let points: Vec<rapier3d_f64::math::Vector> = mesh
+        .points
+        .iter()
+        .map(|p| rapier3d_f64::math::Vector::new(p[0] * scale[0], p[1] * scale[1], p[2] * scale[2]))
+        .collect();
+    // parry builds a "hull" of coplanar points too; a hull without volume is refused here.
+    let flat = || {
+        format!(
+            "{what} is flat or degenerate ({} vertices span no volume), so it has no convex hull to measure: \
+             give it thickness, or use a <box>",
+            points.len()
+        )
+    };
+    if points.is_empty() {
+        return Err(flat());
+    }
+    let hull = rapier3d_f64::parry::shape::ConvexPolyhedron::from_convex_hull(&points).ok_or_else(flat)?;
+    {
+        use rapier3d_f64::parry::shape::Shape;
+        let (lo, hi) = points
+            .iter()
+            .fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let size = (hi - lo).max_element();
+        if hull.mass_properties(1.0).mass() <= 1e-9 * size.powi(3) {
+            return Err(flat());
+        }
+    }
+    Ok(Geometry::Mesh {
+        uri: uri.to_string(),
+        hull: hull.points().iter().map(|p| [p.x, p.y, p.z]).collect(),
+    })
+}
+
+/// A link's collision shapes, a mesh as its convex hull (`meshes`: the files the DSL read).
+fn collisions(l: &urdf_rs::Link, meshes: &[UrdfMesh]) -> Result<Vec<Collision>, String> {
     let mut out = Vec::new();
     for c in &l.collision {
         let geometry = match &c.geometry {
@@ -202,12 +255,16 @@ fn collisions(l: &urdf_rs::Link) -> Result<Vec<Collision>, String> {
             urdf_rs::Geometry::Box { size } => Geometry::Box([size[0], size[1], size[2]]),
             urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder(*radius, *length),
             urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule(*radius, *length),
-            urdf_rs::Geometry::Mesh { .. } => continue,
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let s = scale.map_or([1.0; 3], |v| [v[0], v[1], v[2]]);
+                hull(&l.name, filename, s, meshes)?
+            }
         };
         let dims: Vec<f64> = match &geometry {
             Geometry::Sphere(r) => vec![*r],
             Geometry::Box(s) => s.to_vec(),
             Geometry::Cylinder(r, h) | Geometry::Capsule(r, h) => vec![*r, *h],
+            Geometry::Mesh { .. } => vec![1.0],
         };
         if dims.iter().any(|d| !d.is_finite() || *d < 0.0) || dims.iter().all(|d| *d == 0.0) {
             return Err(format!(
@@ -248,15 +305,22 @@ impl Chain {
             RobotModel::Arm(name) => {
                 Some(Chain::builtin(name).unwrap_or_else(|| Err(format!("no built-in robot `{name}`"))))
             }
-            RobotModel::Urdf(u) => {
-                Some(Chain::from_urdf(&u.text, Some(&u.ee_link)).map_err(|e| format!("{}: {e}", u.path)))
-            }
+            RobotModel::Urdf(u) => Some(
+                Chain::from_urdf_meshes(&u.text, Some(&u.ee_link), &u.meshes).map_err(|e| format!("{}: {e}", u.path)),
+            ),
         }
     }
 
     /// Parses URDF text; the end effector is `ee_link`, or the one leaf link when the tree is
-    /// a single chain.
+    /// a single chain. A collision mesh is refused: its file was not read (see
+    /// [`Chain::from_urdf_meshes`]).
     pub fn from_urdf(text: &str, ee_link: Option<&str>) -> Result<Chain, String> {
+        Chain::from_urdf_meshes(text, ee_link, &[])
+    }
+
+    /// [`Chain::from_urdf`] with the collision meshes the DSL read for it
+    /// (`dyad_dsl::mesh`), each measured as its convex hull.
+    pub fn from_urdf_meshes(text: &str, ee_link: Option<&str>, meshes: &[UrdfMesh]) -> Result<Chain, String> {
         let robot = urdf_rs::read_from_string(text).map_err(|e| format!("not a URDF robot: {e}"))?;
         for j in &robot.joints {
             for (role, l) in [("parent", &j.parent.link), ("child", &j.child.link)] {
@@ -380,7 +444,7 @@ impl Chain {
                 .links
                 .iter()
                 .find(|l| l.name == name)
-                .map_or(Ok(Vec::new()), collisions)
+                .map_or(Ok(Vec::new()), |l| collisions(l, meshes))
         };
         let mut shapes = vec![collision(&root)?];
         for j in &path {

@@ -4,6 +4,7 @@
 mod arm;
 mod determinism;
 mod dual;
+mod meshes;
 mod physics;
 mod record;
 mod resolver;

@@ -218,3 +218,39 @@ fn an_object_that_starts_inside_an_obstacle_is_refused_before_running() {
     let e = dyad_engine::Sim::new(&inst).err().expect("refused");
     assert!(e.message.contains("inside an obstacle"), "{}", e.message);
 }
+
+/// The wrist reading is what a sensor between the flange and the object measures: Newton's
+/// law on everything distal to it. On the UR5 carrying the box through ES2 (no contact, the
+/// object at least 4 cm from every obstacle), at each tick the sensor samples,
+/// m (v_{k+1} − v_k)/T = F_wrist + F_human + m g for the object's centre of mass — with
+/// v read off the trace, not taken from the coupling. rapier's integrator is symplectic
+/// Euler, so the balance holds to rounding.
+#[test]
+fn the_wrist_reading_is_newton_euler_on_the_held_object() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios/conflict/es2-c2-ur5.yaml");
+    let inst = dyad_dsl::load_file(std::path::Path::new(path))
+        .unwrap()
+        .scenario
+        .nominal();
+    let r = run(&inst);
+    assert!(r.end.is_completed());
+    let dt = 1.0 / inst.rate.value();
+    let period = dyad_engine::sensors::SampleHold::period_for(inst.robot.sensor_rate.value(), inst.rate.value());
+    let clearance = col(&r, "clearance(object)");
+    let mut checked = 0;
+    let mut worst: f64 = 0.0;
+    for axis in ["x", "y", "z"] {
+        let v = col(&r, &format!("object.vel.{axis}"));
+        let fw = col(&r, &format!("robot.wrench.force.{axis}"));
+        let fh = col(&r, &format!("human.force.{axis}"));
+        let g = if axis == "z" { -G } else { 0.0 };
+        for k in (0..r.trace.len() - 1).step_by(period as usize) {
+            assert!(clearance[k] > 0.01, "no contact at tick {k}");
+            let residual = M * (v[k + 1] - v[k]) / dt - (fw[k] + fh[k] + M * g);
+            worst = worst.max(residual.abs());
+            checked += 1;
+        }
+    }
+    assert!(checked > 3000, "{checked}");
+    assert!(worst < 1e-6, "largest Newton residual {worst} N");
+}

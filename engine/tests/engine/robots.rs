@@ -231,14 +231,17 @@ fn bad_descriptions_are_refused_with_the_reason() {
     )
     .unwrap_err();
     assert!(e.contains("link `a`") && e.contains("collision"), "{e}");
-    // Meshes are not read (a `package://` path is never opened); primitives are.
-    let c = Chain::from_urdf(
+    // A mesh whose file was not read is refused, naming the link and the file.
+    let e = Chain::from_urdf(
         "<robot name='m'><link name='a'><collision><geometry><mesh filename='package://nowhere/x.stl'/></geometry></collision>\
          <collision><geometry><box size='0.1 0.2 0.3'/></geometry></collision></link></robot>",
         None,
     )
-    .unwrap();
-    assert_eq!(c.collisions[0].len(), 1);
+    .unwrap_err();
+    assert!(
+        e.contains("link `a`") && e.contains("package://nowhere/x.stl") && e.contains("not read"),
+        "{e}"
+    );
 }
 
 /// The DSL's table of built-in arms (which decides the per-joint signals a formula may name)
