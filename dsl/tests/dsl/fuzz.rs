@@ -73,6 +73,31 @@ proptest! {
     }
 
     #[test]
+    fn random_and_damaged_meshes_never_panic(
+        which in 0usize..5,
+        cut in any::<usize>(),
+        flips in proptest::collection::vec((any::<usize>(), any::<u8>()), 0..8),
+        noise in proptest::collection::vec(any::<u8>(), 0..300),
+    ) {
+        // The shipped meshes (ASCII and binary STL, OBJ), cut short and with bytes flipped,
+        // and random bytes under each extension: vertices or an error, never a panic.
+        let dir = super::util::repo().join("scenarios/robots/elbow6_description/meshes");
+        let names = ["base.stl", "upper_arm.stl", "forearm.stl", "wrist_roll.stl", "wrist_flange.obj"];
+        let mut bytes = std::fs::read(dir.join(names[which])).unwrap();
+        bytes.truncate(cut % (bytes.len() + 1));
+        for (at, x) in &flips {
+            if !bytes.is_empty() {
+                let i = at % bytes.len();
+                bytes[i] ^= x;
+            }
+        }
+        let _ = dyad_dsl::mesh::vertices(names[which], &bytes);
+        for ext in ["a.stl", "a.obj", "a.dae", "a"] {
+            let _ = dyad_dsl::mesh::vertices(ext, &noise);
+        }
+    }
+
+    #[test]
     fn random_formula_text_never_panics(text in "[a-z().<>=!&|\\[\\], 0-9-]{0,60}") {
         let v = dyad_dsl::formula::ScenarioVocabulary::for_controller("apf", &["B"], &[]);
         let _ = dyad_dsl::formula::parse_formula(&text, &v);

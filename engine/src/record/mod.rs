@@ -20,8 +20,9 @@
 //! One clock: `log_time = publish_time = tick × dt` in integer nanoseconds; `sequence` is the
 //! channel's message count. Before the first message: metadata `dyad.run` and the attachment
 //! `instance.yaml` (the exact bytes of the concrete instance) and, when the robot is the
-//! user's own URDF, `robot.urdf` (its exact bytes, whose SHA-256 the instance carries; an
-//! addition to DESIGN.md's layout, so a trace replays without the file); before `finish()`: metadata
+//! user's own URDF, `robot.urdf` (its exact bytes, whose SHA-256 the instance carries) and
+//! `robot.mesh:FILENAME` for each collision mesh it names (additions to DESIGN.md's layout,
+//! so a trace replays without the files); before `finish()`: metadata
 //! `dyad.result`. zstd, 1 MiB chunks, single-threaded compression, message indexes and CRCs
 //! on. Files are written to `NAME.mcap.tmp` and renamed after a checked `finish()`; the
 //! recorder flushes a chunk at least every simulated second, so a run that is killed leaves
