@@ -31,12 +31,16 @@
 //! and, reversed, on the flange: a wrist sensor between the flange and a massless gripper
 //! reads exactly that. It is the Newton–Euler wrench on the distal body: the test
 //! `the_wrist_reading_is_newton_euler_on_the_held_object` rebuilds m(a − g) − F_human from
-//! the object's velocities in a UR5 trace and finds the reading to 3e-13 N.
+//! the object's velocities in a UR5 trace and finds the reading to 3e-13 N; its torque
+//! balances I ω̇ and the forces' moments to 1.1e-5 N·m of 0.44 N·m
+//! (`the_wrist_torque_balances_the_held_object_s_rotation`).
 //! [Deviation from issue #9, within DESIGN.md "Signals", which allows "an explicit compliant
 //! wrist coupling": the object is not held by a fixed joint. The object lives in the scene's
-//! world with its contacts and the human's force; the arm in its own. A fixed joint would put
-//! them in one rapier world, and the force limit (`limits.force`, the stall of
-//! `coupling.rs`) would have to become a matter of motor torques for every robot model.]
+//! world with its contacts and the human's force; the arm in its own, stepped with one solver
+//! iteration. A fixed joint would put them in one rapier world, whose contacts take the
+//! default four: with four, the 20 s UR5 ES2 benchmark (`arm/es2_c2_20s_1kHz_ur5`) took
+//! 0.99 s against 0.48 s, the whole 1 s budget. And the force limit (`limits.force`, the
+//! stall of `coupling.rs`) would have to become a matter of motor torques for every model.]
 
 use super::Robot;
 use super::urdf::{Chain, Geometry, JointKind};

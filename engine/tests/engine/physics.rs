@@ -254,3 +254,51 @@ fn the_wrist_reading_is_newton_euler_on_the_held_object() {
     assert!(checked > 3000, "{checked}");
     assert!(worst < 1e-6, "largest Newton residual {worst} N");
 }
+
+/// The torque half of the same balance, about the object's centre of mass: the wrist's
+/// torque about the grasp point plus the moments of the wrist force (at the grasp, 0.15 m
+/// behind the centre) and the human's force (at its hand, 0.15 m ahead) gives I ω̇, with I
+/// the box's inertia (m (b² + c²)/12 …, 0.30 × 0.25 × 0.10 m) turned into the world by the
+/// object's orientation and ω̇ by difference of the trace's angular velocities.
+#[test]
+fn the_wrist_torque_balances_the_held_object_s_rotation() {
+    use dyad_engine::math::V3;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios/conflict/es2-c2-ur5.yaml");
+    let inst = dyad_dsl::load_file(std::path::Path::new(path))
+        .unwrap()
+        .scenario
+        .nominal();
+    let r = run(&inst);
+    let dt = 1.0 / inst.rate.value();
+    let period = dyad_engine::sensors::SampleHold::period_for(inst.robot.sensor_rate.value(), inst.rate.value());
+    let v3 = |name: &str, k: usize| {
+        let a = r.trace.vector(name, k).unwrap();
+        V3::new(a[0], a[1], a[2])
+    };
+    let (a, b, c) = (0.30, 0.25, 0.10);
+    let principal = V3::new(
+        M * (b * b + c * c) / 12.0,
+        M * (a * a + c * c) / 12.0,
+        M * (a * a + b * b) / 12.0,
+    );
+    let (mut worst, mut scale): (f64, f64) = (0.0, 0.0);
+    for k in (0..r.trace.len() - 1).step_by(period as usize) {
+        let rot = dyad_engine::math::quat_from_rpy(r.trace.vector("object.rpy", k).unwrap());
+        let com = v3("object.pose", k);
+        let grasp = com + rot * V3::new(-0.15, 0.0, 0.0);
+        let hand = v3("human.hand", k);
+        let moment = v3("robot.wrench.torque", k)
+            + (grasp - com).cross(v3("robot.wrench.force", k))
+            + (hand - com).cross(v3("human.force", k));
+        let alpha = (v3("object.angvel", k + 1) - v3("object.angvel", k)) / dt;
+        let body_alpha = rot.inverse() * alpha;
+        let i_alpha = rot * (principal * body_alpha);
+        worst = worst.max((moment - i_alpha).length());
+        scale = scale.max(moment.length());
+    }
+    assert!(scale > 0.1, "the object is turned: largest moment {scale} N·m");
+    assert!(
+        worst < 1e-4 * scale,
+        "largest moment residual {worst} N·m of {scale} N·m"
+    );
+}
