@@ -219,7 +219,12 @@ fn load_meshes(
                     cx.span(&format!("{at}.mesh_sha256")),
                     format!(
                         "{what} ({}) has SHA-256 {}, not the {want} this scenario was written with",
-                        mesh.path, mesh.sha256
+                        if mesh.path.is_empty() {
+                            "the trace's copy"
+                        } else {
+                            &mesh.path
+                        },
+                        mesh.sha256
                     ),
                 )
                 .help("the mesh changed since the instance was saved: restore it, or delete its `mesh_sha256:` entry"),
