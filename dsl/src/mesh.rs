@@ -7,8 +7,8 @@
 //!
 //! Resolution of `filename`, relative to the URDF file:
 //! - `package://NAME/REST`: ROS's package URI. The package folder is found the way a
-//!   workspace is laid out: the nearest ancestor of the URDF's folder that is called `NAME`
-//!   or has a child folder `NAME` (a package's `urdf/robot.urdf` next to its `meshes/`, or a
+//!   workspace is laid out: the nearest ancestor of the URDF's folder that is called `NAME`,
+//!   holds a `package.xml` whose `<name>` is `NAME`, or has a child folder `NAME` (a package's `urdf/robot.urdf` next to its `meshes/`, or a
 //!   workspace's `src/NAME`), then each folder of `ROS_PACKAGE_PATH` (itself `NAME` or
 //!   holding it). ament's install prefixes (`AMENT_PREFIX_PATH/share/NAME`) are searched
 //!   last. The file is `<package>/REST`.
@@ -90,7 +90,7 @@ pub fn resolve(uri: &str, urdf: &Path) -> Result<PathBuf, String> {
 fn package_dir(name: &str, dir: &Path) -> Option<PathBuf> {
     let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
     for a in dir.ancestors() {
-        if a.file_name().is_some_and(|n| n == name) {
+        if a.file_name().is_some_and(|n| n == name) || declares(a, name) {
             return Some(a.to_path_buf());
         }
         let child = a.join(name);
@@ -115,6 +115,18 @@ fn package_dir(name: &str, dir: &Path) -> Option<PathBuf> {
         .into_iter()
         .map(|p| p.join("share").join(name))
         .find(|p| p.is_dir())
+}
+
+/// Whether `dir/package.xml` names package `name` (ROS finds a package by that `<name>`, so
+/// a package cloned into a folder of another name is still found).
+fn declares(dir: &Path, name: &str) -> bool {
+    let Ok(text) = std::fs::read_to_string(dir.join("package.xml")) else {
+        return false;
+    };
+    text.split("<name>")
+        .nth(1)
+        .and_then(|rest| rest.split("</name>").next())
+        .is_some_and(|n| n.trim() == name)
 }
 
 /// A mesh file's vertices, by its extension (`.stl`, `.obj`; any case).

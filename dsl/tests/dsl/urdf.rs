@@ -217,6 +217,22 @@ fn package_uris_resolve_from_the_urdf_s_folder_and_the_meshes_travel_with_the_in
                 .all(|p| p[0].hypot(p[1]) <= 0.0800001 && p[2].abs() <= 0.2500001)
         );
     }
+    // Cloned into a folder of another name, the package is found by its package.xml.
+    let renamed = d.join("elsewhere/elbow6-main");
+    std::fs::create_dir_all(renamed.join("urdf")).unwrap();
+    std::fs::copy(
+        repo().join("scenarios/robots/elbow6_description/package.xml"),
+        renamed.join("package.xml"),
+    )
+    .unwrap();
+    assert_eq!(
+        dyad_dsl::mesh::resolve(
+            "package://elbow6_description/meshes/base.stl",
+            &renamed.join("urdf/x.urdf")
+        )
+        .unwrap(),
+        std::fs::canonicalize(&renamed).unwrap().join("meshes/base.stl")
+    );
     // Another package of the same workspace finds it as its `src/` sibling.
     let other = d.join("ws/src/other_robot/urdf/other.urdf");
     assert_eq!(
