@@ -4,7 +4,8 @@ checks what DESIGN.md promises: message counts equal the summary statistics, log
 monotone and equal each payload's timestamp, sequences are contiguous per channel, schema
 names and encodings are the documented ones, `dyad.run` and `dyad.result` are present, and
 the attachment's SHA-256 is the one `dyad.run` records (and a `robot.urdf` attachment's
-the one the instance names).
+and each `robot.mesh:FILENAME` attachment's the ones the instance names, with every
+collision mesh of the URDF attached).
 
 Usage: tools/mcap_check.py TRACE.mcap   (needs `pip install mcap==1.6.0`)
 """
@@ -83,6 +84,21 @@ def main():
                 failures.append(f"robot.urdf SHA-256 {urdf_sha} is not the instance's")
             if not atts["robot.urdf"].lstrip().startswith(b"<?xml"):
                 failures.append("robot.urdf is not the URDF text")
+            # Each collision mesh the URDF names travels as `robot.mesh:FILENAME`, its SHA-256
+            # under `mesh_sha256:` in the instance; no mesh is missing.
+            urdf = atts["robot.urdf"].decode()
+            for name, data in atts.items():
+                if name.startswith("robot.mesh:"):
+                    uri = name[len("robot.mesh:"):]
+                    mesh_sha = hashlib.sha256(data).hexdigest()
+                    if f"{uri}: {mesh_sha}" not in atts["instance.yaml"].decode():
+                        failures.append(f"{name} SHA-256 {mesh_sha} is not the instance's")
+            for part in urdf.split("<collision")[1:]:
+                part = part.split("</collision>")[0]
+                if 'filename="' in part:
+                    uri = part.split('filename="')[1].split('"')[0]
+                    if "robot.mesh:" + uri not in atts:
+                        failures.append(f"the URDF's collision mesh {uri} is not attached")
     for f in failures[:20]:
         print("FAIL", f)
     n = sum(counts.values())
