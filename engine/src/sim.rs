@@ -445,7 +445,7 @@ impl Sim {
                 let world = &self.world;
                 row[c.robot_clearance] = self
                     .robot
-                    .clearance(&|shape, pose, below| world.clearance_of(shape, pose, below));
+                    .clearance(&|shape, pose, aabb, below| world.clearance_of(shape, pose, aabb, below));
             }
             if let Some(j) = self.robot.joints() {
                 for (start, values) in c.joints.iter().zip([&j.q, &j.qd, &j.tau]) {

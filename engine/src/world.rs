@@ -135,15 +135,24 @@ impl World {
     /// the result is the same as querying every one.
     pub fn clearance(&self) -> f64 {
         let pose = *self.body().position() * self.object_shape.1;
-        self.clearance_of(self.object_shape.0.as_ref(), &pose, f64::INFINITY)
+        let shape = self.object_shape.0.as_ref();
+        self.clearance_of(shape, &pose, &shape.compute_aabb(&pose), f64::INFINITY)
     }
 
     /// The smaller of `below` and the signed distance from `shape` at `pose` (world) to the
     /// nearest obstacle, as [`World::clearance`] measures the object's (an arm's links,
     /// `robot.clearance`, pass the smallest so far so that farther links cost one box test).
-    pub fn clearance_of(&self, shape: &dyn rapier3d_f64::parry::shape::Shape, pose: &Pose, below: f64) -> f64 {
+    /// `own` is a world box containing the shape: the tighter, the more obstacles it skips,
+    /// but any containing box gives the same result.
+    pub fn clearance_of(
+        &self,
+        shape: &dyn rapier3d_f64::parry::shape::Shape,
+        pose: &Pose,
+        own: &rapier3d_f64::parry::bounding_volume::Aabb,
+        below: f64,
+    ) -> f64 {
         let pose = *pose;
-        let own = shape.compute_aabb(&pose);
+        let own = *own;
         let mut best = below;
         // The box-nearest obstacle first, so the bound prunes the rest.
         let first = (0..self.obstacles.len()).min_by(|a, b| {

@@ -89,14 +89,19 @@ fn collision_rows(chain: &Chain) -> Vec<(String, Vec<ShapeRow>)> {
                     Geometry::Cylinder(r, h) => ("cylinder", vec![("radius", r), ("length", h)]),
                     Geometry::Capsule(r, h) => ("capsule", vec![("radius", r), ("length", h)]),
                     // A mesh is measured as its convex hull: its extent along the origin's axes.
-                    Geometry::Mesh { ref hull, .. } => {
+                    Geometry::Mesh { ref hull, margin, .. } => {
                         let extent = |i: usize| {
                             let (lo, hi) = hull.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
                                 (lo.min(p[i]), hi.max(p[i]))
                             });
                             hi - lo
                         };
-                        ("hull", vec![("x", extent(0)), ("y", extent(1)), ("z", extent(2))])
+                        let mut dims = vec![("x", extent(0)), ("y", extent(1)), ("z", extent(2))];
+                        // A hull sampled down to MAX_HULL_VERTICES is rounded outward by this.
+                        if margin > 0.0 {
+                            dims.push(("margin", margin));
+                        }
+                        ("hull", dims)
                     }
                 })
                 .collect();

@@ -42,8 +42,8 @@
 //! 0.99 s against 0.48 s, the whole 1 s budget. And the force limit (`limits.force`, the
 //! stall of `coupling.rs`) would have to become a matter of motor torques for every model.]
 
-use super::Robot;
 use super::urdf::{Chain, Geometry, JointKind};
+use super::{Robot, ToObstacles};
 use crate::math::{Pose, Quat, V3};
 use nalgebra::{DMatrix, DVector, Isometry3};
 use rapier3d_f64::prelude::*;
@@ -90,9 +90,8 @@ pub struct Joints {
 
 /// An articulated robot.
 pub struct Arm {
-    /// Collision shapes that `robot.clearance` measures: (body index, pose in the body,
-    /// shape).
-    shapes: Vec<(RigidBodyHandle, Pose, SharedShape)>,
+    /// Collision shapes that `robot.clearance` measures.
+    shapes: Vec<LinkShape>,
     chain: Chain,
     dofs: Vec<Dof>,
     physics: PhysicsWorld,
@@ -129,9 +128,14 @@ pub(super) fn parry_shape(g: &Geometry) -> SharedShape {
         Geometry::Capsule(r, h) => SharedShape::capsule_y(0.5 * h, r),
         // The points are already a hull (`urdf::Chain` built it), so this cannot fail; the
         // fallback keeps a malformed one from panicking.
-        Geometry::Mesh { ref hull, .. } => {
+        Geometry::Mesh { ref hull, margin, .. } => {
             let pts: Vec<Vector> = hull.iter().map(|p| Vector::new(p[0], p[1], p[2])).collect();
-            SharedShape::convex_hull(&pts).unwrap_or_else(|| SharedShape::ball(0.0))
+            if margin > 0.0 {
+                SharedShape::round_convex_hull(&pts, margin)
+            } else {
+                SharedShape::convex_hull(&pts)
+            }
+            .unwrap_or_else(|| SharedShape::ball(0.0))
         }
     }
 }
@@ -331,14 +335,32 @@ pub(super) fn limit_margin(dofs: &[Dof], joints: &Joints) -> f64 {
 /// `robot.clearance` of `shapes` (a body, the shape's pose in it, the shape), distal ones
 /// last: they are measured first, since they work nearest the task and the bound they set
 /// lets the proximal ones stop at a box test.
-pub(super) fn shapes_clearance(
-    physics: &PhysicsWorld,
-    shapes: &[(RigidBodyHandle, Pose, SharedShape)],
-    to_obstacles: &dyn Fn(&dyn rapier3d_f64::parry::shape::Shape, &Pose, f64) -> f64,
-) -> f64 {
-    shapes.iter().rev().fold(f64::INFINITY, |best, (body, local, shape)| {
-        to_obstacles(shape.as_ref(), &(*physics.bodies[*body].position() * *local), best)
+pub(super) fn shapes_clearance(physics: &PhysicsWorld, shapes: &[LinkShape], to_obstacles: &ToObstacles) -> f64 {
+    shapes.iter().rev().fold(f64::INFINITY, |best, s| {
+        let pose = *physics.bodies[s.body].position() * s.local;
+        to_obstacles(s.shape.as_ref(), &pose, &s.aabb.transform_by(&pose), best)
     })
+}
+
+/// A collision shape `robot.clearance` measures: its link's body, its pose there, the shape
+/// and the shape's own bounding box (computed once).
+pub(super) struct LinkShape {
+    pub(super) body: RigidBodyHandle,
+    pub(super) local: Pose,
+    pub(super) shape: SharedShape,
+    pub(super) aabb: rapier3d_f64::parry::bounding_volume::Aabb,
+}
+
+impl LinkShape {
+    pub(super) fn new(body: RigidBodyHandle, local: Pose, shape: SharedShape) -> LinkShape {
+        let aabb = shape.compute_local_aabb();
+        LinkShape {
+            body,
+            local,
+            shape,
+            aabb,
+        }
+    }
 }
 
 /// Gives every body the mass it was built with now: rapier folds a builder's
@@ -530,7 +552,7 @@ impl Arm {
         let mut shapes = Vec::new();
         for (k, list) in chain.collisions.iter().enumerate().filter(|(k, _)| *k > mounted) {
             for c in list {
-                shapes.push((
+                shapes.push(LinkShape::new(
                     bodies[k],
                     to_pose(&c.origin) * z_axis_pose(&c.geometry),
                     parry_shape(&c.geometry),
@@ -779,7 +801,7 @@ impl Robot for Arm {
         Some(&self.joints)
     }
 
-    fn clearance(&self, to_obstacles: &dyn Fn(&dyn rapier3d_f64::parry::shape::Shape, &Pose, f64) -> f64) -> f64 {
+    fn clearance(&self, to_obstacles: &ToObstacles) -> f64 {
         shapes_clearance(&self.physics, &self.shapes, to_obstacles)
     }
 }

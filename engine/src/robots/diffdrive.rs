@@ -196,13 +196,13 @@ impl Robot for DiffDrive {
         (1.0 - top / MAX_WHEEL_SPEED).clamp(0.0, 1.0)
     }
 
-    fn clearance(&self, to_obstacles: &dyn Fn(&dyn Shape, &Pose, f64) -> f64) -> f64 {
+    fn clearance(&self, to_obstacles: &super::ToObstacles) -> f64 {
         // parry's cylinder stands along y: a quarter turn about x stands it on the floor.
         let at = Pose::from_parts(
             V3::new(self.x, self.y, 0.5 * (BODY.1 + BODY.2)),
             Quat::from_rotation_x(std::f64::consts::FRAC_PI_2),
         );
-        to_obstacles(&self.body, &at, f64::INFINITY)
+        to_obstacles(&self.body, &at, &self.body.compute_aabb(&at), f64::INFINITY)
     }
 }
 

@@ -41,13 +41,13 @@
 //! y, yaw, left J1–J7, right J1–J7); `robot.clearance` measures the chassis and each arm's
 //! links beyond its first joint.
 
-use super::Robot;
 use super::arm::{
-    Dof, Joints, MAX_LAG, ORIENTATION_GAIN, POSITION_GAIN, VELOCITY_TIME, add_load, chain_joint, clamp_torques,
-    composite_dynamics, dls, frames, jacobian, joint_axes, limit_margin, link_body, movable_dofs, parry_shape,
-    read_joints, rot_error, shapes_clearance, solve_ik, to_pose, within_joint_limits, z_axis_pose,
+    Dof, Joints, LinkShape, MAX_LAG, ORIENTATION_GAIN, POSITION_GAIN, VELOCITY_TIME, add_load, chain_joint,
+    clamp_torques, composite_dynamics, dls, frames, jacobian, joint_axes, limit_margin, link_body, movable_dofs,
+    parry_shape, read_joints, rot_error, shapes_clearance, solve_ik, to_pose, within_joint_limits, z_axis_pose,
 };
 use super::urdf::{Chain, JointKind};
+use super::{Robot, ToObstacles};
 use crate::math::{Pose, Quat, V3};
 use nalgebra::{DMatrix, DVector};
 use rapier3d_f64::prelude::*;
@@ -139,7 +139,7 @@ pub struct DualArm {
     links: Vec<MultibodyJointHandle>,
     bar: RigidBodyHandle,
     movers: Vec<(RigidBodyHandle, Vec<usize>)>,
-    shapes: Vec<(RigidBodyHandle, Pose, SharedShape)>,
+    shapes: Vec<LinkShape>,
     base: Pose,
     rot0: Quat,
     x_ref: V3,
@@ -275,7 +275,7 @@ impl DualArm {
                     continue;
                 }
                 for c in list {
-                    shapes.push((
+                    shapes.push(LinkShape::new(
                         bodies[s][k],
                         to_pose(&c.origin) * z_axis_pose(&c.geometry),
                         parry_shape(&c.geometry),
@@ -640,7 +640,7 @@ impl Robot for DualArm {
         Some(&self.joints)
     }
 
-    fn clearance(&self, to_obstacles: &dyn Fn(&dyn rapier3d_f64::parry::shape::Shape, &Pose, f64) -> f64) -> f64 {
+    fn clearance(&self, to_obstacles: &ToObstacles) -> f64 {
         shapes_clearance(&self.physics, &self.shapes, to_obstacles)
     }
 }

@@ -16,7 +16,14 @@ pub use diffdrive::DiffDrive;
 pub use dual::DualArm;
 
 use crate::math::{Pose, Quat, V3};
+use rapier3d_f64::parry::bounding_volume::Aabb;
 use rapier3d_f64::parry::shape::Shape;
+
+/// What `robot.clearance` asks of the world: `to_obstacles(shape, pose, aabb, below)` gives
+/// min(below, the shape's clearance at its world pose), `aabb` a world box that contains the
+/// shape (the robot's, transformed from one computed once: a hull's exact box costs a pass
+/// over all its vertices every tick).
+pub type ToObstacles<'a> = dyn Fn(&dyn Shape, &Pose, &Aabb, f64) -> f64 + 'a;
 
 /// The names of a model's movable joints in the order of `robot.joints.*.jK` (empty for a
 /// model without joints or one whose description does not load).
@@ -58,10 +65,9 @@ pub trait Robot {
     fn joints(&self) -> Option<&arm::Joints> {
         None
     }
-    /// `robot.clearance`: the smallest clearance over the robot's link collision shapes,
-    /// `to_obstacles(shape, pose, below)` giving min(below, one shape's clearance) at its
-    /// world pose; `+inf` for a robot without links.
-    fn clearance(&self, _to_obstacles: &dyn Fn(&dyn Shape, &Pose, f64) -> f64) -> f64 {
+    /// `robot.clearance`: the smallest clearance over the robot's link collision shapes
+    /// ([`ToObstacles`]); `+inf` for a robot without links.
+    fn clearance(&self, _to_obstacles: &ToObstacles) -> f64 {
         f64::INFINITY
     }
 }

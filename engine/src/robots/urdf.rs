@@ -132,8 +132,14 @@ pub enum Geometry {
     Mesh {
         /// The `filename` the URDF writes.
         uri: String,
-        /// The hull's vertices in the collision origin's frame, scaled (m).
+        /// How many vertices the mesh's own hull has.
+        vertices: usize,
+        /// The measured hull's vertices in the collision origin's frame, scaled (m): the
+        /// mesh's hull, or a [`MAX_HULL_VERTICES`] sample of it (see [`simplify`]).
         hull: std::sync::Arc<[[f64; 3]]>,
+        /// How far the measured hull is rounded outward to contain the mesh's (m; 0 when
+        /// nothing was dropped).
+        margin: f64,
     },
 }
 
@@ -240,10 +246,58 @@ fn hull(link: &str, uri: &str, scale: [f64; 3], meshes: &[UrdfMesh]) -> Result<G
             return Err(flat());
         }
     }
+    let (kept, margin) = simplify(&hull)?;
     Ok(Geometry::Mesh {
         uri: uri.to_string(),
-        hull: hull.points().iter().map(|p| [p.x, p.y, p.z]).collect(),
+        vertices: hull.points().len(),
+        hull: kept.iter().map(|p| [p.x, p.y, p.z]).collect(),
+        margin,
     })
+}
+
+/// Most hull vertices measured. A GJK support query scans every vertex, so a vendor mesh's
+/// hull of thousands of vertices would cost a pass over all of them several times per
+/// obstacle per tick.
+pub const MAX_HULL_VERTICES: usize = 512;
+
+/// A hull with at most [`MAX_HULL_VERTICES`] vertices and the margin that keeps it
+/// conservative. Above the cap, vertices are kept by farthest-point sampling (from the first,
+/// each next the one farthest from those kept: deterministic, and spread over the surface),
+/// and the kept hull is rounded by the largest distance of any dropped vertex from it. The
+/// rounded hull contains the original (a convex set's δ-neighbourhood is convex), and lies
+/// within that margin of it, so a clearance is understated by at most the margin, never
+/// overstated.
+fn simplify(
+    hull: &rapier3d_f64::parry::shape::ConvexPolyhedron,
+) -> Result<(Vec<rapier3d_f64::math::Vector>, f64), String> {
+    use rapier3d_f64::parry::query::PointQuery;
+    let pts = hull.points();
+    if pts.len() <= MAX_HULL_VERTICES {
+        return Ok((pts.to_vec(), 0.0));
+    }
+    let mut nearest: Vec<f64> = pts.iter().map(|p| p.distance_squared(pts[0])).collect();
+    let mut kept = vec![pts[0]];
+    while kept.len() < MAX_HULL_VERTICES {
+        let (far, _) = nearest
+            .iter()
+            .enumerate()
+            .fold((0, -1.0), |best, (i, d)| if *d > best.1 { (i, *d) } else { best });
+        let p = pts[far];
+        kept.push(p);
+        for (d, q) in nearest.iter_mut().zip(pts) {
+            *d = d.min(q.distance_squared(p));
+        }
+    }
+    let small = rapier3d_f64::parry::shape::ConvexPolyhedron::from_convex_hull(&kept)
+        .ok_or("its simplified hull is degenerate")?;
+    let margin = pts
+        .iter()
+        .map(|p| {
+            let proj = small.project_local_point(*p, true);
+            if proj.is_inside { 0.0 } else { proj.point.distance(*p) }
+        })
+        .fold(0.0, f64::max);
+    Ok((kept, margin))
 }
 
 /// A link's collision shapes, a mesh as its convex hull (`meshes`: the files the DSL read).

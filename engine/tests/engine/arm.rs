@@ -237,7 +237,10 @@ fn link_clearance_is_the_distance_from_the_moving_links() {
     use rapier3d_f64::parry::{query, shape::Cuboid};
     let a = straight_out(1.5);
     let obstacle = |half: V3, at: V3| {
-        move |s: &dyn rapier3d_f64::parry::shape::Shape, p: &Pose, below: f64| {
+        move |s: &dyn rapier3d_f64::parry::shape::Shape,
+              p: &Pose,
+              _: &rapier3d_f64::parry::bounding_volume::Aabb,
+              below: f64| {
             below.min(
                 query::distance(p, s, &Pose::from_translation(at), &Cuboid::new(half))
                     .unwrap()

@@ -131,7 +131,10 @@ fn elbow6_s_meshes_measure_within_their_tessellation_of_its_primitives() {
         for j in 0..6 {
             for k in 0..4 {
                 let at = V3::new(-0.6 + 0.25 * i as f64, -0.6 + 0.25 * j as f64, 0.1 + 0.3 * k as f64);
-                let point = move |s: &dyn rapier3d_f64::parry::shape::Shape, p: &Pose, below: f64| {
+                let point = move |s: &dyn rapier3d_f64::parry::shape::Shape,
+                                  p: &Pose,
+                                  _: &rapier3d_f64::parry::bounding_volume::Aabb,
+                                  below: f64| {
                     below.min(
                         query::distance(p, s, &Pose::from_translation(at), &Ball::new(0.0))
                             .unwrap()
@@ -150,4 +153,71 @@ fn elbow6_s_meshes_measure_within_their_tessellation_of_its_primitives() {
         }
     }
     assert!(compared > 100, "{compared} points outside the arm");
+}
+
+/// A UV sphere of radius R = 0.1 m, 128 meridians × 63 rings and the poles: its hull's 8,066 vertices
+/// are sampled down to `MAX_HULL_VERTICES` and rounded by a margin that keeps every original
+/// vertex inside. Each face of the full hull spans at most π/64 of longitude and of
+/// latitude, so the hull lies within s = R (1 − cos²(π/128)) of the sphere. From points
+/// outside at known distance |p| − R, the measured clearance is then never above
+/// |p| − R + s and never below |p| − R − margin.
+#[test]
+fn a_vendor_sized_hull_is_sampled_and_rounded_outward() {
+    use rapier3d_f64::parry::shape::SharedShape;
+    let r = 0.1;
+    let (lon, lat) = (128, 64);
+    let sphere: Vec<[f64; 3]> = (1..lat)
+        .flat_map(|i| {
+            (0..lon).map(move |j| {
+                let th = std::f64::consts::PI * i as f64 / lat as f64;
+                let ph = 2.0 * std::f64::consts::PI * j as f64 / lon as f64;
+                [r * th.sin() * ph.cos(), r * th.sin() * ph.sin(), r * th.cos()]
+            })
+        })
+        .chain([[0.0, 0.0, r], [0.0, 0.0, -r]])
+        .collect();
+    let count = sphere.len();
+    // Any small mesh as read, its vertices replaced by the sphere's.
+    let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    let mut m = dyad_dsl::mesh::from_bytes("ball.obj", String::new(), tri.as_bytes().to_vec()).unwrap();
+    m.points = std::sync::Arc::from(sphere);
+    let c = Chain::from_urdf_meshes(&box_urdf("ball.obj", "1 1 1"), None, &[m.clone()]).unwrap();
+    let Geometry::Mesh {
+        vertices, hull, margin, ..
+    } = c.collisions[0][0].geometry.clone()
+    else {
+        panic!("a mesh")
+    };
+    assert_eq!(vertices, count);
+    assert_eq!(hull.len(), dyad_engine::robots::urdf::MAX_HULL_VERTICES);
+    assert!(margin > 0.0 && margin < 0.02 * r, "margin {margin}");
+    let pts: Vec<V3> = hull.iter().map(|p| V3::new(p[0], p[1], p[2])).collect();
+    let shape = SharedShape::round_convex_hull(&pts, margin).unwrap();
+    let at = |p: V3| {
+        query::distance(
+            &Pose::IDENTITY,
+            shape.as_ref(),
+            &Pose::from_translation(p),
+            &Ball::new(0.0),
+        )
+        .unwrap()
+        .distance
+    };
+    for p in m.points.iter().step_by(7) {
+        let d = at(V3::new(p[0], p[1], p[2]));
+        assert!(d <= 1e-9, "original vertex {p:?} outside the rounded hull by {d}");
+    }
+    let s = r * (1.0 - (std::f64::consts::PI / 128.0).cos().powi(2));
+    for k in 0..200 {
+        // Directions spread by the golden angle, at 0.05–0.5 m from the surface.
+        let z = 1.0 - 2.0 * (k as f64 + 0.5) / 200.0;
+        let ph = k as f64 * 2.399963229728653;
+        let dir = V3::new((1.0 - z * z).sqrt() * ph.cos(), (1.0 - z * z).sqrt() * ph.sin(), z);
+        let gap = 0.05 + 0.45 * (k as f64 / 200.0);
+        let d = at(dir * (r + gap));
+        assert!(
+            d <= gap + s + 1e-9 && d >= gap - margin - 1e-9,
+            "gap {gap}: measured {d}, margin {margin}, s {s}"
+        );
+    }
 }
