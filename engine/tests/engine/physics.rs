@@ -219,6 +219,20 @@ fn an_object_that_starts_inside_an_obstacle_is_refused_before_running() {
     assert!(e.message.contains("inside an obstacle"), "{}", e.message);
 }
 
+/// The shipped UR5 ES2 run (`scenarios/conflict/es2-c2-ur5.yaml`, nominal), its tick (s) and
+/// the wrist sensor's period (ticks).
+fn ur5_es2() -> (dyad_engine::RunResult, f64, usize) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios/conflict/es2-c2-ur5.yaml");
+    let inst = dyad_dsl::load_file(std::path::Path::new(path))
+        .unwrap()
+        .scenario
+        .nominal();
+    let r = run(&inst);
+    assert!(r.end.is_completed());
+    let period = dyad_engine::sensors::SampleHold::period_for(inst.robot.sensor_rate.value(), inst.rate.value());
+    (r, 1.0 / inst.rate.value(), period as usize)
+}
+
 /// The wrist reading is what a sensor between the flange and the object measures: Newton's
 /// law on everything distal to it. On the UR5 carrying the box through ES2 (no contact, the
 /// object at least 4 cm from every obstacle), at each tick the sensor samples,
@@ -227,15 +241,7 @@ fn an_object_that_starts_inside_an_obstacle_is_refused_before_running() {
 /// Euler, so the balance holds to rounding.
 #[test]
 fn the_wrist_reading_is_newton_euler_on_the_held_object() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios/conflict/es2-c2-ur5.yaml");
-    let inst = dyad_dsl::load_file(std::path::Path::new(path))
-        .unwrap()
-        .scenario
-        .nominal();
-    let r = run(&inst);
-    assert!(r.end.is_completed());
-    let dt = 1.0 / inst.rate.value();
-    let period = dyad_engine::sensors::SampleHold::period_for(inst.robot.sensor_rate.value(), inst.rate.value());
+    let (r, dt, period) = ur5_es2();
     let clearance = col(&r, "clearance(object)");
     let mut checked = 0;
     let mut worst: f64 = 0.0;
@@ -244,7 +250,7 @@ fn the_wrist_reading_is_newton_euler_on_the_held_object() {
         let fw = col(&r, &format!("robot.wrench.force.{axis}"));
         let fh = col(&r, &format!("human.force.{axis}"));
         let g = if axis == "z" { -G } else { 0.0 };
-        for k in (0..r.trace.len() - 1).step_by(period as usize) {
+        for k in (0..r.trace.len() - 1).step_by(period) {
             assert!(clearance[k] > 0.01, "no contact at tick {k}");
             let residual = M * (v[k + 1] - v[k]) / dt - (fw[k] + fh[k] + M * g);
             worst = worst.max(residual.abs());
@@ -263,14 +269,7 @@ fn the_wrist_reading_is_newton_euler_on_the_held_object() {
 #[test]
 fn the_wrist_torque_balances_the_held_object_s_rotation() {
     use dyad_engine::math::V3;
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios/conflict/es2-c2-ur5.yaml");
-    let inst = dyad_dsl::load_file(std::path::Path::new(path))
-        .unwrap()
-        .scenario
-        .nominal();
-    let r = run(&inst);
-    let dt = 1.0 / inst.rate.value();
-    let period = dyad_engine::sensors::SampleHold::period_for(inst.robot.sensor_rate.value(), inst.rate.value());
+    let (r, dt, period) = ur5_es2();
     let v3 = |name: &str, k: usize| {
         let a = r.trace.vector(name, k).unwrap();
         V3::new(a[0], a[1], a[2])
@@ -282,7 +281,7 @@ fn the_wrist_torque_balances_the_held_object_s_rotation() {
         M * (a * a + b * b) / 12.0,
     );
     let (mut worst, mut scale): (f64, f64) = (0.0, 0.0);
-    for k in (0..r.trace.len() - 1).step_by(period as usize) {
+    for k in (0..r.trace.len() - 1).step_by(period) {
         let rot = dyad_engine::math::quat_from_rpy(r.trace.vector("object.rpy", k).unwrap());
         let com = v3("object.pose", k);
         let grasp = com + rot * V3::new(-0.15, 0.0, 0.0);
