@@ -13,8 +13,9 @@ pub use dyad_properties as properties;
 
 pub mod cli;
 
-use dyad_properties::explore::report::ScenarioResult;
-pub use dyad_properties::explore::{Config as CheckConfig, Method, Shard};
+pub use dyad_explore as explore;
+use dyad_explore::report::ScenarioResult;
+pub use dyad_explore::{Config as CheckConfig, Method, Shard};
 use std::path::Path;
 
 /// Why [`check_file`] failed: a message naming the violated properties and the
@@ -71,8 +72,9 @@ pub fn check_file_with(path: impl AsRef<Path>, cfg: &CheckConfig, out: &Path) ->
         return Err(fail(format!("{}: `{name}`: {message}", path.display()), None));
     }
     let label = path.display().to_string();
-    let r = cli::check::check_one(&loaded, &label, cfg, out, true).map_err(|e| fail(format!("{label}: {e}"), None))?;
-    if r.outcome == "holds" {
+    let r = dyad_explore::check::check_family(&loaded.scenario, &label, cfg, out, &cli::build(), &mut |_| {})
+        .map_err(|e| fail(format!("{label}: {e}"), None))?;
+    if r.outcome == dyad_properties::Outcome::Holds {
         return Ok(r);
     }
     let mut m = format!("{label}: {} ({} runs, method {})", r.outcome, r.runs, r.method);

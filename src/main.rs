@@ -1,5 +1,5 @@
 //! The `dyad` command line: parse arguments, dispatch to a subcommand, map the outcome to an
-//! exit code in one place (DESIGN.md "Results and exit codes").
+//! exit code in one place ([`Outcome::exit_code`]).
 
 use clap::Parser;
 use dyad::cli::{Cli, Outcome};
@@ -14,5 +14,5 @@ fn main() -> ExitCode {
             Outcome::Invalid
         }
     };
-    ExitCode::from(outcome.code())
+    ExitCode::from(outcome.exit_code())
 }

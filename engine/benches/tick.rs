@@ -17,7 +17,7 @@ fn instance(duration: f64) -> dyad_dsl::Instance {
 /// Runs `inst` recorded into `out` and finishes the file.
 fn recorded_run<W: std::io::Write + std::io::Seek>(
     inst: &dyad_dsl::Instance,
-    layout: &dyad_engine::Layout,
+    layout: &dyad_trace::Layout,
     build: &dyad_engine::record::Build,
     out: W,
 ) -> W {
@@ -41,7 +41,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| dyad_engine::Sim::new(&one).unwrap().run())
     });
     // Recording: the same 1 s run into an in-memory MCAP file (zstd, 1 MiB chunks).
-    let layout = dyad_engine::Layout::for_instance(&one);
+    let layout = dyad_trace::Layout::for_instance(&one);
     let build = dyad_engine::record::Build {
         version: "bench".into(),
         commit: "bench".into(),
@@ -60,7 +60,7 @@ fn bench(c: &mut Criterion) {
     // recording's cost per tick without the per-file setup (schemas, attachments, summary)
     // that the 1 s runs above spread over 1001 ticks.
     let ten = instance(10.0);
-    let layout10 = dyad_engine::Layout::for_instance(&ten);
+    let layout10 = dyad_trace::Layout::for_instance(&ten);
     let mut g = c.benchmark_group("engine");
     g.sample_size(20);
     g.bench_function("run_10s_1kHz", |b| {

@@ -4,8 +4,8 @@
 //! operators: the validator makes sure) are compiled once into column indices, so the
 //! inner loop reads the row directly.
 
-use crate::trace::Layout;
 use dyad_dsl::formula::{CmpOp, Expr, Formula, cmp_robustness};
+use dyad_trace::Layout;
 
 /// A compiled numeric expression.
 #[derive(Clone, Debug)]

@@ -13,8 +13,8 @@
 use crate::Sim;
 use crate::controllers::resolver::train;
 use crate::metrics::{final_goal, metrics};
-use crate::trace::Trace;
 use dyad_dsl::model::Scenario;
+use dyad_trace::Trace;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

@@ -6,7 +6,7 @@
 //! model ([`robots`]), its plant ([`plant`]: S3's admittance filter or S0's virtual
 //! admittance), the controller under test ([`controllers`]), the human partner ([`humans`])
 //! and the sensors ([`sensors`]). [`Sim::run`] steps it at the scenario's fixed rate and
-//! returns a columnar [`Trace`] of every signal (`dyad_dsl::signals`) plus how the run
+//! returns a columnar [`dyad_trace::Trace`] of every signal (`dyad_dsl::signals`) plus how the run
 //! ended ([`RunEnd`]); [`metrics`] computes the seed papers' measures from a trace.
 //!
 //! A run is a pure function of the instance and the build: fixed step, seeded ChaCha per
@@ -40,8 +40,6 @@ pub mod sensors;
 pub mod session;
 mod sim;
 pub mod study;
-pub mod trace;
 pub mod world;
 
 pub use sim::{RunEnd, RunResult, SetupError, Sim, Trial};
-pub use trace::{Layout, Trace};

@@ -17,7 +17,7 @@
 //! the reference thinned to at most 2000 points [DECISION: the measure changes by far less
 //! than its differences between conditions].
 
-use crate::trace::Trace;
+use dyad_trace::Trace;
 use std::collections::BTreeMap;
 
 /// Tolerance for "at the goal" (m).

@@ -87,18 +87,53 @@ impl<'a> Session<'a> {
         Some(Ok(TrialRun { trial, result }))
     }
 
+    /// The index (1-based) of the trial [`Session::run_next`] runs next.
+    pub fn next_index(&self) -> u32 {
+        self.next
+    }
+
     /// Runs trials until trial `index` is next (unrecorded), for replaying one trial.
-    pub fn skip_to(&mut self, index: u32) -> Result<(), String> {
+    pub fn skip_to(&mut self, index: u32) -> Result<(), SessionError> {
         while self.next < index {
             match self.run_next(&mut |_, _| {}) {
                 Some(Ok(_)) => {}
-                Some(Err(e)) => return Err(e.message),
-                None => return Err(format!("trial {} of {} cannot be reached", index, self.total())),
+                Some(Err(e)) => return Err(SessionError::Setup(e)),
+                None => {
+                    return Err(SessionError::Unreachable {
+                        trial: index,
+                        total: self.total(),
+                    });
+                }
             }
         }
         Ok(())
     }
 }
+
+/// Why a session cannot reach a trial.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SessionError {
+    /// A trial on the way cannot be set up.
+    Setup(SetupError),
+    /// The instance has fewer trials, or a trial before it faulted (which ends a session).
+    Unreachable {
+        /// The trial asked for (1-based).
+        trial: u32,
+        /// Trials in the instance.
+        total: u32,
+    },
+}
+
+impl std::fmt::Display for SessionError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SessionError::Setup(e) => f.write_str(&e.message),
+            SessionError::Unreachable { trial, total } => write!(f, "trial {trial} of {total} cannot be reached"),
+        }
+    }
+}
+
+impl std::error::Error for SessionError {}
 
 /// The object's (x, y) at every tick of a run.
 pub fn planar_path(result: &RunResult) -> Vec<[f64; 2]> {

@@ -22,11 +22,11 @@ use crate::plant::{Admittance, PoseAdmittance, VirtualAdmittance};
 use crate::robots::urdf::Chain;
 use crate::robots::{Arm, Cartesian, DiffDrive, DualArm, Robot};
 use crate::sensors::SampleHold;
-use crate::trace::{Layout, Trace};
 use crate::world::World;
 use dyad_dsl::Instance;
 use dyad_dsl::model::{Plant, RobotModel, Role, values};
 use dyad_dsl::source::Span;
+use dyad_trace::{Layout, Trace};
 use rand_chacha::ChaCha8Rng;
 
 /// Largest object speed before the run is called diverged (m/s).
@@ -322,7 +322,7 @@ impl Sim {
             ],
         };
         let mut derived = Vec::new();
-        for name in crate::trace::derived_columns(inst) {
+        for name in dyad_trace::derived_columns(inst) {
             if let Some(args) = name.strip_prefix("dist(").and_then(|s| s.strip_suffix(')'))
                 && let Some((a, b)) = args.split_once(',')
             {

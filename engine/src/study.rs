@@ -42,7 +42,7 @@ pub fn run(
     subjects: usize,
     seed: u64,
     threads: usize,
-    check: &(dyn Fn(&dyad_dsl::Instance, &crate::Trace) -> bool + Sync),
+    check: &(dyn Fn(&dyad_dsl::Instance, &dyad_trace::Trace) -> bool + Sync),
 ) -> Result<Vec<StudyTrial>, String> {
     let plan: Vec<(&Scenario, usize)> = scenarios
         .iter()

@@ -7,8 +7,8 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use dyad_dsl::formula::parse_formula;
-use dyad_engine::{Layout, Trace};
 use dyad_properties::stl::robustness;
+use dyad_trace::{Layout, Trace};
 
 struct Csv;
 

@@ -11,23 +11,25 @@
 //!   `response_latency` the measured latency) and a [`Report`] whose outcome is
 //!   holds / violated / discarded.
 //! - [`csv`] reads recorded data for `dyad monitor`.
-//! - [`explore`] hunts through a scenario family for counterexamples (sweep, proptest
-//!   random, robustness-guided search), shrinks them and writes them as files.
 //!
 //! ```
+//! // A trace with the default scenario's columns, the object resting at the start.
 //! let loaded = dyad_dsl::load_str("d.yaml", dyad_dsl::DEFAULT_SCENARIO).unwrap();
 //! let inst = loaded.scenario.nominal();
-//! let run = dyad_engine::Sim::new(&inst).unwrap().run();
-//! let report = dyad_properties::check(&inst, &run.trace).unwrap();
+//! let layout = dyad_trace::Layout::for_instance(&inst);
+//! let mut trace = dyad_trace::Trace::new(layout.clone(), 0.001, 3);
+//! for _ in 0..3 {
+//!     trace.push(&vec![0.0; layout.width()]);
+//! }
+//! let report = dyad_properties::check(&inst, &trace).unwrap();
 //! assert_eq!(report.properties.len(), inst.properties.len());
 //! ```
 //!
-//! Invariant: this crate reads traces; it reaches the engine only through "run this
-//! instance" ([`explore::Runner`]) and never looks inside the simulation.
+//! Invariant: this crate reads columns and knows nothing of the simulation: its dependency
+//! tree is the scenario language and the columnar trace (`dyad-trace`), no rapier, no
+//! parry, no nalgebra. Running instances and judging them is `dyad-explore`'s business.
 
 pub mod csv;
-pub mod explore;
-pub mod model;
 pub mod stl;
 pub mod verdict;
 

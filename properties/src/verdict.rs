@@ -37,15 +37,60 @@ pub struct Verdict {
     pub latency_s: Option<f64>,
 }
 
-/// How a checked run came out.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How a run, a family's exploration or a whole command came out: one type for every
+/// result Dyad reports, ordered so that the worst is the maximum (holds < discarded <
+/// violated < fault < invalid), serialised in kebab-case (`"holds"`, `"violated"`, …) as the
+/// JSON results write it, and mapped to the process's exit code in one place
+/// ([`Outcome::exit_code`], DESIGN's "Results and exit codes").
+///
+/// A check yields `holds`, `violated` or `discarded`; `fault` and `invalid` come from the
+/// pipeline that runs it (a diverged simulation, an instance or command line that cannot be
+/// run). A command that checks nothing (`dyad validate`, `dyad schema`) ends `holds` when it
+/// succeeds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Outcome {
-    /// Every assumption and property holds.
+    /// Every assumption and property holds (or the command succeeded).
     Holds,
+    /// An assumption broke: the run says nothing about the properties. It ranks above
+    /// `holds` because such a run proved nothing, and below every failure.
+    Discarded,
     /// Every assumption holds and a property is violated.
     Violated,
-    /// An assumption broke: the run says nothing about the properties.
-    Discarded,
+    /// The simulation itself failed (divergence, NaN, solver fault).
+    Fault,
+    /// The scenario, an instance of it, or the command line is invalid.
+    Invalid,
+}
+
+impl Outcome {
+    /// The word the results use (`holds`, `discarded`, `violated`, `fault`, `invalid`).
+    pub fn word(self) -> &'static str {
+        match self {
+            Outcome::Holds => "holds",
+            Outcome::Discarded => "discarded",
+            Outcome::Violated => "violated",
+            Outcome::Fault => "fault",
+            Outcome::Invalid => "invalid",
+        }
+    }
+
+    /// The process exit code: 0 holds or discarded (neither is a failure of the robot),
+    /// 1 violated, 2 invalid, 3 simulation fault.
+    pub fn exit_code(self) -> u8 {
+        match self {
+            Outcome::Holds | Outcome::Discarded => 0,
+            Outcome::Violated => 1,
+            Outcome::Invalid => 2,
+            Outcome::Fault => 3,
+        }
+    }
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.word())
+    }
 }
 
 /// The verdicts of one run.
@@ -115,7 +160,7 @@ impl std::fmt::Display for CheckError {
 }
 
 /// Checks an instance's assumptions and properties on a trace of its run.
-pub fn check(inst: &Instance, trace: &dyad_engine::Trace) -> Result<Report, CheckError> {
+pub fn check(inst: &Instance, trace: &dyad_trace::Trace) -> Result<Report, CheckError> {
     let one = |p: &dyad_dsl::model::Property| {
         verdict(&p.name, &p.formula, p.latency.as_ref(), trace).map_err(|error| CheckError {
             name: p.name.clone(),

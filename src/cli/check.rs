@@ -1,10 +1,9 @@
 //! `dyad check [FILE…]`: explore each scenario family for counterexamples, shrink them, and
 //! save each as a concrete scenario and an MCAP trace.
 
-use super::{Outcome, exec, load, report_load_error};
-use dyad_engine::controllers::resolver::roles::RoleParams;
-use dyad_properties::explore::report::{CheckResult, ScenarioResult, worse};
-use dyad_properties::explore::{self, Config, Method, Progress, Shard, family, files};
+use super::{Outcome, build, load, report_load_error};
+use dyad_explore::report::{CheckResult, ScenarioResult};
+use dyad_explore::{Config, Method, Progress, Shard};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -75,16 +74,6 @@ pub(crate) fn parse_shard(s: &str) -> Result<Shard, String> {
     Ok(Shard { index: k, count: n })
 }
 
-/// The exit code of an outcome word.
-pub(crate) fn outcome_of(word: &str) -> Outcome {
-    match word {
-        "invalid" => Outcome::Invalid,
-        "fault" => Outcome::SimFault,
-        "violated" => Outcome::Violated,
-        _ => Outcome::Ok,
-    }
-}
-
 /// Progress on stderr: a bar on a terminal, a line per tenth of the budget otherwise.
 struct Reporter {
     bar: Option<indicatif::ProgressBar>,
@@ -139,7 +128,8 @@ impl Reporter {
     }
 }
 
-/// Checks one loaded family and writes its counterexamples.
+/// Checks one loaded family and writes its counterexamples, with progress on stderr
+/// unless `quiet`.
 pub(crate) fn check_one(
     loaded: &dyad_dsl::Loaded,
     file: &str,
@@ -149,50 +139,14 @@ pub(crate) fn check_one(
 ) -> Result<ScenarioResult, String> {
     let scenario = &loaded.scenario;
     let mut reporter = Reporter::new(&scenario.id, cfg.budget, quiet);
-    let checked = family::check(scenario, file, &explore::simulate, cfg, &mut |p| reporter.update(p));
+    let checked = dyad_explore::check::check_family(scenario, file, cfg, out, &build(), &mut |p| reporter.update(p));
     reporter.done();
-    let mut checked = checked.map_err(|e| e.to_string())?;
-    let record = |inst: &dyad_dsl::Instance, path: &Path| -> Result<(), String> {
-        if inst.trials.is_multi() {
-            // The first assisted trial that breaks a property is the counterexample's trace.
-            let mut session = dyad_engine::session::Session::new(inst);
-            let mut k = 1;
-            while let Some(next) = session.run_next(&mut |_, _| {}) {
-                let run = next.map_err(|e| e.message)?;
-                let bad = run.trial.assisted
-                    && (!run.result.end.is_completed()
-                        || dyad_properties::check(inst, &run.result.trace)
-                            .map(|r| r.outcome() == dyad_properties::Outcome::Violated)
-                            .unwrap_or(true));
-                if bad {
-                    k = run.trial.index;
-                    break;
-                }
-            }
-            let mut session = dyad_engine::session::Session::new(inst);
-            session.skip_to(k)?;
-            return exec::record_file(inst, exec::next_trial(&mut session), path, k).map(|_| ());
-        }
-        let sim = dyad_engine::Sim::new(inst).map_err(|e| e.message)?;
-        exec::record_file(inst, exec::single(sim), path, 1).map(|_| ())
-    };
-    if !checked.result.counterexamples.is_empty() {
-        files::write(out, &mut checked.result, &checked.instances, &record)?;
-    }
-    Ok(checked.result)
-}
-
-/// The role machine's timers for a scenario: its resolver's fade at its sensor rate.
-fn role_params(s: Option<&dyad_dsl::Scenario>) -> RoleParams {
-    match s.map(|s| (&s.robot.controller, s.robot.sensor_rate.value())) {
-        Some((dyad_dsl::controllers::Controller::ConflictResolver(c), hz)) => RoleParams::at_rate(c.fade.value(), hz),
-        _ => RoleParams::at_rate(0.5, 125.0),
-    }
+    checked
 }
 
 fn model_check(args: &Args, targets: &[Option<PathBuf>], jobs: usize) -> anyhow::Result<Outcome> {
     let mut reports = Vec::new();
-    let mut outcome = Outcome::Ok;
+    let mut outcome = Outcome::Holds;
     for target in targets {
         let loaded = match target {
             None => None,
@@ -204,8 +158,8 @@ fn model_check(args: &Args, targets: &[Option<PathBuf>], jobs: usize) -> anyhow:
                 }
             },
         };
-        let params = role_params(loaded.as_ref().map(|l| &l.scenario));
-        let r = dyad_properties::model::check_roles(params, args.model_depth, jobs);
+        let params = dyad_explore::check::role_params(loaded.as_ref().map(|l| &l.scenario));
+        let r = dyad_explore::model::check_roles(params, args.model_depth, jobs);
         if !r.passed() {
             outcome = Outcome::Violated;
         }
@@ -279,7 +233,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     if args.model {
         return model_check(&args, &targets, jobs);
     }
-    let mut outcome = "holds".to_string();
+    let mut outcome = Outcome::Holds;
     let mut results = Vec::new();
     for target in &targets {
         let label = target
@@ -289,7 +243,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             Ok(l) => l,
             Err(e) => {
                 report_load_error(&e);
-                outcome = worse(&outcome, "invalid").to_string();
+                outcome = outcome.max(Outcome::Invalid);
                 continue;
             }
         };
@@ -297,7 +251,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             let d = dyad_dsl::Diagnostic::new(dyad_dsl::ErrorKind::OutOfRange, span, message)
                 .help("lengthen `duration` or shorten the formula's time bounds");
             report_load_error(&dyad_dsl::Error::single(loaded.sources.clone(), d));
-            outcome = worse(&outcome, "invalid").to_string();
+            outcome = outcome.max(Outcome::Invalid);
             continue;
         }
         match check_one(&loaded, &label, &cfg, &args.out, args.json) {
@@ -305,27 +259,28 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 if !args.json {
                     print_table(&r);
                 }
-                outcome = worse(&outcome, &r.outcome).to_string();
+                outcome = outcome.max(r.outcome);
                 results.push(r);
             }
             Err(e) => {
                 eprintln!("error: {label}: {e}");
-                outcome = worse(&outcome, "invalid").to_string();
+                outcome = outcome.max(Outcome::Invalid);
             }
         }
     }
     let result = CheckResult {
         dyad_version: env!("CARGO_PKG_VERSION").to_string(),
-        outcome: outcome.clone(),
+        outcome,
         scenarios: results,
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&result)?);
     }
     if let Some(path) = &args.junit {
-        std::fs::write(path, junit(&result)).map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
+        std::fs::write(path, dyad_explore::report::junit(&result))
+            .map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
     }
-    Ok(outcome_of(&outcome))
+    Ok(outcome)
 }
 
 fn rob(x: Option<f64>) -> String {
@@ -404,57 +359,4 @@ pub(crate) fn print_table(r: &ScenarioResult) {
     }
     println!("outcome   {}", r.outcome);
     println!();
-}
-
-fn xml(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-        .replace('\'', "&apos;")
-}
-
-/// The result as JUnit XML: a test suite per family, a test case per property (plus one
-/// per simulation fault or invalid instance).
-pub(crate) fn junit(r: &CheckResult) -> String {
-    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"dyad check\">\n");
-    for sc in &r.scenarios {
-        let extra: Vec<_> = sc.counterexamples.iter().filter(|c| c.kind != "violation").collect();
-        let failures = sc.counterexamples.len();
-        s.push_str(&format!(
-            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" time=\"{:.3}\">\n",
-            xml(&sc.scenario),
-            sc.properties.len() + extra.len(),
-            sc.wall_s
-        ));
-        for p in &sc.properties {
-            s.push_str(&format!(
-                "    <testcase classname=\"{}\" name=\"{}\">\n",
-                xml(&sc.scenario),
-                xml(&p.name)
-            ));
-            if let Some(c) = sc.counterexamples.iter().find(|c| c.property == p.name) {
-                let msg = format!(
-                    "violated (robustness {}) in {} of {} runs; counterexample {}",
-                    rob(c.robustness),
-                    p.violations,
-                    p.runs,
-                    c.instance.as_deref().unwrap_or("(not written)")
-                );
-                s.push_str(&format!("      <failure message=\"{}\"/>\n", xml(&msg)));
-            }
-            s.push_str("    </testcase>\n");
-        }
-        for c in extra {
-            s.push_str(&format!(
-                "    <testcase classname=\"{}\" name=\"{}\">\n      <failure message=\"{}\"/>\n    </testcase>\n",
-                xml(&sc.scenario),
-                xml(&c.property),
-                xml(c.detail.as_deref().unwrap_or(&c.kind))
-            ));
-        }
-        s.push_str("  </testsuite>\n");
-    }
-    s.push_str("</testsuites>\n");
-    s
 }

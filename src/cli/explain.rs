@@ -73,5 +73,5 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         println!("# {}: {}", p.name, p.formula);
     }
     print!("{}", inst.to_yaml());
-    Ok(Outcome::Ok)
+    Ok(Outcome::Holds)
 }

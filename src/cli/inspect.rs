@@ -111,6 +111,6 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         // Readable in part: reported above; the file is still damaged.
         Outcome::Invalid
     } else {
-        Outcome::Ok
+        Outcome::Holds
     })
 }

@@ -1,8 +1,8 @@
 //! `dyad merge RESULTS…`: join the `--json` results of `dyad check --shard K/N` runs.
 
 use super::Outcome;
-use super::check::{outcome_of, print_table};
-use dyad_properties::explore::report::{CheckResult, merge};
+use super::check::print_table;
+use dyad_explore::report::{CheckResult, merge};
 use std::path::PathBuf;
 
 /// Arguments of `dyad merge`.
@@ -54,5 +54,5 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             print_table(s);
         }
     }
-    Ok(outcome_of(&merged.outcome))
+    Ok(merged.outcome)
 }

@@ -3,12 +3,12 @@
 
 use clap::{Parser, Subcommand};
 
-pub(crate) mod check;
-mod exec;
+mod check;
 mod explain;
 mod inspect;
 mod merge;
 mod monitor;
+mod print;
 mod replay;
 mod report;
 mod robot;
@@ -18,28 +18,13 @@ mod train;
 mod trials;
 mod validate;
 
-/// How a command ended (DESIGN.md "Results and exit codes").
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Outcome {
-    /// Every property holds / the input is valid.
-    Ok,
-    /// A property is violated (a counterexample).
-    Violated,
-    /// The scenario or the command line is invalid.
-    Invalid,
-    /// The simulation itself failed (divergence, NaN, solver fault).
-    SimFault,
-}
+pub use dyad_properties::Outcome;
 
-impl Outcome {
-    /// The process exit code: 0, 1, 2, 3.
-    pub fn code(self) -> u8 {
-        match self {
-            Outcome::Ok => 0,
-            Outcome::Violated => 1,
-            Outcome::Invalid => 2,
-            Outcome::SimFault => 3,
-        }
+/// This build, as recordings name it (and replay compares).
+pub fn build() -> dyad_engine::record::Build {
+    dyad_engine::record::Build {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        commit: env!("DYAD_GIT_COMMIT").to_string(),
     }
 }
 

@@ -1,6 +1,7 @@
 //! `dyad monitor --formula F --csv FILE [--trace]`: robustness of a formula on recorded data.
 
 use super::Outcome;
+use super::print::number;
 use dyad_properties::csv::{CsvColumns, CsvVocabulary};
 use dyad_properties::stl::robustness;
 use std::path::PathBuf;
@@ -20,17 +21,6 @@ pub struct Args {
     /// Print the robustness at every sample (`t,robustness`) before the final line.
     #[arg(long)]
     pub trace: bool,
-}
-
-/// A robustness value as the last line prints it.
-pub(crate) fn number(v: f64) -> String {
-    if v == f64::INFINITY {
-        "inf".into()
-    } else if v == f64::NEG_INFINITY {
-        "-inf".into()
-    } else {
-        format!("{v}")
-    }
 }
 
 /// Runs `dyad monitor`.
@@ -86,7 +76,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         }
     }
     println!("{}", number(rho[0]));
-    Ok(Outcome::Ok)
+    Ok(Outcome::Holds)
 }
 
 /// `dyad monitor --mcap`: the formula over a recorded run, with the scenario's vocabulary.
@@ -113,7 +103,7 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
         }
     };
     // The recorded instance gives the vocabulary (signal kinds and units, targets).
-    let inst = super::exec::attached_instance(&rec)
+    let inst = dyad_explore::pipeline::attached_instance(&rec)
         .and_then(Result::ok)
         .map(|l| l.scenario);
     let Some(inst) = inst else {
@@ -141,7 +131,7 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
             return Ok(Outcome::Invalid);
         }
     };
-    let trace = dyad_engine::Trace::from_columns(dyad_engine::Layout::from_names(names), period, columns);
+    let trace = dyad_trace::Trace::from_columns(dyad_trace::Layout::from_names(names), period, columns);
     let rho = match robustness(&f, &trace) {
         Ok(r) => r,
         Err(e) => {
@@ -155,5 +145,5 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
         }
     }
     println!("{}", number(rho[0]));
-    Ok(Outcome::Ok)
+    Ok(Outcome::Holds)
 }

@@ -2,9 +2,6 @@
 //! message with the recording. Exit 0 identical, 1 divergence, 2 bad file.
 
 use super::Outcome;
-use super::exec;
-use dyad_engine::record::read::{first_difference, headers, inspect};
-use sha2::{Digest, Sha256};
 use std::path::PathBuf;
 
 /// Arguments of `dyad replay`.
@@ -32,107 +29,17 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         Ok(b) => b,
         Err(e) => return bad(args.json, e),
     };
-    // Metadata and attachment first (no message decoded): a byte-identical re-recording
-    // needs nothing more.
-    let rec = headers(&bytes);
-    if let Some(e) = &rec.error {
-        return bad(args.json, format!("{} is damaged: {e}", args.trace.display()));
-    }
-    let Some(run) = rec.metadata.get("dyad.run") else {
-        return bad(
-            args.json,
-            format!("{} has no `dyad.run` metadata: not a dyad trace", args.trace.display()),
-        );
-    };
-    let Some(yaml) = rec.attachments.get("instance.yaml") else {
-        return bad(
-            args.json,
-            format!("{} has no `instance.yaml` attachment", args.trace.display()),
-        );
-    };
-    let sha: String = Sha256::digest(yaml).iter().map(|b| format!("{b:02x}")).collect();
-    if run.get("instance_sha256") != Some(&sha) {
-        return bad(
-            args.json,
-            format!(
-                "the attached instance does not match the recording: its SHA-256 is {sha}, dyad.run says {}",
-                run.get("instance_sha256").map_or("nothing", |s| s)
-            ),
-        );
-    }
-    let inst = match exec::attached_instance(&rec) {
-        Some(Ok(l)) => l.scenario.nominal(),
-        None => {
-            return bad(
-                args.json,
-                format!("{} has no `instance.yaml` attachment", args.trace.display()),
-            );
-        }
-        Some(Err(e)) => {
-            return bad(
-                args.json,
-                format!("the attached instance does not load:\n{}", e.render(false)),
-            );
-        }
-    };
-    let here = exec::build();
-    let mut warnings = Vec::new();
-    let (v, c) = (
-        run.get("dyad_version").cloned().unwrap_or_default(),
-        run.get("git_commit").cloned().unwrap_or_default(),
-    );
-    if v != here.version || c != here.commit {
-        warnings.push(format!(
-            "recorded by dyad {v} ({c}), replayed by dyad {} ({}): bit-exact replay is only promised within one build",
-            here.version, here.commit
-        ));
-    }
-    let trial: u32 = match run.get("trial").map(|t| t.parse::<u32>()) {
-        None => 1,
-        Some(Ok(k)) if k >= 1 && k <= inst.trials.total() => k,
-        Some(_) => {
-            return bad(
-                args.json,
-                format!(
-                    "`dyad.run` names trial {} but the instance has {} trials",
-                    run.get("trial").map_or("", |s| s),
-                    inst.trials.total()
-                ),
-            );
-        }
-    };
-    let (_, replayed) = match exec::record_in_memory(&inst, trial) {
+    let r = match dyad_explore::replay::replay(&args.trace.display().to_string(), &bytes, &super::build()) {
         Ok(r) => r,
-        Err(e) => return bad(args.json, format!("cannot re-simulate the attached instance: {e}")),
+        Err(e) => return bad(args.json, e.0),
     };
-    let (diff, total, verdicts) = if replayed == bytes {
-        // Same bytes: every message (topic, sequence, time, payload) is the same.
-        let counts = rec.summary_counts.clone().unwrap_or_default();
-        (
-            None,
-            counts.values().sum::<u64>() as usize,
-            counts.get("/verdicts").copied().unwrap_or(0) as usize,
-        )
-    } else {
-        let full = inspect(&bytes);
-        if let Some(e) = &full.error {
-            return bad(args.json, format!("{} is damaged: {e}", args.trace.display()));
-        }
-        let again = inspect(&replayed);
-        let verdicts = full.messages.iter().filter(|m| m.topic == "/verdicts").count();
-        (
-            first_difference(&full.messages, &again.messages),
-            full.messages.len(),
-            verdicts,
-        )
-    };
-    let dt_ns = inst.dt_ns().max(1);
+    let (diff, total, verdicts, dt_ns) = (&r.difference, r.messages, r.verdicts, r.dt_ns);
     if args.json {
         let j = serde_json::json!({
             "status": if diff.is_none() { "identical" } else { "diverged" },
             "messages": total,
             "verdicts_confirmed": if diff.is_none() { verdicts } else { 0 },
-            "warnings": warnings,
+            "warnings": r.warnings,
             "difference": diff.as_ref().map(|d| serde_json::json!({
                 "index": d.index, "topic": d.topic, "tick": d.log_time / dt_ns, "log_time_ns": d.log_time,
                 "field": d.field, "recorded": d.recorded, "replayed": d.replayed,
@@ -140,10 +47,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         });
         println!("{}", serde_json::to_string_pretty(&j)?);
     } else {
-        for w in &warnings {
+        for w in &r.warnings {
             eprintln!("warning: {w}");
         }
-        match &diff {
+        match diff {
             None => {
                 println!("identical: {total} messages re-simulated bit for bit; {verdicts} recorded verdicts confirmed")
             }
@@ -159,5 +66,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             ),
         }
     }
-    Ok(if diff.is_none() { Outcome::Ok } else { Outcome::Violated })
+    Ok(if diff.is_none() {
+        Outcome::Holds
+    } else {
+        Outcome::Violated
+    })
 }

@@ -150,14 +150,14 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
         a.subjects,
         scenarios[0].trials.total()
     );
-    let check = |inst: &dyad_dsl::Instance, trace: &dyad_engine::Trace| {
+    let check = |inst: &dyad_dsl::Instance, trace: &dyad_trace::Trace| {
         dyad_properties::check(inst, trace).is_ok_and(|r| r.properties.iter().all(|v| v.holds))
     };
     let trials = match experiment_s0::run(&scenarios, a.subjects, a.seed, a.jobs, &check) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: {e}");
-            return Ok(Outcome::SimFault);
+            return Ok(Outcome::Fault);
         }
     };
     if a.json {
@@ -165,7 +165,7 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
     } else {
         print!("{}", maze_table(&trials, a.subjects));
     }
-    Ok(Outcome::Ok)
+    Ok(Outcome::Holds)
 }
 
 /// Options of `dyad report conflict`.
@@ -296,7 +296,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             eprintln!("error: {e}");
             return Ok(match e {
                 experiment::ExperimentError::Setup(_) => Outcome::Invalid,
-                experiment::ExperimentError::Fault(_) => Outcome::SimFault,
+                experiment::ExperimentError::Fault(_) => Outcome::Fault,
             });
         }
     };
@@ -306,5 +306,5 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         let ids: Vec<String> = scenarios.iter().map(|s| s.id.clone()).collect();
         print!("{}", table(&trials, &ids, a.subjects, a.repetitions));
     }
-    Ok(Outcome::Ok)
+    Ok(Outcome::Holds)
 }

@@ -152,7 +152,7 @@ fn telepresence(command: &RobotCommand, json: bool) -> anyhow::Result<Outcome> {
             BODY.0, BODY.1, BODY.2
         );
     }
-    Ok(Outcome::Ok)
+    Ok(Outcome::Holds)
 }
 
 /// Runs `dyad robot`.
@@ -278,5 +278,5 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             }
         }
     }
-    Ok(Outcome::Ok)
+    Ok(Outcome::Holds)
 }

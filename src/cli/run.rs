@@ -1,8 +1,9 @@
 //! `dyad run FILE [--seed N] [--json] [--record OUT.mcap]`: simulate one instance, check its
 //! assumptions and properties, print its metrics and verdicts, optionally record it.
 
-use super::exec::{self, Executed};
-use super::{Outcome, load, report_load_error, report_setup_error};
+use super::print::{num, robustness, unit, verdict_json, verdicts};
+use super::{Outcome, build, load, report_load_error, report_setup_error};
+use dyad_explore::pipeline::{self, Executed, PipelineError};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -55,12 +56,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     if inst.trials.is_multi() {
         drop(sim);
-        return super::trials::run(&args, &loaded, &inst);
+        return super::trials::run(args.record.as_deref(), args.json, &inst);
     }
     let start = Instant::now();
-    let executed: Result<Executed, String> = match &args.record {
-        None => exec::execute(&inst, exec::single(sim), &mut |_, _| {}),
-        Some(path) => exec::record_file(&inst, exec::single(sim), path, 1),
+    let executed: Result<Executed, PipelineError> = match &args.record {
+        None => pipeline::execute(&inst, pipeline::single(sim), &mut |_, _| {}),
+        Some(path) => pipeline::record_file(&inst, pipeline::single(sim), path, 1, &build()),
     };
     let ex = match executed {
         Ok(ex) => ex,
@@ -72,20 +73,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let wall = start.elapsed().as_secs_f64();
     let result = &ex.result;
     let metrics = dyad_engine::metrics::metrics(&result.trace, dyad_engine::metrics::final_goal(&inst));
-    let status = exec::outcome_word(&result.end, &ex.report);
-    let outcome = match (&result.end, ex.report.outcome()) {
-        (dyad_engine::RunEnd::Fault { .. }, _) => Outcome::SimFault,
-        (_, dyad_properties::Outcome::Violated) => Outcome::Violated,
-        // Holds, or discarded by an assumption: neither is a failure of the robot.
-        _ => Outcome::Ok,
-    };
-    let verdicts: Vec<(&str, &dyad_properties::Verdict)> = ex
-        .report
-        .assumptions
-        .iter()
-        .map(|v| ("assumption", v))
-        .chain(ex.report.properties.iter().map(|v| ("property", v)))
-        .collect();
+    let status = pipeline::outcome_word(&result.end, &ex.report);
+    // Holds, or discarded by an assumption: neither is a failure of the robot (exit 0).
+    let outcome = pipeline::run_outcome(&result.end, &ex.report);
+    let verdicts = verdicts(&ex.report);
     let simulated = (result.trace.len().saturating_sub(1)) as f64 * result.trace.dt;
     if args.json {
         let m: serde_json::Map<String, serde_json::Value> = metrics.iter().map(|(k, v)| (k.clone(), num(*v))).collect();
@@ -134,13 +125,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 note.push_str("window cut by the end of the run; ");
             }
             if let Some(l) = v.latency_s {
-                note.push_str(&format!("latency {} s; ", super::monitor::number(l)));
+                note.push_str(&format!("latency {} s; ", super::print::number(l)));
             }
-            let rob = if v.robustness.is_finite() {
-                format!("{:.4}", v.robustness)
-            } else {
-                super::monitor::number(v.robustness)
-            };
+            let rob = robustness(v.robustness);
             println!(
                 "  {kind:<11} {:<22} {holds:<6} {rob:>12} {:>9.3}  {}",
                 v.name,
@@ -150,37 +137,4 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         }
     }
     Ok(outcome)
-}
-
-pub(crate) fn num(v: f64) -> serde_json::Value {
-    if v.is_finite() {
-        serde_json::json!(v)
-    } else {
-        serde_json::json!(super::monitor::number(v))
-    }
-}
-
-pub(crate) fn verdict_json(kind: &str, v: &dyad_properties::Verdict) -> serde_json::Value {
-    serde_json::json!({
-        "name": v.name,
-        "kind": kind,
-        "holds": v.holds,
-        "robustness": num(v.robustness),
-        "at_s": v.at_s,
-        "values": v.values.iter().map(|(k, x)| (k.clone(), num(*x))).collect::<serde_json::Map<_, _>>(),
-        "window_cut": v.window_cut,
-        "latency_s": v.latency_s.map(num),
-    })
-}
-
-/// The unit of a metric, for printing.
-pub(crate) fn unit(k: &str) -> &'static str {
-    match k {
-        "V_AVE" => "m/s",
-        "F_H_AVE" | "u_D" => "N",
-        "P_AVE" => "W",
-        "TCT" | "completion_time" => "s",
-        "x_RMS" => "m",
-        _ => "",
-    }
 }

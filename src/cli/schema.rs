@@ -9,5 +9,5 @@ pub struct Args {}
 /// Runs `dyad schema`.
 pub fn run(_: Args) -> anyhow::Result<Outcome> {
     print!("{}", dyad_dsl::schema::json_schema_text());
-    Ok(Outcome::Ok)
+    Ok(Outcome::Holds)
 }

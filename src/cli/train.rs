@@ -190,5 +190,5 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         print!("{}", table(&report));
         println!("\nmodel  {}\nreport {}", a.out.display(), report_file.display());
     }
-    Ok(Outcome::Ok)
+    Ok(Outcome::Holds)
 }

@@ -3,12 +3,12 @@
 //! training trial's path, u_D, completion time), optionally each recorded as
 //! `OUT.trial-NN.mcap`. The verdict is each property's worst assisted trial.
 
-use super::Outcome;
-use super::exec::{self, Executed};
-use super::run::{Args, num, unit, verdict_json};
+use super::print::{num, robustness, unit, verdict_json, verdicts};
+use super::{Outcome, build};
 use dyad_dsl::Instance;
 use dyad_engine::session::Session;
 use dyad_engine::{RunEnd, Trial};
+use dyad_explore::pipeline::{self, Executed};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -27,8 +27,9 @@ struct Done {
     trace: Option<PathBuf>,
 }
 
-/// Runs every trial of `inst`.
-pub(crate) fn run(args: &Args, _loaded: &dyad_dsl::Loaded, inst: &Instance) -> anyhow::Result<Outcome> {
+/// Runs every trial of `inst`, recording each to `record` (as `trial_path` names them)
+/// when given.
+pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance) -> anyhow::Result<Outcome> {
     let start = Instant::now();
     let goal = dyad_engine::metrics::final_goal(inst);
     let mut session = Session::new(inst);
@@ -36,11 +37,11 @@ pub(crate) fn run(args: &Args, _loaded: &dyad_dsl::Loaded, inst: &Instance) -> a
     for k in 1..=inst.trials.total() {
         let trial = Trial::of(inst, k);
         let reference = session.reference().map(|r| r.to_vec());
-        let path = args.record.as_ref().map(|p| trial_path(p, k));
-        let run = exec::next_trial(&mut session);
+        let path = record.map(|p| trial_path(p, k));
+        let run = pipeline::next_trial(&mut session);
         let executed = match &path {
-            None => exec::execute(inst, run, &mut |_, _| {}),
-            Some(p) => exec::record_file(inst, run, p, k),
+            None => pipeline::execute(inst, run, &mut |_, _| {}),
+            Some(p) => pipeline::record_file(inst, run, p, k, &build()),
         };
         let ex = match executed {
             Ok(ex) => ex,
@@ -49,7 +50,7 @@ pub(crate) fn run(args: &Args, _loaded: &dyad_dsl::Loaded, inst: &Instance) -> a
                 return Ok(Outcome::Invalid);
             }
         };
-        if !args.json {
+        if !json {
             eprint!("\rtrial {k}/{} done", inst.trials.total());
         }
         let metrics = dyad_engine::metrics::metrics_with(&ex.result.trace, goal, reference.as_deref());
@@ -64,7 +65,7 @@ pub(crate) fn run(args: &Args, _loaded: &dyad_dsl::Loaded, inst: &Instance) -> a
             break;
         }
     }
-    if !args.json {
+    if !json {
         eprintln!();
     }
     let wall = start.elapsed().as_secs_f64();
@@ -73,36 +74,28 @@ pub(crate) fn run(args: &Args, _loaded: &dyad_dsl::Loaded, inst: &Instance) -> a
         .filter(|d| d.trial.assisted)
         .map(|d| d.ex.report.clone())
         .collect();
-    let worst = dyad_properties::Report::worst(&assisted).unwrap_or(dyad_properties::Report {
-        assumptions: vec![],
-        properties: vec![],
-    });
+    let worst = pipeline::worst_assisted(&assisted);
     let fault = done.iter().find_map(|d| match &d.ex.result.end {
         RunEnd::Completed => None,
-        end => Some((d.trial.index, exec::outcome_word(end, &d.ex.report))),
+        end => Some((d.trial.index, pipeline::outcome_word(end, &d.ex.report))),
     });
-    let (outcome, status) = match (&fault, worst.outcome()) {
-        (Some((k, w)), _) => (Outcome::SimFault, format!("trial {k}: {w}")),
-        (None, dyad_properties::Outcome::Violated) => (Outcome::Violated, "violated".to_string()),
-        (None, dyad_properties::Outcome::Discarded) => (Outcome::Ok, "discarded".to_string()),
-        (None, dyad_properties::Outcome::Holds) => (Outcome::Ok, "holds".to_string()),
+    let (outcome, status) = match &fault {
+        Some((k, w)) => (Outcome::Fault, format!("trial {k}: {w}")),
+        None => (worst.outcome(), worst.outcome().word().to_string()),
     };
     let trial_word = |t: &Trial| if t.assisted { "assisted" } else { "training" };
-    if args.json {
+    if json {
         let trials: Vec<serde_json::Value> = done
             .iter()
             .map(|d| {
-                let verdicts: Vec<serde_json::Value> =
-                    d.ex.report
-                        .assumptions
-                        .iter()
-                        .map(|v| verdict_json("assumption", v))
-                        .chain(d.ex.report.properties.iter().map(|v| verdict_json("property", v)))
-                        .collect();
+                let verdicts: Vec<serde_json::Value> = verdicts(&d.ex.report)
+                    .into_iter()
+                    .map(|(k, v)| verdict_json(k, v))
+                    .collect();
                 serde_json::json!({
                     "trial": d.trial.index,
                     "kind": trial_word(&d.trial),
-                    "outcome": exec::outcome_word(&d.ex.result.end, &d.ex.report),
+                    "outcome": pipeline::outcome_word(&d.ex.result.end, &d.ex.report),
                     "metrics": d.metrics.iter().map(|(k, v)| (k.clone(), num(*v))).collect::<serde_json::Map<_, _>>(),
                     "properties": verdicts,
                     "trace": d.trace.as_ref().map(|p| p.display().to_string()),
@@ -117,12 +110,7 @@ pub(crate) fn run(args: &Args, _loaded: &dyad_dsl::Loaded, inst: &Instance) -> a
             "training_trials": inst.trials.training,
             "wall_s": wall,
             "outcome": status,
-            "properties": worst
-                .assumptions
-                .iter()
-                .map(|v| verdict_json("assumption", v))
-                .chain(worst.properties.iter().map(|v| verdict_json("property", v)))
-                .collect::<Vec<_>>(),
+            "properties": verdicts(&worst).into_iter().map(|(k, v)| verdict_json(k, v)).collect::<Vec<_>>(),
             "trials": trials,
         });
         println!("{}", serde_json::to_string_pretty(&j)?);
@@ -157,7 +145,7 @@ pub(crate) fn run(args: &Args, _loaded: &dyad_dsl::Loaded, inst: &Instance) -> a
                 .filter(|v| !v.holds)
                 .map(|v| v.name.as_str())
                 .collect();
-        let word = exec::outcome_word(&d.ex.result.end, &d.ex.report);
+        let word = pipeline::outcome_word(&d.ex.result.end, &d.ex.report);
         if failed.is_empty() {
             println!("  {word}");
         } else {
@@ -172,21 +160,12 @@ pub(crate) fn run(args: &Args, _loaded: &dyad_dsl::Loaded, inst: &Instance) -> a
         "  {:<11} {:<22} {:<6} {:>12} {:>9}",
         "kind", "name", "holds", "robustness", "at (s)"
     );
-    for (kind, v) in worst
-        .assumptions
-        .iter()
-        .map(|v| ("assumption", v))
-        .chain(worst.properties.iter().map(|v| ("property", v)))
-    {
+    for (kind, v) in verdicts(&worst) {
         println!(
             "  {kind:<11} {:<22} {:<6} {:>12} {:>9.3}",
             v.name,
             if v.holds { "yes" } else { "NO" },
-            if v.robustness.is_finite() {
-                format!("{:.4}", v.robustness)
-            } else {
-                super::monitor::number(v.robustness)
-            },
+            robustness(v.robustness),
             v.at_s
         );
     }

@@ -31,7 +31,7 @@ pub(crate) fn expand(paths: &[PathBuf]) -> Vec<PathBuf> {
 
 /// Runs `dyad validate`.
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let mut outcome = Outcome::Ok;
+    let mut outcome = Outcome::Holds;
     let mut results = Vec::new();
     for file in expand(&args.files) {
         if is_fragment(&file) {

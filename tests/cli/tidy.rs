@@ -75,3 +75,52 @@ fn the_readme_starts_with_the_two_commands_and_ci_runs_the_test_one() {
         test_cmd.trim()
     );
 }
+
+/// The packages in a workspace crate's tree of normal dependencies (`cargo tree -e normal`).
+fn dependency_tree(krate: &str) -> Vec<String> {
+    let out = std::process::Command::new(env!("CARGO"))
+        .args(["tree", "-p", krate, "-e", "normal", "--prefix", "none", "--offline"])
+        .current_dir(repo())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .collect()
+}
+
+#[test]
+fn the_crate_graph_is_the_pipeline() {
+    // Each crate, and what must never be in its tree (ARCHITECTURE.md's invariants).
+    let physics = ["rapier3d-f64", "parry3d-f64", "nalgebra"];
+    let rules: &[(&str, &[&str])] = &[
+        (
+            "dyad-dsl",
+            &["dyad-trace", "dyad-engine", "dyad-properties", "dyad-explore", "anyhow"],
+        ),
+        (
+            "dyad-trace",
+            &["dyad-engine", "dyad-properties", "dyad-explore", "anyhow"],
+        ),
+        ("dyad-engine", &["dyad-properties", "dyad-explore", "anyhow"]),
+        ("dyad-properties", &["dyad-engine", "dyad-explore", "anyhow"]),
+        ("dyad-explore", &["anyhow"]),
+    ];
+    for (krate, never) in rules {
+        let tree = dependency_tree(krate);
+        assert!(tree.iter().any(|p| p == krate), "{krate}: {tree:?}");
+        let mut banned: Vec<&str> = never.to_vec();
+        if *krate != "dyad-engine" && *krate != "dyad-explore" {
+            banned.extend(physics);
+        }
+        for b in banned {
+            assert!(
+                !tree.iter().any(|p| p == b),
+                "{krate} must not depend on {b}, but its tree has it"
+            );
+        }
+    }
+    // The engine is the one crate with the physics.
+    assert!(dependency_tree("dyad-engine").iter().any(|p| p == "rapier3d-f64"));
+}

@@ -26,10 +26,10 @@
 
 use super::{Command, Controller, Observation};
 use crate::math::{V3, v3};
-use crate::trace::Layout;
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::ApfParams;
 use dyad_dsl::model::{Role, values};
+use dyad_trace::Layout;
 
 /// Fade-out time of the attractive force after a switch to follower (s).
 pub const FADE: f64 = 0.5;

@@ -21,10 +21,10 @@ pub mod s0;
 pub use s0::Memory;
 
 use crate::math::{Quat, V3};
-use crate::trace::Layout;
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::Controller as Spec;
 use dyad_dsl::model::Role;
+use dyad_trace::Layout;
 
 /// What the controller may read this tick.
 #[derive(Clone, Copy, Debug)]

@@ -19,9 +19,9 @@ use super::{MinJerk, OrnsteinUhlenbeck};
 use crate::condition::Cond;
 use crate::coupling::BodyState;
 use crate::math::{Quat, V3, v3};
-use crate::trace::Layout;
 use dyad_dsl::Instance;
 use dyad_dsl::model::{Action, Trigger, values};
+use dyad_trace::Layout;
 use rand_chacha::ChaCha8Rng;
 
 #[derive(Clone, Debug)]

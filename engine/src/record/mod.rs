@@ -38,9 +38,9 @@ pub mod read;
 pub mod schemas;
 
 use crate::math::quat_from_rpy;
-use crate::trace::Layout;
 use dyad_dsl::Instance;
 use dyad_dsl::model::{Shape, values};
+use dyad_trace::Layout;
 use json::Json;
 use mcap::records::MessageHeader;
 use std::collections::BTreeMap;

@@ -1,9 +1,10 @@
 //! MCAP recording: round trips, summary statistics, topic/time reads, Foxglove schemas,
 //! damaged files.
 
+use dyad_engine::Sim;
 use dyad_engine::record::read::{inspect, signal_columns};
 use dyad_engine::record::{Build, Recorder, RunSummary, record_to_file};
-use dyad_engine::{Layout, Sim};
+use dyad_trace::Layout;
 
 fn instance() -> dyad_dsl::Instance {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2.yaml");

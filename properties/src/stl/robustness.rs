@@ -31,9 +31,9 @@ pub trait Columns {
     fn period(&self) -> f64;
 }
 
-impl Columns for dyad_engine::Trace {
+impl Columns for dyad_trace::Trace {
     fn column(&self, name: &str) -> Option<&[f64]> {
-        dyad_engine::Trace::column(self, name)
+        dyad_trace::Trace::column(self, name)
     }
     fn samples(&self) -> usize {
         self.len()

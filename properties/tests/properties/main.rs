@@ -2,9 +2,7 @@
 //! evaluator under proptest, verdicts and templates.
 
 mod brute;
-mod explore;
 mod hand;
-mod model;
 mod proptests;
 mod rtamt;
 mod util;

@@ -1,8 +1,8 @@
 //! Building small traces and parsing formulas over their columns.
 
 use dyad_dsl::formula::{Formula, parse_formula};
-use dyad_engine::{Layout, Trace};
 use dyad_properties::csv::CsvVocabulary;
+use dyad_trace::{Layout, Trace};
 
 /// A trace of named columns at period `dt`.
 pub fn trace(dt: f64, cols: &[(&str, &[f64])]) -> Trace {

@@ -58,16 +58,6 @@ fn response_latency_is_measured_in_seconds() {
 }
 
 #[test]
-fn a_broken_assumption_discards_the_run() {
-    let text =
-        dyad_dsl::DEFAULT_SCENARIO.replace("always norm(human.force) <= 60 N", "always norm(human.force) <= 1 N");
-    let inst = dyad_dsl::load_str("d", &text).unwrap().scenario.nominal();
-    let run = dyad_engine::Sim::new(&inst).unwrap().run();
-    let report = dyad_properties::check(&inst, &run.trace).unwrap();
-    assert_eq!(report.outcome(), dyad_properties::Outcome::Discarded);
-}
-
-#[test]
 fn templates_expand_to_the_documented_formulas() {
     let text = dyad_dsl::DEFAULT_SCENARIO.replace(
         "properties:\n",
@@ -96,9 +86,4 @@ fn templates_expand_to_the_documented_formulas() {
     let inst = s.nominal();
     let again = dyad_dsl::load_str("i", &inst.to_yaml()).unwrap().scenario.nominal();
     assert_eq!(again, inst);
-    // And the latency comes out of a run.
-    let run = dyad_engine::Sim::new(&inst).unwrap().run();
-    let report = dyad_properties::check(&inst, &run.trace).unwrap();
-    let lat = &report.properties[1];
-    assert!(lat.latency_s.is_some(), "{lat:?}");
 }

@@ -31,10 +31,10 @@ use crate::controllers::apf::hybrid_apf;
 use crate::controllers::{Command, Controller, Observation};
 use crate::math::{V3, v3};
 use crate::sensors::SampleHold;
-use crate::trace::Layout;
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::ResolverParams;
 use dyad_dsl::model::{Role, values};
+use dyad_trace::Layout;
 use std::sync::Arc;
 
 /// Fraction of the top speed below which the object counts as still (ALGORITHMS.md §8.2).

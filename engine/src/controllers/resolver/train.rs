@@ -238,7 +238,7 @@ pub const PARKED_S: f64 = 2.0;
 /// against a robot that pulls elsewhere it holds the object F_ATT/K (up to 6.7 cm at
 /// 150 N/m) short of its goal, where S3's subjects pushed on until the screen said "parked".
 fn trial_window(
-    tr: &crate::trace::Trace,
+    tr: &dyad_trace::Trace,
     targets: &[V3],
     goal: &[f64],
     tolerance: f64,

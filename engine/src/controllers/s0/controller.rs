@@ -13,10 +13,10 @@ use super::plan;
 use crate::controllers::{Command, Controller, Observation};
 use crate::math::V3;
 use crate::planning::sng::{self, Plan};
-use crate::trace::Layout;
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::{Controller as Spec, SngParams, ThmmParams};
 use dyad_dsl::model::{Plant, Role, values};
+use dyad_trace::Layout;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, OnceLock};
 

@@ -20,10 +20,10 @@ use crate::math::{V3, rates_for, rpy_axes, rpy_from_quat, torque_for};
 use crate::planning::cspace::PoseSpace;
 use crate::planning::sng::{self, Plan};
 use crate::plant::PoseAdmittance;
-use crate::trace::Layout;
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::SngParams;
 use dyad_dsl::model::{Plant, Role, values};
+use dyad_trace::Layout;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, OnceLock};
 

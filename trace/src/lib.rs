@@ -1,10 +1,26 @@
-//! The columnar trace: one f64 column per scalar signal, sampled every tick.
+//! Dyad's columnar trace: one f64 column per scalar signal, sampled every tick.
+//!
+//! It lives below both the simulator (`dyad-engine`, which fills it) and the property
+//! checker (`dyad-properties`, which reads it), so that checking a run needs no physics:
+//! this crate depends on the scenario language alone.
 //!
 //! A [`Layout`] fixes the columns of a run before it starts: every signal of
 //! `dyad_dsl::signals` that the scenario's controller publishes (vectors as `.x .y .z`,
 //! enums as their label index), then the derived columns its formulas and `when:`
 //! conditions read (`dist(object,B)`, `clearance(object)`). The simulation fills one row per
 //! tick into pre-reserved columns, so the inner loop does not allocate.
+//!
+//! ```
+//! let inst = dyad_dsl::load_str("d.yaml", dyad_dsl::DEFAULT_SCENARIO).unwrap().scenario.nominal();
+//! let layout = dyad_trace::Layout::for_instance(&inst);
+//! let mut trace = dyad_trace::Trace::new(layout.clone(), 0.001, 2);
+//! trace.push(&vec![0.0; layout.width()]);
+//! assert_eq!(trace.len(), 1);
+//! assert!(trace.column("object.pose.x").is_some());
+//! ```
+//!
+//! Invariant: no physics and no property checking: a layout is a function of the instance,
+//! a trace is numbers.
 
 use dyad_dsl::Instance;
 use dyad_dsl::signals::{COMPONENTS, SIGNALS, SignalKind};

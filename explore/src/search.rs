@@ -1,7 +1,7 @@
 //! Search: robustness-guided falsification by the cross-entropy method, with restarts.
 //!
 //! The objective of a run is the normalised robustness (robustness over the property's
-//! scale, its nominal robustness, see [`super::scales`]) of the *target* property: of the
+//! scale, its nominal robustness, see [`crate::tally::scales`]) of the *target* property: of the
 //! properties not yet violated, the one whose smallest normalised robustness seen so far
 //! is lowest (the most promising). Not the minimum over all properties: with every
 //! property at 1 at nominal, a property that never moves (a constant clearance) would cap
@@ -16,8 +16,9 @@
 //!
 //! Shards split the budget: shard k of n spends its share with its own random stream.
 
-use super::space::{Coord, Kind, Point};
-use super::{BATCH, Config, ExploreError, Session};
+use crate::config::Config;
+use crate::explorer::{BATCH, ExploreError, Explorer};
+use crate::space::{Coord, Kind, Point};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -43,8 +44,8 @@ struct Distribution {
 }
 
 impl Distribution {
-    fn new(session: &Session<'_>, rng: &mut ChaCha8Rng, at_nominal: bool) -> Distribution {
-        let dims = &session.space.dims;
+    fn new(explorer: &Explorer<'_>, rng: &mut ChaCha8Rng, at_nominal: bool) -> Distribution {
+        let dims = &explorer.space.dims;
         Distribution {
             mean: dims
                 .iter()
@@ -61,8 +62,8 @@ impl Distribution {
         }
     }
 
-    fn sample(&self, session: &Session<'_>, rng: &mut ChaCha8Rng) -> Point {
-        session
+    fn sample(&self, explorer: &Explorer<'_>, rng: &mut ChaCha8Rng) -> Point {
+        explorer
             .space
             .dims
             .iter()
@@ -134,27 +135,27 @@ pub fn share(cfg: &Config) -> usize {
 }
 
 /// Runs the search.
-pub fn run(session: &mut Session<'_>, cfg: &Config) -> Result<(), ExploreError> {
+pub fn run(explorer: &mut Explorer<'_>, cfg: &Config) -> Result<(), ExploreError> {
     let mut left = share(cfg);
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ ((cfg.shard.index as u64) << 40) ^ 0x5ea2_c400_0000_0000);
     let mut restart = 0usize;
     while left > 0 {
         // Shard 1's first restart starts at nominal; every other starts at random.
-        let mut dist = Distribution::new(session, &mut rng, restart == 0 && cfg.shard.index == 1);
+        let mut dist = Distribution::new(explorer, &mut rng, restart == 0 && cfg.shard.index == 1);
         let mut best = f64::INFINITY;
         let mut stall = 0;
         while left > 0 && stall < PATIENCE {
             let n = left.min(BATCH);
-            let points: Vec<Point> = (0..n).map(|_| dist.sample(session, &mut rng)).collect();
-            let evals = session.explore(&points);
+            let points: Vec<Point> = (0..n).map(|_| dist.sample(explorer, &mut rng)).collect();
+            let evals = explorer.explore(&points);
             left -= n;
-            if session.tally.all_violated() {
+            if explorer.tally.all_violated() {
                 return Ok(());
             }
             let mut scored: Vec<(f64, usize)> = evals
                 .iter()
                 .enumerate()
-                .map(|(i, e)| (session.tally.objective(e), i))
+                .map(|(i, e)| (explorer.tally.objective(e), i))
                 .filter(|(o, _)| o.is_finite())
                 .collect();
             scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));

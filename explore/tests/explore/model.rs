@@ -3,7 +3,7 @@
 
 use dyad_dsl::model::Role;
 use dyad_engine::controllers::resolver::roles::{RoleInputs, RoleParams, RoleState, Vote, scale, step};
-use dyad_properties::model::{RoleModel, check_model, check_roles};
+use dyad_explore::model::{RoleModel, check_model, check_roles};
 
 const QUIET: RoleInputs = RoleInputs {
     vote: None,

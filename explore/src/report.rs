@@ -3,6 +3,7 @@
 //! Robustness values that are not finite (a property with nothing to measure gives +∞)
 //! are written as `null`. Field names are an interface: scripts read them.
 
+use dyad_properties::Outcome;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -12,7 +13,7 @@ pub struct CheckResult {
     /// The dyad version that produced it.
     pub dyad_version: String,
     /// `holds`, `violated`, `fault` or `invalid` (the worst over the scenarios).
-    pub outcome: String,
+    pub outcome: Outcome,
     /// One entry per scenario file.
     pub scenarios: Vec<ScenarioResult>,
 }
@@ -25,7 +26,7 @@ pub struct ScenarioResult {
     /// The file (or `<embedded default>`).
     pub file: String,
     /// `holds`, `violated`, `fault` or `invalid`.
-    pub outcome: String,
+    pub outcome: Outcome,
     /// The method that ran (`sweep`, `random`, `search`; `nominal` for a single instance).
     pub method: String,
     /// The explorer's seed.
@@ -100,7 +101,7 @@ pub struct Counterexample {
     /// The violated property, or `simulation-fault` / `invalid-instance`.
     pub property: String,
     /// `violation`, `fault` or `invalid`.
-    pub kind: String,
+    pub kind: CounterexampleKind,
     /// The explored run that found it.
     pub found_at_run: usize,
     /// The parameter values as found.
@@ -125,20 +126,47 @@ pub struct Counterexample {
     pub trace: Option<String>,
 }
 
+/// What a counterexample shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CounterexampleKind {
+    /// A property is violated.
+    Violation,
+    /// The simulation failed.
+    Fault,
+    /// An instance of the family cannot be set up.
+    Invalid,
+}
+
+impl CounterexampleKind {
+    /// The word the results use.
+    pub fn word(self) -> &'static str {
+        match self {
+            CounterexampleKind::Violation => "violation",
+            CounterexampleKind::Fault => "fault",
+            CounterexampleKind::Invalid => "invalid",
+        }
+    }
+
+    /// The outcome a family with this counterexample has.
+    pub fn outcome(self) -> Outcome {
+        match self {
+            CounterexampleKind::Violation => Outcome::Violated,
+            CounterexampleKind::Fault => Outcome::Fault,
+            CounterexampleKind::Invalid => Outcome::Invalid,
+        }
+    }
+}
+
+impl std::fmt::Display for CounterexampleKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.word())
+    }
+}
+
 /// A finite number, or nothing.
 pub fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
-}
-
-/// The worse of two outcome words: invalid > fault > violated > holds.
-pub fn worse<'a>(a: &'a str, b: &'a str) -> &'a str {
-    let rank = |s: &str| match s {
-        "invalid" => 3,
-        "fault" => 2,
-        "violated" => 1,
-        _ => 0,
-    };
-    if rank(b) > rank(a) { b } else { a }
 }
 
 /// Why results cannot be merged.
@@ -183,7 +211,7 @@ pub fn merge(results: &[CheckResult]) -> Result<CheckResult, MergeError> {
             m.faults += s.faults;
             m.wall_s = m.wall_s.max(s.wall_s);
             m.run_s += s.run_s;
-            m.outcome = worse(&m.outcome, &s.outcome).to_string();
+            m.outcome = m.outcome.max(s.outcome);
             for p in &s.properties {
                 match m.properties.iter_mut().find(|q| q.name == p.name) {
                     None => m.properties.push(p.clone()),
@@ -225,10 +253,67 @@ pub fn merge(results: &[CheckResult]) -> Result<CheckResult, MergeError> {
         m.shards.sort();
         m.runs_per_s = if m.wall_s > 0.0 { m.runs as f64 / m.wall_s } else { 0.0 };
     }
-    let outcome = out.iter().fold("holds", |a, s| worse(a, &s.outcome)).to_string();
+    let outcome = out.iter().map(|s| s.outcome).max().unwrap_or(Outcome::Holds);
     Ok(CheckResult {
         dyad_version: results.first().map(|r| r.dyad_version.clone()).unwrap_or_default(),
         outcome,
         scenarios: out,
     })
+}
+
+fn xml(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+        .replace('\'', "&apos;")
+}
+
+/// The result as JUnit XML: a test suite per family, a test case per property (plus one
+/// per simulation fault or invalid instance).
+pub fn junit(r: &CheckResult) -> String {
+    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"dyad check\">\n");
+    for sc in &r.scenarios {
+        let extra: Vec<_> = sc
+            .counterexamples
+            .iter()
+            .filter(|c| c.kind != CounterexampleKind::Violation)
+            .collect();
+        let failures = sc.counterexamples.len();
+        s.push_str(&format!(
+            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" time=\"{:.3}\">\n",
+            xml(&sc.scenario),
+            sc.properties.len() + extra.len(),
+            sc.wall_s
+        ));
+        for p in &sc.properties {
+            s.push_str(&format!(
+                "    <testcase classname=\"{}\" name=\"{}\">\n",
+                xml(&sc.scenario),
+                xml(&p.name)
+            ));
+            if let Some(c) = sc.counterexamples.iter().find(|c| c.property == p.name) {
+                let msg = format!(
+                    "violated (robustness {}) in {} of {} runs; counterexample {}",
+                    c.robustness.map_or("-".into(), |v| format!("{v:.4}")),
+                    p.violations,
+                    p.runs,
+                    c.instance.as_deref().unwrap_or("(not written)")
+                );
+                s.push_str(&format!("      <failure message=\"{}\"/>\n", xml(&msg)));
+            }
+            s.push_str("    </testcase>\n");
+        }
+        for c in extra {
+            s.push_str(&format!(
+                "    <testcase classname=\"{}\" name=\"{}\">\n      <failure message=\"{}\"/>\n    </testcase>\n",
+                xml(&sc.scenario),
+                xml(&c.property),
+                xml(c.detail.as_deref().unwrap_or(c.kind.word()))
+            ));
+        }
+        s.push_str("  </testsuite>\n");
+    }
+    s.push_str("</testsuites>\n");
+    s
 }

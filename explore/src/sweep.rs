@@ -2,12 +2,13 @@
 //! targets), continuous ones at their nominal values. Refused, with the count, when the
 //! product exceeds the budget: a sweep that silently stops halfway covers nothing evenly.
 
-use super::space::{Coord, Kind, Point};
-use super::{BATCH, Config, ExploreError, Session};
+use crate::config::Config;
+use crate::explorer::{BATCH, ExploreError, Explorer};
+use crate::space::{Coord, Kind, Point};
 
 /// The `i`-th point of the product (mixed radix, first dimension fastest).
-pub fn point(session: &Session<'_>, mut i: u64) -> Point {
-    session
+pub fn point(explorer: &Explorer<'_>, mut i: u64) -> Point {
+    explorer
         .space
         .dims
         .iter()
@@ -24,13 +25,18 @@ pub fn point(session: &Session<'_>, mut i: u64) -> Point {
 }
 
 /// Runs the sweep (this shard's share of it).
-pub fn run(session: &mut Session<'_>, cfg: &Config) -> Result<(), ExploreError> {
-    if session.space.dims.iter().all(|d| matches!(d.kind, Kind::Continuous(_))) {
+pub fn run(explorer: &mut Explorer<'_>, cfg: &Config) -> Result<(), ExploreError> {
+    if explorer
+        .space
+        .dims
+        .iter()
+        .all(|d| matches!(d.kind, Kind::Continuous(_)))
+    {
         return Err(ExploreError::Unsuitable(
             "nothing to sweep: the family has no choice(…) or grid(…) parameter; use --method random or search".into(),
         ));
     }
-    let total = session.space.discrete_product();
+    let total = explorer.space.discrete_product();
     if total > cfg.budget as u64 {
         return Err(ExploreError::SweepTooLarge {
             points: total,
@@ -39,8 +45,8 @@ pub fn run(session: &mut Session<'_>, cfg: &Config) -> Result<(), ExploreError> 
     }
     let mine: Vec<u64> = (0..total).filter(|i| cfg.shard.owns(*i)).collect();
     for chunk in mine.chunks(BATCH) {
-        let points: Vec<Point> = chunk.iter().map(|i| point(session, *i)).collect();
-        session.explore(&points);
+        let points: Vec<Point> = chunk.iter().map(|i| point(explorer, *i)).collect();
+        explorer.explore(&points);
     }
     Ok(())
 }

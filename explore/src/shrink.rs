@@ -13,8 +13,9 @@
 //! took. Steps 1–3 move in the family's coordinates; step 4 edits the concrete instance,
 //! so the result may lie outside the family (it is still a scenario `dyad run` reproduces).
 
-use super::space::{Coord, Point};
-use super::{Evaluation, Session};
+use crate::evaluation::Evaluation;
+use crate::explorer::Explorer;
+use crate::space::{Coord, Point};
 use dyad_dsl::Instance;
 
 /// The result of shrinking.
@@ -34,7 +35,7 @@ pub struct Shrunk {
 
 /// Shrinks `start` (whose evaluation `start_eval` fails by `fails`) within `budget` runs.
 pub fn shrink(
-    session: &Session<'_>,
+    explorer: &Explorer<'_>,
     start: Point,
     start_eval: Evaluation,
     budget: usize,
@@ -48,11 +49,11 @@ pub fn shrink(
             return None;
         }
         *runs += 1;
-        let e = session.evaluate(std::slice::from_ref(p)).remove(0);
+        let e = explorer.evaluate(std::slice::from_ref(p)).remove(0);
         fails(&e).then_some(e)
     };
     // 1. Back to nominal.
-    let nominal = session.space.nominal();
+    let nominal = explorer.space.nominal();
     for d in 0..best.len() {
         if best[d] == nominal[d] {
             continue;
@@ -102,7 +103,7 @@ pub fn shrink(
         }
     }
     // 4. Fewer intent switches.
-    let mut instance = session.instance(&best);
+    let mut instance = explorer.instance(&best);
     let mut dropped = Vec::new();
     let n = instance.human.intent.len();
     for i in (1..n).rev() {
@@ -113,7 +114,7 @@ pub fn shrink(
             continue;
         };
         runs += 1;
-        let e = session.evaluate_instance(&candidate);
+        let e = explorer.evaluate_instance(&candidate);
         if fails(&e) {
             instance = candidate;
             best_eval = e;

@@ -1,13 +1,17 @@
 //! Checking one scenario family end to end: the nominal run, the exploration, the shrinking
 //! of every counterexample, and the result.
 
-use super::report::{Counterexample, Coverage, PropertyResult, ScenarioResult, finite};
-use super::shrink::{Shrunk, shrink};
-use super::space::{Kind, Point, show};
-use super::{Config, Evaluation, ExploreError, Method, Progress, RunKind, Runner, Session, random};
-use crate::verdict::Outcome;
+use crate::config::{Config, Method};
+use crate::evaluation::{Evaluation, Runner};
+use crate::explorer::{ExploreError, Explorer};
+use crate::random;
+use crate::report::{Counterexample, CounterexampleKind, Coverage, PropertyResult, ScenarioResult, finite};
+use crate::shrink::{Shrunk, shrink};
+use crate::space::{Kind, Point, show};
+use crate::tally::Progress;
 use dyad_dsl::Instance;
 use dyad_dsl::model::Scenario;
+use dyad_properties::Outcome;
 use std::collections::BTreeMap;
 use std::time::Instant;
 
@@ -35,8 +39,8 @@ impl Failure {
     }
 }
 
-fn values(session: &Session<'_>, p: &Point) -> BTreeMap<String, String> {
-    session
+fn values(explorer: &Explorer<'_>, p: &Point) -> BTreeMap<String, String> {
+    explorer
         .space
         .values(p)
         .iter()
@@ -55,30 +59,29 @@ pub fn check(
     let start = Instant::now();
     let nominal_inst = scenario.nominal();
     let nominal = runner(&nominal_inst);
-    let mut session = Session::new(scenario, runner, &nominal, cfg, progress);
-    let nominal_point = session.space.nominal();
-    session.tally.seed_nominal(&nominal_point, &nominal);
-    let nominal_word = match &nominal.kind {
-        RunKind::Checked(Outcome::Holds) => "holds".to_string(),
-        RunKind::Checked(Outcome::Violated) => "violated".to_string(),
-        RunKind::Checked(Outcome::Discarded) => "discarded".to_string(),
-        RunKind::Fault(w) => format!("simulation fault {w}"),
-        RunKind::Invalid(w) => format!("invalid: {w}"),
+    let mut explorer = Explorer::new(scenario, runner, &nominal, cfg, progress);
+    let nominal_point = explorer.space.nominal();
+    explorer.tally.seed_nominal(&nominal_point, &nominal);
+    let detail = nominal.detail.clone().unwrap_or_default();
+    let nominal_word = match nominal.outcome {
+        Outcome::Fault => format!("simulation fault {detail}"),
+        Outcome::Invalid => format!("invalid: {detail}"),
+        o => o.word().to_string(),
     };
-    let method = if matches!(nominal.kind, RunKind::Invalid(_)) {
+    let method = if nominal.outcome == Outcome::Invalid {
         // An instance that cannot be set up says nothing; do not explore around it.
         "nominal"
-    } else if session.space.is_empty() {
+    } else if explorer.space.is_empty() {
         "nominal"
     } else {
-        super::explore(&mut session, cfg)?.name()
+        crate::explorer::explore(&mut explorer, cfg)?.name()
     };
     let explore_wall = start.elapsed().as_secs_f64();
 
     // Counterexamples: every violated property, then the first fault.
     let mut cexs = Vec::new();
     let mut instances = Vec::new();
-    let mut todo: Vec<(String, Failure, usize, Point)> = session
+    let mut todo: Vec<(String, Failure, usize, Point)> = explorer
         .tally
         .properties
         .iter()
@@ -91,7 +94,7 @@ pub fn check(
         .collect();
     if nominal.is_fault() {
         todo.push(("simulation-fault".into(), Failure::Fault, 0, nominal_point.clone()));
-    } else if let Some(f) = &session.tally.first_fault {
+    } else if let Some(f) = &explorer.tally.first_fault {
         todo.push(("simulation-fault".into(), Failure::Fault, f.run, f.point.clone()));
     }
     for (name, failure, run, found) in todo {
@@ -101,9 +104,9 @@ pub fn check(
         // The random method's cases are shrunk by proptest first.
         if method == Method::Random.name()
             && run > 0
-            && let Some((_, case)) = session.random_cases.iter().find(|(r, _)| *r == run)
+            && let Some((_, case)) = explorer.random_cases.iter().find(|(r, _)| *r == run)
         {
-            let (p, n) = random::shrink(&session, cfg.seed, *case, cfg.shrink_budget / 2, &fails);
+            let (p, n) = random::shrink(&explorer, cfg.seed, *case, cfg.shrink_budget / 2, &fails);
             spent += n;
             if let Some(p) = p {
                 from = p;
@@ -113,14 +116,14 @@ pub fn check(
             nominal.clone()
         } else {
             spent += 1;
-            session.evaluate(std::slice::from_ref(&from)).remove(0)
+            explorer.evaluate(std::slice::from_ref(&from)).remove(0)
         };
         let shrunk: Shrunk = if fails(&eval) {
-            shrink(&session, from, eval, cfg.shrink_budget.saturating_sub(spent), &fails)
+            shrink(&explorer, from, eval, cfg.shrink_budget.saturating_sub(spent), &fails)
         } else {
             // Cannot happen with a deterministic runner; keep what was found.
             Shrunk {
-                instance: session.instance(&found),
+                instance: explorer.instance(&found),
                 point: found.clone(),
                 evaluation: eval,
                 runs: 0,
@@ -135,25 +138,25 @@ pub fn check(
                     m.and_then(|m| finite(m.robustness)),
                     m.map_or(0.0, |m| m.at_s),
                     None,
-                    "violation",
+                    CounterexampleKind::Violation,
                 )
             }
             Failure::Fault => (
                 None,
                 0.0,
-                match &shrunk.evaluation.kind {
-                    RunKind::Fault(w) => Some(w.clone()),
+                match shrunk.evaluation.outcome {
+                    Outcome::Fault => shrunk.evaluation.detail.clone(),
                     _ => None,
                 },
-                "fault",
+                CounterexampleKind::Fault,
             ),
         };
         cexs.push(Counterexample {
             property: name,
-            kind: kind.into(),
+            kind,
             found_at_run: run,
-            found_values: values(&session, &found),
-            values: values(&session, &shrunk.point),
+            found_values: values(&explorer, &found),
+            values: values(&explorer, &shrunk.point),
             dropped_switches: shrunk.dropped_switches.clone(),
             robustness,
             at_s,
@@ -166,23 +169,23 @@ pub fn check(
         instances.push(shrunk.instance);
     }
     // An instance of the family that cannot be set up is a defect of the file: keep it.
-    let invalid_found = if let RunKind::Invalid(w) = &nominal.kind {
-        Some((0, nominal_point.clone(), w.clone()))
+    let invalid_found = if nominal.outcome == Outcome::Invalid {
+        Some((0, nominal_point.clone(), detail.clone()))
     } else {
-        session
+        explorer
             .tally
             .first_invalid
             .as_ref()
             .map(|f| (f.run, f.point.clone(), f.what.clone()))
     };
     if let Some((run, p, what)) = invalid_found {
-        let inst = session.instance(&p);
+        let inst = explorer.instance(&p);
         cexs.push(Counterexample {
             property: "invalid-instance".into(),
-            kind: "invalid".into(),
+            kind: CounterexampleKind::Invalid,
             found_at_run: run,
-            found_values: values(&session, &p),
-            values: values(&session, &p),
+            found_values: values(&explorer, &p),
+            values: values(&explorer, &p),
             dropped_switches: vec![],
             robustness: None,
             at_s: 0.0,
@@ -195,16 +198,8 @@ pub fn check(
         instances.push(inst);
     }
 
-    let t = &session.tally;
-    let outcome = if cexs.iter().any(|c| c.kind == "invalid") {
-        "invalid"
-    } else if cexs.iter().any(|c| c.kind == "fault") {
-        "fault"
-    } else if cexs.iter().any(|c| c.kind == "violation") {
-        "violated"
-    } else {
-        "holds"
-    };
+    let t = &explorer.tally;
+    let outcome = cexs.iter().map(|c| c.kind.outcome()).max().unwrap_or(Outcome::Holds);
     let properties = t
         .properties
         .iter()
@@ -215,12 +210,12 @@ pub fn check(
             min_robustness: finite(p.min_robustness),
             min_at_s: p.min_at_s,
             min_run: p.min_run,
-            min_values: p.min_point.as_ref().map(|pt| values(&session, pt)).unwrap_or_default(),
+            min_values: p.min_point.as_ref().map(|pt| values(&explorer, pt)).unwrap_or_default(),
             first_violation_run: p.first_violation.as_ref().map(|(r, _)| *r),
             scale: p.scale,
         })
         .collect();
-    let coverage = session
+    let coverage = explorer
         .space
         .dims
         .iter()
@@ -237,7 +232,7 @@ pub fn check(
     let result = ScenarioResult {
         scenario: scenario.id.clone(),
         file: file.to_string(),
-        outcome: outcome.into(),
+        outcome,
         method: method.into(),
         seed: cfg.seed,
         budget: cfg.budget,

@@ -10,8 +10,10 @@
 //! A continuous coordinate is `-1.0..=1.0`, which proptest shrinks toward 0, i.e. toward the
 //! nominal value; a discrete one is an index that shrinks toward 0, the nominal value.
 
-use super::space::{Coord, Kind, Point, Space};
-use super::{BATCH, Config, Evaluation, Session};
+use crate::config::Config;
+use crate::evaluation::Evaluation;
+use crate::explorer::{BATCH, Explorer};
+use crate::space::{Coord, Kind, Point, Space};
 use proptest::prelude::*;
 use proptest::strategy::{BoxedStrategy, ValueTree};
 use proptest::test_runner::{Config as PtConfig, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
@@ -63,35 +65,35 @@ pub fn case(space: &Space, seed: u64, i: u64) -> Point {
 }
 
 /// Runs this shard's share of `budget` cases, stopping once every property is violated.
-pub fn run(session: &mut Session<'_>, cfg: &Config) {
+pub fn run(explorer: &mut Explorer<'_>, cfg: &Config) {
     let mine: Vec<u64> = (0..cfg.budget as u64).filter(|i| cfg.shard.owns(*i)).collect();
     let mut cases = Vec::new();
     for chunk in mine.chunks(BATCH) {
-        let points: Vec<Point> = chunk.iter().map(|i| case(&session.space, cfg.seed, *i)).collect();
-        let first_run = session.tally.runs;
-        session.explore(&points);
+        let points: Vec<Point> = chunk.iter().map(|i| case(&explorer.space, cfg.seed, *i)).collect();
+        let first_run = explorer.tally.runs;
+        explorer.explore(&points);
         cases.extend(chunk.iter().enumerate().map(|(k, i)| (first_run + k + 1, *i)));
-        if session.tally.all_violated() {
+        if explorer.tally.all_violated() {
             break;
         }
     }
-    session.random_cases = cases;
+    explorer.random_cases = cases;
 }
 
 /// Shrinks case `i` with proptest for a failure `fails` (returns the minimal point and the
 /// simulations spent).
 pub fn shrink(
-    session: &Session<'_>,
+    explorer: &Explorer<'_>,
     seed: u64,
     i: u64,
     shrink_budget: usize,
     fails: &(dyn Fn(&Evaluation) -> bool + Sync),
 ) -> (Option<Point>, usize) {
-    let (mut runner, t) = tree(&session.space, seed, i, shrink_budget);
+    let (mut runner, t) = tree(&explorer.space, seed, i, shrink_budget);
     let spent = std::cell::Cell::new(0usize);
     let result = runner.run_one(t, |p: Point| {
         spent.set(spent.get() + 1);
-        let e = session.evaluate(std::slice::from_ref(&p)).remove(0);
+        let e = explorer.evaluate(std::slice::from_ref(&p)).remove(0);
         if fails(&e) {
             Err(TestCaseError::fail("violated"))
         } else {

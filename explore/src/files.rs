@@ -5,7 +5,7 @@
 //! Recording is the caller's: this crate never writes traces itself, so the writer is
 //! handed in as `record`.
 
-use super::report::ScenarioResult;
+use crate::report::ScenarioResult;
 use dyad_dsl::Instance;
 use std::path::{Path, PathBuf};
 
@@ -54,7 +54,7 @@ pub fn write(
         std::fs::write(&yaml, format!("{header}{}", inst.to_yaml()))
             .map_err(|e| format!("writing {}: {e}", yaml.display()))?;
         c.instance = Some(yaml.display().to_string());
-        if c.kind != "invalid" {
+        if c.kind != crate::report::CounterexampleKind::Invalid {
             let trace = d.join("trace.mcap");
             record(inst, &trace)?;
             c.trace = Some(trace.display().to_string());

@@ -3,10 +3,10 @@
 
 use dyad_dsl::model::Scenario;
 use dyad_dsl::{Dist, Instance};
+use dyad_explore::report::merge;
+use dyad_explore::space::{Coord, Space, continuous};
+use dyad_explore::{Config, Evaluation, ExploreError, Margin, Method, Shard, family};
 use dyad_properties::Outcome;
-use dyad_properties::explore::report::merge;
-use dyad_properties::explore::space::{Coord, Space, continuous};
-use dyad_properties::explore::{Config, Evaluation, ExploreError, Margin, Method, RunKind, Shard, family};
 
 /// The default family with its human parameters replaced by `human` (YAML lines).
 fn family(human: &str) -> Scenario {
@@ -26,11 +26,11 @@ fn eval(rho: f64) -> Evaluation {
         robustness: r,
         at_s: 1.0,
     };
-    Evaluation {
-        kind: RunKind::Checked(if rho > 0.0 { Outcome::Holds } else { Outcome::Violated }),
-        margins: vec![m(rho), m(1.0)],
-        run_s: 0.0,
-    }
+    Evaluation::checked(
+        if rho > 0.0 { Outcome::Holds } else { Outcome::Violated },
+        vec![m(rho), m(1.0)],
+        0.0,
+    )
 }
 
 fn stiffness(i: &Instance) -> f64 {
@@ -137,7 +137,7 @@ fn random_finds_and_shrinks_to_the_boundary_with_the_rest_nominal() {
     let r = family::check(&s, "s", &stiff_runner, &cfg(Method::Random, 100, 3, 2), &mut |_| {})
         .unwrap()
         .result;
-    assert_eq!(r.outcome, "violated");
+    assert_eq!(r.outcome, Outcome::Violated);
     let c = &r.counterexamples[0];
     assert_eq!(c.property, "bounded-force");
     let k: f64 = c.values["partners.human.stiffness"].parse().unwrap();
@@ -173,9 +173,9 @@ fn results_do_not_depend_on_jobs_and_shards_merge_to_the_whole() {
         .map(|k| {
             let mut c = cfg(Method::Random, 48, 7, 2);
             c.shard = Shard { index: k, count: 3 };
-            dyad_properties::explore::report::CheckResult {
+            dyad_explore::report::CheckResult {
                 dyad_version: "t".into(),
-                outcome: "x".into(),
+                outcome: Outcome::Holds,
                 scenarios: vec![family::check(&s, "s", &stiff_runner, &c, &mut |_| {}).unwrap().result],
             }
         })

@@ -1,0 +1,7 @@
+//! Tests of the pipeline and the explorer: the explorer against synthetic runners whose
+//! unsafe regions are known in closed form, the role machine's model check, and the
+//! pipeline on the engine.
+
+mod family;
+mod model;
+mod pipeline;
