@@ -300,6 +300,14 @@ impl Scenario {
             .collect()
     }
 
+    /// The parameter values of simulated subject `s` (0-based) of a study seeded `seed`: one
+    /// [`Scenario::draw`] whose seed mixes the two, so that a subject has the same values in
+    /// every scenario that shares a parameter's path — the same person under every
+    /// condition of a within-subject study (S0's and S3's), and in S3's training scenarios.
+    pub fn draw_subject(&self, seed: u64, s: usize) -> BTreeMap<String, Value> {
+        self.draw(seed.wrapping_mul(1_000_003).wrapping_add(s as u64 + 1))
+    }
+
     /// The instance drawn with `seed` (which also seeds the run's random streams).
     pub fn instantiate(&self, seed: u64) -> Instance {
         self.instantiate_with(seed, &self.draw(seed))

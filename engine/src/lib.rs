@@ -27,7 +27,6 @@
 pub mod condition;
 pub mod controllers;
 pub mod coupling;
-pub mod experiment;
 pub mod humans;
 pub mod learning;
 pub mod math;
@@ -39,7 +38,6 @@ pub mod robots;
 pub mod sensors;
 pub mod session;
 mod sim;
-pub mod study;
 pub mod world;
 
 pub use sim::{RunEnd, RunResult, SetupError, Sim, Trial};

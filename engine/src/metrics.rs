@@ -141,3 +141,14 @@ pub fn final_goal(inst: &dyad_dsl::Instance) -> Option<[f64; 3]> {
         _ => None,
     })
 }
+
+/// The conflict-resolution latency of a trace: from the first tick `human.intent_changed`
+/// fires to the first tick at or after it with `robot.role == follower` (s); `None` when the
+/// intent never changes or the robot never follows after the change (S3's C2).
+pub fn conflict_latency(trace: &Trace) -> Option<f64> {
+    let changed = trace.column("human.intent_changed")?;
+    let role = trace.column("robot.role")?;
+    let k0 = changed.iter().position(|c| *c > 0.5)?;
+    let k1 = (k0..role.len()).find(|&k| role[k] < 0.5)?;
+    Some((k1 - k0) as f64 * trace.dt)
+}

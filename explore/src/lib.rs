@@ -20,7 +20,8 @@
 //!   which order never depends on the number of threads, so the same seed gives the same
 //!   counterexamples whatever `jobs` is.
 //! - [`files`] writes counterexamples as folders, [`report`] is the JSON result and
-//!   `dyad merge`, [`model`] model-checks the conflict resolver's role machine.
+//!   `dyad merge`, [`model`] model-checks the conflict resolver's role machine, [`studies`]
+//!   runs the seed papers' evaluation experiments over simulated subjects.
 //!
 //! ```
 //! let loaded = dyad_dsl::load_str("d.yaml", dyad_dsl::DEFAULT_SCENARIO).unwrap();
@@ -47,6 +48,7 @@ pub mod report;
 pub mod search;
 pub mod shrink;
 pub mod space;
+pub mod studies;
 pub mod sweep;
 pub mod tally;
 

@@ -4,8 +4,8 @@
 //! trials) as the README's table, per trial as S0's Figure 9 plots it.
 
 use super::Outcome;
-use dyad_engine::experiment::{self, TrialResult, mean_sem};
-use dyad_engine::study as experiment_s0;
+use dyad_explore::studies::conflict::{self as experiment, TrialResult, mean_sem};
+use dyad_explore::studies::maze as experiment_s0;
 use std::path::PathBuf;
 
 /// Arguments of `dyad report`.
@@ -150,10 +150,7 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
         a.subjects,
         scenarios[0].trials.total()
     );
-    let check = |inst: &dyad_dsl::Instance, trace: &dyad_trace::Trace| {
-        dyad_properties::check(inst, trace).is_ok_and(|r| r.properties.iter().all(|v| v.holds))
-    };
-    let trials = match experiment_s0::run(&scenarios, a.subjects, a.seed, a.jobs, &check) {
+    let trials = match experiment_s0::run(&scenarios, a.subjects, a.seed, a.jobs) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: {e}");

@@ -8,7 +8,6 @@ use dyad_engine::controllers::resolver::features::N_FEATURES;
 use dyad_engine::controllers::resolver::forest::Forest;
 use dyad_engine::controllers::resolver::model;
 use dyad_engine::controllers::resolver::train::{self, LABELS, TrainConfig, label};
-use dyad_engine::experiment;
 use dyad_engine::math::V3;
 use std::path::PathBuf;
 
@@ -191,7 +190,7 @@ fn after_a_direction_change_the_resolver_follows_then_pulls_toward_the_new_goal(
     let r = Sim::new(&inst).unwrap().run();
     assert!(r.end.is_completed());
     let tr = &r.trace;
-    let lat = experiment::latency(tr).expect("the robot follows after the change");
+    let lat = dyad_engine::metrics::conflict_latency(tr).expect("the robot follows after the change");
     assert!(lat > 0.0 && lat < 1.5, "latency {lat} s");
     let role = tr.column("robot.role").unwrap();
     let ty = tr.column("robot.target_estimate.y").unwrap();
@@ -210,37 +209,6 @@ fn after_a_direction_change_the_resolver_follows_then_pulls_toward_the_new_goal(
     );
     let last = tr.len() - 1;
     assert!(role[last] > 0.5 && ty[last] < -0.3, "{} {}", role[last], ty[last]);
-}
-
-#[test]
-fn s3_headline_over_simulated_subjects() {
-    let mut scenarios = Vec::new();
-    for k in 1..=3 {
-        for j in 1..=3 {
-            scenarios.push(load(&format!("scenarios/conflict/es{k}-c{j}.yaml")));
-        }
-    }
-    let t = experiment::run(&scenarios, 4, 1, 1, 2).unwrap();
-    let f = |id: &str| experiment::mean_of(&t, id, "F_H_AVE");
-    let tct = |id: &str| experiment::mean_of(&t, id, "TCT");
-    // S3: under C3 the human's mean force is lower than under C1 and C2 in ES2 and ES3.
-    for es in ["es2", "es3"] {
-        let (c1, c2, c3) = (f(&format!("{es}-c1")), f(&format!("{es}-c2")), f(&format!("{es}-c3")));
-        assert!(c3 < c1 && c3 < c2, "{es}: C1 {c1} C2 {c2} C3 {c3}");
-    }
-    // S3: with the APF (C2, C3) the harmonious task is faster... in ES1 only C3 is clearly
-    // faster here; C2 and C1 take the same time (README: the simulated human's speed bounds
-    // the task, not the robot's pull).
-    assert!(tct("es1-c3") < tct("es1-c1"), "{} {}", tct("es1-c3"), tct("es1-c1"));
-    // ...and where S3 found C2 faster than C1 in conflicts, the simulation shows the
-    // opposite: the fixed-target APF never yields and the spring-like human cannot park
-    // against it within 3 cm (README, "S3 in simulation").
-    assert!(tct("es2-c2") > tct("es2-c1"));
-    // Every C3 trial yields to the human: latency well inside the 1.5 s bound.
-    for tr in t.iter().filter(|x| x.scenario == "es2-c3" || x.scenario == "es3-c3") {
-        let l = tr.latency_s.expect("C3 follows after the change");
-        assert!(l < 1.5, "{}: {l}", tr.scenario);
-    }
 }
 
 /// `workspace_centre` moves only the target estimator's circle: ES2 under C3 with the

@@ -35,14 +35,12 @@ use crate::math::{V3, v3};
 use crate::sensors::SampleHold;
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::Controller as Spec;
-use dyad_dsl::instance::Value;
 use dyad_dsl::model::{Scenario, values};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
-use std::collections::BTreeMap;
 
 /// Label values (S3: WH = 1, CD = 2, CP = 3).
 pub const LABELS: [u32; 3] = [1, 2, 3];
@@ -153,13 +151,6 @@ pub fn label(human_goal: V3, robot_target: V3, start: V3, object: V3, catchment:
     let along = (q - s).dot(dir);
     let nearer = uh.length().min(ur.length());
     if along >= nearer - catchment { 3 } else { 1 }
-}
-
-/// The parameter values of subject `s` of a family ([`Scenario::draw`] with a seed derived
-/// from the training seed and the subject): the same subject has the same values in every
-/// scenario that shares the parameter.
-pub fn subject_values(scenario: &Scenario, seed: u64, s: usize) -> BTreeMap<String, Value> {
-    scenario.draw(seed.wrapping_mul(1_000_003).wrapping_add(s as u64 + 1))
 }
 
 /// The labelled samples of one simulated trial of a training instance (robot: `apf` with a
@@ -298,7 +289,7 @@ pub fn dataset(
         use rayon::prelude::*;
         plan.par_iter()
             .map(|(sc, s, r)| {
-                let vals = subject_values(sc, cfg.seed, *s);
+                let vals = sc.draw_subject(cfg.seed, *s);
                 let run_seed =
                     sc.seed ^ (cfg.seed.wrapping_mul(0x2545_F491_4F6C_DD1D)) ^ ((*s as u64) << 32) ^ (*r as u64);
                 let inst = sc.instantiate_with(run_seed, &vals);

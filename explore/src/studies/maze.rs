@@ -1,17 +1,18 @@
 //! S0's user study in simulation (§IV-A): conditions a)–e) (one multi-trial file each) ×
 //! simulated participants, each running the file's training trials and then its assisted
 //! trials, with S0's measures per assisted trial (x_RMS against the participant's own path
-//! in the last training trial, u_D, completion time; [`crate::metrics`]).
+//! in the last training trial, u_D, completion time; `dyad_engine::metrics`), and whether
+//! each trial keeps the properties of its file.
 //!
 //! Participant `s` is one draw of each file's family parameters from the stream seeded by
-//! `(seed, s)` ([`crate::controllers::resolver::train::subject_values`], the same rule as
-//! S3's experiment): the files share the human's parameter paths, so participant `s` is the
-//! same person under every condition, as in S0's within-subject design (7 participants).
+//! `(seed, s)` (`Scenario::draw_subject`, the same rule as S3's experiment): the files share
+//! the human's parameter paths, so participant `s` is the same person under every
+//! condition, as in S0's within-subject design (7 participants).
 
-use crate::controllers::resolver::train;
-use crate::metrics::{final_goal, metrics_with};
-use crate::session::Session;
+use crate::pipeline::next_checked;
 use dyad_dsl::model::Scenario;
+use dyad_engine::metrics::{final_goal, metrics_with};
+use dyad_engine::session::Session;
 use serde::Serialize;
 
 /// One assisted trial of one participant under one condition.
@@ -35,15 +36,8 @@ pub struct StudyTrial {
     pub properties_hold: bool,
 }
 
-/// Runs every file × participant (in parallel, in a fixed order). `check` says whether a
-/// trace keeps every property (the engine never names one; the caller checks).
-pub fn run(
-    scenarios: &[Scenario],
-    subjects: usize,
-    seed: u64,
-    threads: usize,
-    check: &(dyn Fn(&dyad_dsl::Instance, &dyad_trace::Trace) -> bool + Sync),
-) -> Result<Vec<StudyTrial>, String> {
+/// Runs every file × participant (in parallel, in a fixed order).
+pub fn run(scenarios: &[Scenario], subjects: usize, seed: u64, threads: usize) -> Result<Vec<StudyTrial>, String> {
     let plan: Vec<(&Scenario, usize)> = scenarios
         .iter()
         .flat_map(|sc| (0..subjects).map(move |s| (sc, s)))
@@ -56,14 +50,14 @@ pub fn run(
         use rayon::prelude::*;
         plan.par_iter()
             .map(|(sc, s)| {
-                let vals = train::subject_values(sc, seed, *s);
+                let vals = sc.draw_subject(seed, *s);
                 let inst = sc.instantiate_with(sc.seed.wrapping_add(1000 * *s as u64), &vals);
                 let goal = final_goal(&inst);
                 let mut session = Session::new(&inst);
                 let mut rows = Vec::new();
                 loop {
                     let reference = session.reference().map(|r| r.to_vec());
-                    let Some(next) = session.run_next(&mut |_, _| {}) else {
+                    let Some(next) = next_checked(&inst, &mut session, &mut |_, _| {}) else {
                         break;
                     };
                     let run = next.map_err(|e| format!("{}: {}", sc.id, e.message))?;
@@ -84,7 +78,7 @@ pub fn run(
                         x_rms: get("x_RMS"),
                         u_d: get("u_D"),
                         completion_s: completion.is_finite().then_some(completion),
-                        properties_hold: check(&inst, &run.result.trace),
+                        properties_hold: run.report.is_ok_and(|r| r.properties.iter().all(|v| v.holds)),
                     });
                 }
                 Ok(rows)

@@ -1,20 +1,16 @@
 //! S3's evaluation experiment (§3.2): conditions C1 (passive), C2 (fixed-target APF), C3
 //! (conflict resolver) × scenarios ES1–ES3, run by simulated subjects, with S3's measures
-//! (V_AVE, F_H_AVE, P_AVE, TCT; [`crate::metrics`]) and the conflict-resolution latency.
+//! (V_AVE, F_H_AVE, P_AVE, TCT; `dyad_engine::metrics`) and the conflict-resolution latency
+//! (`dyad_engine::metrics::conflict_latency`).
 //!
 //! Subject `s` is one draw of each file's family parameters from the stream seeded by
-//! `(seed, s)` ([`train::subject_values`]): since the nine files share the human's
+//! `(seed, s)` (`Scenario::draw_subject`): since the nine files share the human's
 //! parameter paths, subject `s` is the same person in every condition and scenario, as in
 //! S3's within-subject design (6 subjects, each condition × scenario twice).
-//!
-//! Latency: from the first tick `human.intent_changed` fires to the first tick at or after it
-//! with `robot.role == follower`; `None` when the robot never follows after the change (C2).
 
-use crate::Sim;
-use crate::controllers::resolver::train;
-use crate::metrics::{final_goal, metrics};
 use dyad_dsl::model::Scenario;
-use dyad_trace::Trace;
+use dyad_engine::Sim;
+use dyad_engine::metrics::{conflict_latency, final_goal, metrics};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -31,15 +27,6 @@ pub struct TrialResult {
     pub metrics: BTreeMap<String, f64>,
     /// Intent change to follower (s).
     pub latency_s: Option<f64>,
-}
-
-/// The conflict-resolution latency of a trace (see the module docs).
-pub fn latency(trace: &Trace) -> Option<f64> {
-    let changed = trace.column("human.intent_changed")?;
-    let role = trace.column("robot.role")?;
-    let k0 = changed.iter().position(|c| *c > 0.5)?;
-    let k1 = (k0..role.len()).find(|&k| role[k] < 0.5)?;
-    Some((k1 - k0) as f64 * trace.dt)
 }
 
 /// Why the experiment stopped.
@@ -83,7 +70,7 @@ pub fn run(
         use rayon::prelude::*;
         plan.par_iter()
             .map(|(sc, s, r)| {
-                let vals = train::subject_values(sc, seed, *s);
+                let vals = sc.draw_subject(seed, *s);
                 let inst = sc.instantiate_with(sc.seed.wrapping_add(1000 * *s as u64 + *r as u64), &vals);
                 let sim = Sim::new(&inst).map_err(|e| ExperimentError::Setup(format!("{}: {}", sc.id, e.message)))?;
                 let res = sim.run();
@@ -95,7 +82,7 @@ pub fn run(
                     subject: *s,
                     repetition: *r,
                     metrics: metrics(&res.trace, final_goal(&inst)),
-                    latency_s: latency(&res.trace),
+                    latency_s: conflict_latency(&res.trace),
                 })
             })
             .collect()
