@@ -72,7 +72,7 @@ pub fn check_file_with(path: impl AsRef<Path>, cfg: &CheckConfig, out: &Path) ->
         return Err(fail(format!("{}: `{name}`: {message}", path.display()), None));
     }
     let label = path.display().to_string();
-    let r = dyad_explore::check::check_family(&loaded.scenario, &label, cfg, out, &cli::build(), &mut |_| {})
+    let r = dyad_explore::check::check_family(&loaded.scenario, &label, cfg, out, &cli::context(), &mut |_| {})
         .map_err(|e| fail(format!("{label}: {e}"), None))?;
     if r.outcome == dyad_properties::Outcome::Holds {
         return Ok(r);

@@ -41,8 +41,21 @@ pub struct ResolverParams {
     pub vote_window: Num,
     /// Voting hop (predictions), default 10 (S3 §3.2.1).
     pub vote_hop: Num,
-    /// Classifier model file, relative to the scenario (default: the shipped model).
-    pub model: Option<String>,
+    /// The classifier model file the scenario names (default: the shipped model), read when
+    /// the scenario was loaded.
+    pub model: Option<ModelFile>,
+}
+
+/// A file a scenario names, as the language read it: its bytes travel with the instance
+/// (and its traces), so a run and its replay do not depend on the file staying as it was.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelFile {
+    /// The path, absolute when the scenario has a folder (as written otherwise).
+    pub path: String,
+    /// The file's bytes.
+    pub bytes: std::sync::Arc<[u8]>,
+    /// SHA-256 of the bytes, lowercase hex.
+    pub sha256: String,
 }
 
 /// The configuration space an SNG planner covers.

@@ -61,6 +61,13 @@ pub enum ErrorKind {
     Limit,
     /// A robot's URDF that is not XML, names no such link, or changed since it was hashed.
     BadUrdf,
+    /// Things placed where the run cannot start: the object inside an obstacle, a grasp the
+    /// robot cannot reach, a goal inside an obstacle.
+    Placement,
+    /// A combination this build does not simulate (a method on a plant it does not move).
+    Unsupported,
+    /// A learned model file (the conflict resolver's classifier) that is not usable.
+    BadModel,
     /// A bug in Dyad rather than in the scenario.
     Internal,
 }
@@ -91,6 +98,9 @@ impl ErrorKind {
             ErrorKind::Include => "include",
             ErrorKind::Limit => "limit",
             ErrorKind::BadUrdf => "bad-urdf",
+            ErrorKind::Placement => "placement",
+            ErrorKind::Unsupported => "unsupported",
+            ErrorKind::BadModel => "bad-model",
             ErrorKind::Internal => "internal",
         }
     }

@@ -45,7 +45,7 @@ pub fn load_file(path: &Path) -> Result<Loaded, Error> {
     };
     let dir = path.canonicalize().ok().and_then(|p| p.parent().map(Path::to_path_buf));
     let file = sources.add(name, Some(path), text);
-    finish(sources, file, dir, None)
+    finish(sources, file, dir, &Carried::default())
 }
 
 /// A scenario file with its `include:`s merged under it, as the loader merges them, before
@@ -86,13 +86,39 @@ pub fn load_str_with_files(
     urdf: Option<&str>,
     meshes: &BTreeMap<String, Vec<u8>>,
 ) -> Result<Loaded, Error> {
+    load_carried(
+        name,
+        text,
+        &Carried {
+            urdf,
+            meshes: urdf.map(|_| meshes),
+            classifier: None,
+        },
+    )
+}
+
+/// The files a trace carries for its instance, used instead of the disk: the robot's URDF
+/// (`robot.urdf`) with its collision meshes (`robot.mesh:…`), the conflict resolver's
+/// classifier model (`controller.model`).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Carried<'a> {
+    /// The URDF's text.
+    pub urdf: Option<&'a str>,
+    /// With `urdf`, its meshes by the `filename` the URDF writes.
+    pub meshes: Option<&'a BTreeMap<String, Vec<u8>>>,
+    /// The classifier model's bytes.
+    pub classifier: Option<&'a [u8]>,
+}
+
+/// [`load_str`] with the files the instance names taken from `carried` (replay).
+pub fn load_carried(name: &str, text: &str, carried: &Carried) -> Result<Loaded, Error> {
     let mut sources = SourceMap::new();
     if text.len() as u64 > MAX_FILE_BYTES {
         sources.add(name, None, String::new());
         return Err(Error::single(sources, too_large(text.len() as u64)));
     }
     let file = sources.add(name, None, text.to_string());
-    finish(sources, file, None, urdf.map(|u| (u.to_string(), meshes)))
+    finish(sources, file, None, carried)
 }
 
 fn too_large(n: u64) -> Diagnostic {
@@ -143,12 +169,7 @@ fn read_text(path: &Path) -> Result<String, Diagnostic> {
     })
 }
 
-fn finish(
-    mut sources: SourceMap,
-    file: FileId,
-    dir: Option<PathBuf>,
-    urdf: Option<(String, &BTreeMap<String, Vec<u8>>)>,
-) -> Result<Loaded, Error> {
+fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>, carried: &Carried) -> Result<Loaded, Error> {
     let mut spans = SpanIndex::default();
     let mut chain = Vec::new();
     let value = match read_tree(&mut sources, file, dir.as_deref(), &mut spans, &mut chain, 0) {
@@ -169,31 +190,13 @@ fn finish(
     };
     let files = crate::urdf::Files {
         dir: dir.as_deref(),
-        urdf: urdf.as_ref().map(|(u, _)| u.as_str()),
-        meshes: urdf.as_ref().map(|(_, m)| *m),
+        urdf: carried.urdf,
+        meshes: carried.meshes,
+        classifier: carried.classifier,
     };
     match crate::validate::validate(&raw, &spans, &sources, &files) {
-        Ok(mut scenario) => {
-            resolve_paths(&mut scenario, dir.as_deref());
-            Ok(Loaded { scenario, sources, dir })
-        }
+        Ok(scenario) => Ok(Loaded { scenario, sources, dir }),
         Err(diagnostics) => Err(Error { sources, diagnostics }),
-    }
-}
-
-/// Files a scenario names (the conflict resolver's `model:`) are relative to the scenario's
-/// folder; they are made absolute here, so the engine can open them and an instance written
-/// elsewhere (a counterexample folder) still names the same file.
-fn resolve_paths(s: &mut crate::model::Scenario, dir: Option<&Path>) {
-    if let (crate::controllers::Controller::ConflictResolver(r), Some(dir)) = (&mut s.robot.controller, dir)
-        && let Some(m) = &mut r.model
-        && Path::new(m.as_str()).is_relative()
-    {
-        let joined = dir.join(m.as_str());
-        *m = std::path::absolute(&joined)
-            .unwrap_or(joined)
-            .to_string_lossy()
-            .into_owned();
     }
 }
 

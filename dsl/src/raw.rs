@@ -462,9 +462,13 @@ pub struct RawResolver {
     /// Voting hop (default 10 predictions).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vote_hop: Option<Scalar>,
-    /// Classifier model file (default: the shipped model).
+    /// Classifier model file, relative to the scenario (default: the shipped model).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
+    /// SHA-256 of the model file (lowercase hex): when given, a file whose bytes differ is
+    /// refused. Instances written back by Dyad carry it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model_sha256: Option<String>,
 }
 
 /// SNG planner parameters (S0; ALGORITHMS.md §1).

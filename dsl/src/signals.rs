@@ -299,5 +299,88 @@ pub const BODIES: &[(&str, &str)] = &[
     ("human.hand", "human.hand"),
 ];
 
+/// A body whose position the engine knows at every tick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Body {
+    /// The manipulated object (its origin).
+    Object,
+    /// The robot's end effector.
+    RobotEe,
+    /// The human's grasp point.
+    HumanHand,
+}
+
+impl Body {
+    /// The body named `name` in a formula (`object`, `robot.ee`, `human.hand`).
+    pub fn named(name: &str) -> Option<Body> {
+        match name {
+            "object" => Some(Body::Object),
+            "robot.ee" => Some(Body::RobotEe),
+            "human.hand" => Some(Body::HumanHand),
+            _ => None,
+        }
+    }
+
+    /// Its name in a formula.
+    pub fn name(self) -> &'static str {
+        match self {
+            Body::Object => "object",
+            Body::RobotEe => "robot.ee",
+            Body::HumanHand => "human.hand",
+        }
+    }
+}
+
+/// A point `dist(…)` measures from: a body, or a named target of the scenario.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Point {
+    /// A moving body.
+    Body(Body),
+    /// A target of `environment.targets`, by name.
+    Target(String),
+}
+
+impl Point {
+    /// Its name in a formula.
+    pub fn name(&self) -> &str {
+        match self {
+            Point::Body(b) => b.name(),
+            Point::Target(t) => t,
+        }
+    }
+}
+
+/// A quantity the engine computes from the instance's geometry and publishes as a *derived
+/// column* (the monitor only ever reads columns).
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Derived {
+    /// `dist(a, b)`: the distance between two points (m).
+    Dist(Point, Point),
+    /// `clearance(body)`: the body's signed distance to the nearest obstacle (m; negative
+    /// inside one).
+    Clearance(Body),
+}
+
+impl Derived {
+    /// The column that holds it, named by its canonical text: `dist(object,B)`,
+    /// `clearance(object)` (the trace layout's names).
+    pub fn column(&self) -> String {
+        match self {
+            Derived::Dist(a, b) => format!("dist({},{})", a.name(), b.name()),
+            Derived::Clearance(b) => format!("clearance({})", b.name()),
+        }
+    }
+}
+
+impl std::fmt::Display for Derived {
+    /// As a formula writes it: `dist(object, B)`, `clearance(object)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Derived::Dist(a, b) => write!(f, "dist({}, {})", a.name(), b.name()),
+            Derived::Clearance(b) => write!(f, "clearance({})", b.name()),
+        }
+    }
+}
+
 /// Component suffixes of vector signals.
 pub const COMPONENTS: &[&str] = &["x", "y", "z"];

@@ -31,6 +31,92 @@ pub struct Files<'a> {
     /// With `urdf`, its collision meshes' bytes by the `filename` the URDF writes (the
     /// trace's `robot.mesh:…` attachments); no mesh is then read from disk.
     pub meshes: Option<&'a BTreeMap<String, Vec<u8>>>,
+    /// The conflict resolver's classifier model when it does not come from disk (a trace's
+    /// `controller.model` attachment).
+    pub classifier: Option<&'a [u8]>,
+}
+
+/// Largest classifier model read (the shipped one is 2.7 MB).
+pub const MAX_MODEL_BYTES: u64 = 64 << 20;
+
+/// Reads the classifier model a resolver names (`controller.model`, at `at`), checks it
+/// against `sha256` when given; `None` after reporting a problem. Its contents are the
+/// engine's to check.
+pub(crate) fn classifier(
+    cx: &mut Cx,
+    at: &str,
+    written: &str,
+    sha256: Option<&str>,
+    files: &Files,
+) -> Option<crate::controllers::ModelFile> {
+    let span = cx.span(&format!("{at}.model"));
+    let p = Path::new(written);
+    let path = match files.dir {
+        Some(dir) if p.is_relative() => {
+            let joined = dir.join(p);
+            std::path::absolute(&joined).unwrap_or(joined)
+        }
+        _ => p.to_path_buf(),
+    };
+    let shown = path.display().to_string();
+    let bytes: Vec<u8> = match files.classifier {
+        Some(b) => b.to_vec(),
+        None => {
+            let read = std::fs::metadata(&path).and_then(|m| {
+                if m.is_dir() {
+                    Err(std::io::Error::other("it is a folder"))
+                } else {
+                    crate::load::read_bounded(&path, MAX_MODEL_BYTES)
+                }
+            });
+            match read {
+                Ok(b) if b.len() as u64 <= MAX_MODEL_BYTES => b,
+                Ok(_) => {
+                    cx.push(
+                        Diagnostic::new(
+                            ErrorKind::Limit,
+                            span,
+                            format!("the classifier model {shown} is larger than {MAX_MODEL_BYTES} bytes"),
+                        )
+                        .help("train a smaller forest with `dyad train conflict-classifier --trees N`"),
+                    );
+                    return None;
+                }
+                Err(e) => {
+                    cx.push(
+                        Diagnostic::new(
+                            ErrorKind::Io,
+                            span,
+                            format!("cannot read the classifier model {shown}: {e}"),
+                        )
+                        .help(format!(
+                            "the path is relative to the scenario file's folder; train one with `dyad train conflict-classifier --out {shown}`"
+                        )),
+                    );
+                    return None;
+                }
+            }
+        }
+    };
+    let sha = sha256_hex(&bytes);
+    if let Some(want) = sha256
+        && !want.eq_ignore_ascii_case(&sha)
+    {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::BadUrdf,
+                cx.span(&format!("{at}.model_sha256")),
+                format!("{shown} has SHA-256 {sha}, not the {want} this scenario was written with"),
+            )
+            .help("the model changed since the instance was saved: restore it, or delete `model_sha256:` to accept the new file"),
+        );
+        return None;
+    }
+    Some(crate::controllers::ModelFile {
+        path: shown,
+        bytes: bytes.into(),
+        sha256: sha,
+    })
 }
 
 /// Lowercase hex SHA-256.

@@ -891,7 +891,7 @@ pub(crate) fn validate(
 
     // The controller first: it decides which signals formulas may use.
     let r = &raw.partners.robot;
-    let controller = controller(&mut cx, &r.controller, &target_names);
+    let controller = controller(&mut cx, &r.controller, &target_names, files);
     let kind = controller.kind();
     let tn: Vec<&str> = target_names.iter().map(String::as_str).collect();
     let on: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
@@ -1414,7 +1414,7 @@ fn thmm(cx: &mut Cx, p: &str, t: Option<&raw::RawThmm>) -> ThmmParams {
     }
 }
 
-fn controller(cx: &mut Cx, raw: &raw::RawController, targets: &[String]) -> Controller {
+fn controller(cx: &mut Cx, raw: &raw::RawController, targets: &[String], files: &crate::urdf::Files) -> Controller {
     let p = "partners.robot.controller";
     match raw {
         raw::RawController::Passive(_) => Controller::Passive,
@@ -1471,7 +1471,10 @@ fn controller(cx: &mut Cx, raw: &raw::RawController, targets: &[String]) -> Cont
                 &VOTE_HOP,
                 "the voting hop",
             ),
-            model: r.model.clone(),
+            model: r
+                .model
+                .as_ref()
+                .and_then(|m| crate::urdf::classifier(cx, p, m, r.model_sha256.as_deref(), files)),
         }),
         raw::RawController::Sng(s) => Controller::Sng(sng(cx, p, s, targets)),
         raw::RawController::Thmm(t) => Controller::Thmm(thmm(cx, p, Some(t))),

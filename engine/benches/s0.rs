@@ -12,6 +12,12 @@ use dyad_engine::controllers::s0::learner::{Learner, Memory};
 use dyad_engine::controllers::s0::plan;
 use dyad_engine::session::Session;
 
+/// The resources the benchmark's runs share, as `dyad check`'s do.
+fn res() -> &'static dyad_engine::Resources {
+    static R: std::sync::OnceLock<dyad_engine::Resources> = std::sync::OnceLock::new();
+    R.get_or_init(dyad_engine::Resources::new)
+}
+
 fn maze(condition: &str) -> dyad_dsl::Instance {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     dyad_dsl::load_file(&root.join(format!("scenarios/maze/{condition}.yaml")))
@@ -36,7 +42,9 @@ fn door(c: &mut Criterion) {
     });
     g.finish();
     let r = space.radius;
-    let (p, _) = plan::pose_plan(&inst, &space, [7.0, 5.0, 1.0, 0.0, 0.0, 0.0], 0.985, 0.985, 0.04).unwrap();
+    let p = plan::pose_plan(&inst, &space, [7.0, 5.0, 1.0, 0.0, 0.0, 0.0], 0.985, 0.985, 0.04, res())
+        .unwrap()
+        .plan;
     let mut plant = dyad_engine::plant::PoseAdmittance::new(
         40.0,
         100.0,
@@ -69,10 +77,12 @@ fn bench(c: &mut Criterion) {
         b.iter(|| plan::build_cover(&space, &key, 0.99, 0.99).unwrap())
     });
     g.finish();
-    let (p, _) = plan::plan(&inst, [0.075, 0.40], 0.99, 0.99).unwrap();
+    let planned = plan::plan(&inst, [0.075, 0.40], 0.99, 0.99, res()).unwrap();
+    let p = planned.plan.clone();
     // Lookups along the plan's own path from the start (where a run asks).
     let planner = Planner {
         plan: p.clone(),
+        plan_key: planned.key.clone(),
         gain: 400.0,
         speed: 0.025,
         max_force: 20.0,
@@ -104,7 +114,7 @@ fn bench(c: &mut Criterion) {
     });
     // Five demonstrations of the participant (the trials of the thmm condition).
     let thmm = maze("thmm");
-    let mut s = Session::new(&thmm);
+    let mut s = Session::new(&thmm, res());
     while s.run_next(&mut |_, _| {}).is_some() {}
     let memory: Memory = s.memory().clone();
     let demos = memory.demos.clone();

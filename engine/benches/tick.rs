@@ -7,6 +7,12 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::collections::BTreeMap;
 
+/// The resources the benchmark's runs share, as `dyad check`'s do.
+fn res() -> &'static dyad_engine::Resources {
+    static R: std::sync::OnceLock<dyad_engine::Resources> = std::sync::OnceLock::new();
+    R.get_or_init(dyad_engine::Resources::new)
+}
+
 fn instance(duration: f64) -> dyad_dsl::Instance {
     let s = dyad_dsl::load_str("d", dyad_dsl::DEFAULT_SCENARIO).unwrap().scenario;
     let mut v = BTreeMap::new();
@@ -22,11 +28,12 @@ fn recorded_run<W: std::io::Write + std::io::Seek>(
     out: W,
 ) -> W {
     let mut rec = dyad_engine::record::Recorder::new(out, inst, layout, build).unwrap();
-    let r = dyad_engine::Sim::new(inst)
+    let r = dyad_engine::Sim::new(inst, res())
         .unwrap()
         .run_with(&mut |k, row| rec.tick(k, row).unwrap());
     let summary = dyad_engine::record::RunSummary {
         outcome: "holds".into(),
+        fault: false,
         ticks: r.trace.len() as u64,
         failed: vec![],
         first_failure_ns: None,
@@ -38,7 +45,7 @@ fn bench(c: &mut Criterion) {
     let one = instance(1.0);
     // 1001 ticks: divide by 1001 for the per-tick cost (setup included, ~1 % of it).
     c.bench_function("engine/run_1s_1kHz (1001 ticks)", |b| {
-        b.iter(|| dyad_engine::Sim::new(&one).unwrap().run())
+        b.iter(|| dyad_engine::Sim::new(&one, res()).unwrap().run())
     });
     // Recording: the same 1 s run into an in-memory MCAP file (zstd, 1 MiB chunks).
     let layout = dyad_trace::Layout::for_instance(&one);
@@ -64,7 +71,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("engine");
     g.sample_size(20);
     g.bench_function("run_10s_1kHz", |b| {
-        b.iter(|| dyad_engine::Sim::new(&ten).unwrap().run())
+        b.iter(|| dyad_engine::Sim::new(&ten, res()).unwrap().run())
     });
     g.bench_function("run_10s_1kHz_recorded_file", |b| {
         b.iter(|| recorded_run(&ten, &layout10, &build, file()))
@@ -75,7 +82,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("engine");
     g.sample_size(10);
     g.bench_function("run_20s_1kHz", |b| {
-        b.iter(|| dyad_engine::Sim::new(&twenty).unwrap().run())
+        b.iter(|| dyad_engine::Sim::new(&twenty, res()).unwrap().run())
     });
     g.finish();
     arm(c);
@@ -118,7 +125,7 @@ fn arm(c: &mut Criterion) {
     ] {
         let inst = twenty(file, model, rate);
         assert_eq!(inst.robot.model.name(), model, "{name}");
-        g.bench_function(name, |b| b.iter(|| dyad_engine::Sim::new(&inst).unwrap().run()));
+        g.bench_function(name, |b| b.iter(|| dyad_engine::Sim::new(&inst, res()).unwrap().run()));
     }
     g.finish();
 }
@@ -128,14 +135,15 @@ fn arm(c: &mut Criterion) {
 /// is the difference divided by the ticks).
 fn resolver(c: &mut Criterion) {
     use dyad_engine::controllers::resolver::{features, model, roles::Vote, voting::VotingBuffer};
-    let forest = model::builtin().unwrap();
+    let forest = model::builtin(res()).unwrap();
     let human = features::at_origin([3.1, 1.2, 0.4, 0.0, 0.0, 0.0], [0.15, 0.0, 0.0]);
     let robot = features::at_origin([2.2, 0.3, -0.2, 0.01, 0.02, 0.05], [-0.15, 0.0, 0.0]);
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let load = |f: &str| dyad_dsl::load_file(&root.join(f)).unwrap().scenario.nominal();
     // Real samples: every F/T sample of training trial TS11 (CD, WH and CP phases), cycled.
     let (rows, _) =
-        dyad_engine::controllers::resolver::train::samples(&load("scenarios/conflict/training/ts11.yaml")).unwrap();
+        dyad_engine::controllers::resolver::train::samples(&load("scenarios/conflict/training/ts11.yaml"), res())
+            .unwrap();
     let mut vb = VotingBuffer::new(20, 10);
     let mut i = 0;
     c.bench_function("resolver/sample (features + forest + voting, TS11 samples)", |b| {
@@ -157,10 +165,10 @@ fn resolver(c: &mut Criterion) {
     let mut g = c.benchmark_group("resolver");
     g.sample_size(10);
     g.bench_function("es2_c2_15s (15001 ticks)", |b| {
-        b.iter(|| dyad_engine::Sim::new(&c2).unwrap().run())
+        b.iter(|| dyad_engine::Sim::new(&c2, res()).unwrap().run())
     });
     g.bench_function("es2_c3_15s (15001 ticks)", |b| {
-        b.iter(|| dyad_engine::Sim::new(&c3).unwrap().run())
+        b.iter(|| dyad_engine::Sim::new(&c3, res()).unwrap().run())
     });
     g.finish();
 }

@@ -15,7 +15,7 @@
 //! ```
 //! let loaded = dyad_dsl::load_str("d.yaml", dyad_dsl::DEFAULT_SCENARIO).unwrap();
 //! let inst = loaded.scenario.nominal();
-//! let run = dyad_engine::Sim::new(&inst).unwrap().run();
+//! let run = dyad_engine::Sim::new(&inst, &dyad_engine::Resources::new()).unwrap().run();
 //! assert!(run.end.is_completed());
 //! assert_eq!(run.trace.len() as u64, inst.ticks() + 1);
 //! ```
@@ -24,7 +24,6 @@
 //! columns (`dist(…)`, `clearance(…)`) the instance's formulas use; checking them is
 //! `dyad-properties`' business.
 
-pub mod condition;
 pub mod controllers;
 pub mod coupling;
 pub mod humans;
@@ -34,10 +33,13 @@ pub mod metrics;
 pub mod planning;
 pub mod plant;
 pub mod record;
+mod resources;
 pub mod robots;
 pub mod sensors;
 pub mod session;
 mod sim;
 pub mod world;
 
-pub use sim::{RunEnd, RunResult, SetupError, Sim, Trial};
+pub use planning::cache::CoverStore;
+pub use resources::Resources;
+pub use sim::{RunEnd, RunResult, SetupError, SetupReason, Sim, Trial};

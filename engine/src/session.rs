@@ -11,6 +11,7 @@
 //! A session is a pure function of the instance and the build, like a single run: trial k
 //! is always the same, whether or not trials 1…k−1 were recorded.
 
+use crate::Resources;
 use crate::controllers::Memory;
 use crate::sim::{RunResult, SetupError, Sim, Trial};
 use dyad_dsl::Instance;
@@ -27,6 +28,7 @@ pub struct TrialRun {
 /// The trials of an instance, run in order.
 pub struct Session<'a> {
     inst: &'a Instance,
+    resources: &'a Resources,
     next: u32,
     memory: Memory,
     reference: Option<Vec<[f64; 2]>>,
@@ -34,10 +36,11 @@ pub struct Session<'a> {
 }
 
 impl<'a> Session<'a> {
-    /// Before the first trial.
-    pub fn new(inst: &'a Instance) -> Session<'a> {
+    /// Before the first trial; every trial runs with `resources`.
+    pub fn new(inst: &'a Instance, resources: &'a Resources) -> Session<'a> {
         Session {
             inst,
+            resources,
             next: 1,
             memory: Memory::default(),
             reference: None,
@@ -68,7 +71,7 @@ impl<'a> Session<'a> {
         }
         let trial = Trial::of(self.inst, self.next);
         self.next += 1;
-        let sim = match Sim::trial(self.inst, &trial, std::mem::take(&mut self.memory)) {
+        let sim = match Sim::trial(self.inst, &trial, std::mem::take(&mut self.memory), self.resources) {
             Ok(s) => s,
             Err(e) => {
                 self.stopped = true;
@@ -127,7 +130,7 @@ pub enum SessionError {
 impl std::fmt::Display for SessionError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            SessionError::Setup(e) => f.write_str(&e.message),
+            SessionError::Setup(e) => write!(f, "{e}"),
             SessionError::Unreachable { trial, total } => write!(f, "trial {trial} of {total} cannot be reached"),
         }
     }

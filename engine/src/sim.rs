@@ -13,6 +13,7 @@
 //! penetrating an obstacle by more than 5 cm — ends the run with [`RunEnd::Fault`] naming
 //! the signal, the tick and the time; the trace up to that tick is kept.
 
+use crate::Resources;
 use crate::controllers::{self, Controller, Memory, Observation};
 use crate::coupling::{BodyState, Coupling, Payload};
 use crate::humans::IntentDriven;
@@ -25,6 +26,7 @@ use crate::sensors::SampleHold;
 use crate::world::World;
 use dyad_dsl::Instance;
 use dyad_dsl::model::{Plant, RobotModel, Role, values};
+use dyad_dsl::signals::{Body, Derived, Point as DPoint};
 use dyad_dsl::source::Span;
 use dyad_trace::{Layout, Trace};
 use rand_chacha::ChaCha8Rng;
@@ -69,14 +71,97 @@ impl Trial {
     }
 }
 
-/// Why an instance cannot be simulated by this build.
+/// Why an instance cannot be simulated by this build, and where in the scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SetupError {
     /// What is wrong.
-    pub message: String,
-    /// Where in the scenario.
+    pub reason: SetupReason,
+    /// Where in the scenario (the field or block that asks for it).
     pub span: Span,
 }
+
+/// What stops an instance from being simulated.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum SetupReason {
+    /// The object starts inside an obstacle.
+    ObjectInObstacle {
+        /// How deep (m).
+        depth: f64,
+    },
+    /// The robot cannot be built, or cannot hold the grasp where the object starts.
+    Robot(crate::robots::RobotError),
+    /// The controller cannot run this scenario.
+    Controller(crate::controllers::ControllerError),
+    /// The human's timeline cannot be compiled.
+    Human(crate::humans::HumanError),
+}
+
+impl std::fmt::Display for SetupReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SetupReason::ObjectInObstacle { depth } => write!(
+                f,
+                "the object starts {depth:.4} m inside an obstacle; move it or the obstacle"
+            ),
+            SetupReason::Robot(e) => write!(f, "{e}"),
+            SetupReason::Controller(e) => write!(f, "{e}"),
+            SetupReason::Human(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl SetupError {
+    /// The reason in one sentence.
+    pub fn message(&self) -> String {
+        self.reason.to_string()
+    }
+
+    /// The kind of problem, as the scenario language's diagnostics name it.
+    pub fn kind(&self) -> dyad_dsl::ErrorKind {
+        use crate::controllers::ControllerError as C;
+        use crate::controllers::s0::plan::PlanError as P;
+        use crate::robots::RobotError as R;
+        use dyad_dsl::ErrorKind as K;
+        match &self.reason {
+            SetupReason::ObjectInObstacle { .. } => K::Placement,
+            SetupReason::Robot(R::Unreachable { .. } | R::BaseUnderGrasp { .. } | R::HandleHeight { .. }) => {
+                K::Placement
+            }
+            SetupReason::Robot(_) => K::BadUrdf,
+            SetupReason::Controller(C::UndefinedTarget { .. })
+            | SetupReason::Human(crate::humans::HumanError::UndefinedTarget(_)) => K::UndefinedName,
+            SetupReason::Controller(C::Plan(P::GoalNotFree { .. } | P::GoalPoseNotFree { .. })) => K::Placement,
+            SetupReason::Controller(C::Classifier(_)) => K::BadModel,
+            SetupReason::Controller(C::Count { .. }) => K::OutOfRange,
+            SetupReason::Controller(_) => K::Unsupported,
+            SetupReason::Human(_) => K::Internal,
+        }
+    }
+
+    /// A one-line fix for the user.
+    pub fn help(&self) -> &'static str {
+        match &self.reason {
+            SetupReason::ObjectInObstacle { .. } => "move `object.at`, or the obstacle it overlaps",
+            SetupReason::Robot(crate::robots::RobotError::Urdf(_)) => {
+                "check the robot with `dyad robot show MODEL` (or the URDF file)"
+            }
+            SetupReason::Robot(_) => "move the robot's `base`, the object, or the grasp",
+            SetupReason::Controller(_) => {
+                "see `dyad explain` for what the scenario asks for; the README lists what this build runs"
+            }
+            SetupReason::Human(_) => "see `dyad explain` for the human's timeline",
+        }
+    }
+}
+
+impl std::fmt::Display for SetupError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.reason)
+    }
+}
+
+impl std::error::Error for SetupError {}
 
 /// How a run ended.
 #[derive(Clone, Debug, PartialEq)]
@@ -184,29 +269,29 @@ impl Sim {
     /// For a multi-trial instance this is its first trial (a training trial, when it has
     /// some, runs the passive follower); [`Sim::trial`] with [`Trial::FIRST`] builds the
     /// controller itself, which is how setup errors are found before a session starts.
-    pub fn new(inst: &Instance) -> Result<Sim, SetupError> {
-        Sim::trial(inst, &Trial::of(inst, 1), Memory::default())
+    pub fn new(inst: &Instance, resources: &Resources) -> Result<Sim, SetupError> {
+        Sim::trial(inst, &Trial::of(inst, 1), Memory::default(), resources)
     }
 
     /// Builds trial `trial` of a multi-trial instance, its controller starting from `memory`
     /// (what the earlier trials taught it). The human's noise has a stream per trial, so the
     /// same person repeats the task without repeating it exactly; trial 1 of a scenario
-    /// without training trials is [`Sim::new`].
-    pub fn trial(inst: &Instance, trial: &Trial, memory: Memory) -> Result<Sim, SetupError> {
-        let fail = |message: String, span: Span| SetupError { message, span };
+    /// without training trials is [`Sim::new`]. `resources` holds what runs share (plans,
+    /// classifiers).
+    pub fn trial(inst: &Instance, trial: &Trial, memory: Memory, resources: &Resources) -> Result<Sim, SetupError> {
+        let fail = |reason: SetupReason, span: Span| SetupError { reason, span };
+        let robot_fail = |e: crate::robots::RobotError| fail(SetupReason::Robot(e), inst.robot.base[0].span);
         let dt = 1.0 / inst.rate.value();
         let layout = Layout::for_instance(inst);
-        let controller = controllers::build(inst, &layout, memory, trial.assisted)
-            .map_err(|m| fail(m, inst.robot.controller_span))?;
-        let human = IntentDriven::new(inst, &layout, dt).map_err(|m| fail(m, inst.human.intent[0].span))?;
+        let controller = controllers::build(inst, &layout, memory, trial.assisted, resources)
+            .map_err(|e| fail(SetupReason::Controller(e), inst.robot.controller_span))?;
+        let human =
+            IntentDriven::new(inst, &layout, dt).map_err(|e| fail(SetupReason::Human(e), inst.human.intent[0].span))?;
         let world = World::new(inst, dt);
         let start = world.clearance();
         if start < -crate::world::ALLOWED_PENETRATION {
             return Err(fail(
-                format!(
-                    "the object starts {:.4} m inside an obstacle; move it or the obstacle",
-                    -start
-                ),
+                SetupReason::ObjectInObstacle { depth: -start },
                 inst.object.mass.span,
             ));
         }
@@ -238,28 +323,24 @@ impl Sim {
                 lim.acceleration.value(),
                 lim.workspace.value(),
             )),
-            RobotModel::Telepresence => {
-                Box::new(DiffDrive::new(ee0, base).map_err(|e| fail(e.0, inst.robot.base[0].span))?)
-            }
+            RobotModel::Telepresence => Box::new(DiffDrive::new(ee0, base).map_err(robot_fail)?),
             RobotModel::Arm(name) if name == crate::robots::dual::MODEL => {
                 let text = crate::robots::urdf::BUILTIN
                     .iter()
                     .find(|(n, _)| *n == name)
                     .map_or("", |(_, t)| t);
-                Box::new(
-                    DualArm::new(text, Pose::from_translation(base), ee0, gravity, dt)
-                        .map_err(|e| fail(e.0, inst.robot.base[0].span))?,
-                )
+                Box::new(DualArm::new(text, Pose::from_translation(base), ee0, gravity, dt).map_err(robot_fail)?)
             }
             RobotModel::Arm(_) | RobotModel::Urdf(_) => {
                 let chain = Chain::for_model(&inst.robot.model)
-                    .unwrap_or_else(|| Err("not an articulated robot".into()))
-                    .map_err(|m| fail(m, inst.robot.base[0].span))?;
+                    .unwrap_or_else(|| {
+                        Err(crate::robots::urdf::UrdfError::NoBuiltin(
+                            inst.robot.model.name().into(),
+                        ))
+                    })
+                    .map_err(|e| robot_fail(crate::robots::RobotError::Urdf(e)))?;
                 let home = chain.home();
-                Box::new(
-                    Arm::new(chain, Pose::from_translation(base), &home, ee0, gravity, dt)
-                        .map_err(|e| fail(e.0, inst.robot.base[0].span))?,
-                )
+                Box::new(Arm::new(chain, Pose::from_translation(base), &home, ee0, gravity, dt).map_err(robot_fail)?)
             }
         };
         let plant = match &inst.robot.plant {
@@ -285,7 +366,10 @@ impl Sim {
         };
         if crate::controllers::s0::plans_pose(inst) && !matches!(plant, PlantState::Pose(_)) {
             return Err(fail(
-                "a 6-D pose plan (`space: pose`) moves S0's virtual plant: set `plant: { mode: virtual }`".into(),
+                SetupReason::Controller(crate::controllers::ControllerError::NeedsVirtualPlant {
+                    method: "a 6-D pose plan (`space: pose`)",
+                    verb: "moves",
+                }),
                 inst.robot.controller_span,
             ));
         }
@@ -321,21 +405,22 @@ impl Sim {
                 g("robot.joints.tau.j1"),
             ],
         };
+        // The derived columns the instance's formulas read: `dist(a, b)` between two points
+        // (`clearance(object)` is always published, above).
         let mut derived = Vec::new();
-        for name in dyad_trace::derived_columns(inst) {
-            if let Some(args) = name.strip_prefix("dist(").and_then(|s| s.strip_suffix(')'))
-                && let Some((a, b)) = args.split_once(',')
-            {
-                let point = |n: &str| match n {
-                    "object" => Some(Point::Object),
-                    "robot.ee" => Some(Point::Ee),
-                    "human.hand" => Some(Point::Hand),
-                    t => inst.environment.target(t).map(|t| Point::Fixed(v3(values(&t.at)))),
+        for d in dyad_trace::derived(inst) {
+            if let Derived::Dist(a, b) = &d {
+                let point = |p: &DPoint| match p {
+                    DPoint::Body(Body::Object) => Point::Object,
+                    DPoint::Body(Body::RobotEe) => Point::Ee,
+                    DPoint::Body(Body::HumanHand) => Point::Hand,
+                    DPoint::Target(t) => Point::Fixed(
+                        inst.environment
+                            .target(t)
+                            .map_or(V3::splat(f64::NAN), |t| v3(values(&t.at))),
+                    ),
                 };
-                match (point(a), point(b)) {
-                    (Some(pa), Some(pb)) => derived.push((g(&name), pa, pb)),
-                    _ => return Err(fail(format!("cannot compute `{name}`"), inst.robot.controller_span)),
-                }
+                derived.push((g(&d.column()), point(a), point(b)));
             }
         }
         let mut roles: Vec<(f64, Role)> = inst.robot.roles.iter().map(|r| (r.at.value(), r.role)).collect();

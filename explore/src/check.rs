@@ -4,30 +4,30 @@
 
 use crate::config::Config;
 use crate::files;
-use crate::pipeline::{evaluate, record_counterexample};
+use crate::pipeline::{Context, evaluate, record_counterexample};
 use crate::report::ScenarioResult;
 use crate::tally::Progress;
 use dyad_dsl::controllers::Controller;
 use dyad_dsl::model::Scenario;
 use dyad_engine::controllers::resolver::roles::RoleParams;
-use dyad_engine::record::Build;
 use std::path::Path;
 
 /// Checks one family (read from `file`, a label for the result) and writes its
-/// counterexamples under `out` (`out/<scenario>/<property>/…`), recording their traces with
-/// `build`. `progress` hears about every batch.
+/// counterexamples under `out` (`out/<scenario>/<property>/…`), recording their traces in
+/// the process's context `cx`. `progress` hears about every batch.
 pub fn check_family(
     scenario: &Scenario,
     file: &str,
     cfg: &Config,
     out: &Path,
-    build: &Build,
+    cx: &Context,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<ScenarioResult, String> {
-    let mut checked = crate::family::check(scenario, file, &evaluate, cfg, progress).map_err(|e| e.to_string())?;
+    let runner = |inst: &dyad_dsl::Instance| evaluate(inst, &cx.resources);
+    let mut checked = crate::family::check(scenario, file, &runner, cfg, progress).map_err(|e| e.to_string())?;
     if !checked.result.counterexamples.is_empty() {
         let record = |inst: &dyad_dsl::Instance, path: &Path| -> Result<(), String> {
-            record_counterexample(inst, path, build).map_err(|e| e.to_string())
+            record_counterexample(inst, path, cx).map_err(|e| e.to_string())
         };
         files::write(out, &mut checked.result, &checked.instances, &record)?;
     }

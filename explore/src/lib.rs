@@ -25,7 +25,8 @@
 //!
 //! ```
 //! let loaded = dyad_dsl::load_str("d.yaml", dyad_dsl::DEFAULT_SCENARIO).unwrap();
-//! let e = dyad_explore::pipeline::evaluate(&loaded.scenario.nominal());
+//! let resources = dyad_engine::Resources::new();
+//! let e = dyad_explore::pipeline::evaluate(&loaded.scenario.nominal(), &resources);
 //! assert_eq!(e.outcome, dyad_properties::Outcome::Holds);
 //! assert_eq!(e.margins.len(), loaded.scenario.properties.len());
 //! ```
@@ -36,6 +37,7 @@
 
 pub mod check;
 pub mod config;
+pub mod covers;
 pub mod evaluation;
 pub mod explorer;
 pub mod family;

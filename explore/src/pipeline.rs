@@ -2,7 +2,8 @@
 //!
 //! Every command that runs something goes through here: `dyad run` ([`execute`],
 //! [`record_file`]), `dyad replay` ([`record_in_memory`]), the explorer ([`evaluate`], the
-//! runner it hands to [`crate::family::check`]) and the counterexample files
+//! runner it hands to [`crate::family::check`], with the process's [`Context`]) and the
+//! counterexample files
 //! ([`record_counterexample`]). A multi-trial instance is a session of trials
 //! (`dyad_engine::session`); [`TrialChecked`] is one of them, run and checked, and
 //! [`worst_assisted`] and [`TrialChecked::breaks`] are the two judgements every caller makes
@@ -11,6 +12,7 @@
 
 use crate::evaluation::{Evaluation, Margin};
 use dyad_dsl::Instance;
+use dyad_engine::Resources;
 use dyad_engine::record::{Build, Recorder, RunSummary, VerdictRecord};
 use dyad_engine::session::{Session, SessionError};
 use dyad_engine::{RunEnd, RunResult, SetupError, Sim, Trial};
@@ -18,6 +20,15 @@ use dyad_properties::verdict::CheckError;
 use dyad_properties::{Outcome, Report};
 use std::path::Path;
 use std::time::Instant;
+
+/// What every run of a process shares: the build that records traces, and the resources
+/// simulations keep their work in (plans, classifiers; `dyad_engine::Resources`).
+pub struct Context {
+    /// This build, as recordings name it.
+    pub build: Build,
+    /// What runs share.
+    pub resources: Resources,
+}
 
 /// A simulated and checked run.
 pub struct Executed {
@@ -66,6 +77,7 @@ fn summarize(result: &RunResult, report: &Report) -> (RunSummary, Vec<VerdictRec
     let failed: Vec<&dyad_properties::Verdict> = report.properties.iter().filter(|v| !v.holds).collect();
     let summary = RunSummary {
         outcome: outcome_word(&result.end, report),
+        fault: !result.end.is_completed(),
         ticks: result.trace.len() as u64,
         failed: failed.iter().map(|v| v.name.clone()).collect(),
         first_failure_ns: failed.iter().map(|v| (v.at_s * 1e9).round() as u64).min(),
@@ -94,7 +106,7 @@ pub enum PipelineError {
 impl std::fmt::Display for PipelineError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            PipelineError::Setup(e) => f.write_str(&e.message),
+            PipelineError::Setup(e) => write!(f, "{e}"),
             PipelineError::Check(e) => write!(f, "{e}"),
             PipelineError::Record(e) => f.write_str(e),
             PipelineError::NoTrial { trial, total } => write!(f, "trial {trial} of {total} cannot be reached"),
@@ -143,8 +155,8 @@ pub fn end_ns(inst: &Instance, result: &RunResult) -> u64 {
 }
 
 /// A session advanced to trial `trial` (the trials before it run, unrecorded), ready to run it.
-pub fn session_at<'a>(inst: &'a Instance, trial: u32) -> Result<Session<'a>, PipelineError> {
-    let mut session = Session::new(inst);
+pub fn session_at<'a>(inst: &'a Instance, trial: u32, resources: &'a Resources) -> Result<Session<'a>, PipelineError> {
+    let mut session = Session::new(inst, resources);
     session.skip_to(trial).map_err(|e| match e {
         SessionError::Setup(e) => PipelineError::Setup(e),
         SessionError::Unreachable { trial, total } => PipelineError::NoTrial { trial, total },
@@ -154,16 +166,16 @@ pub fn session_at<'a>(inst: &'a Instance, trial: u32) -> Result<Session<'a>, Pip
 
 /// Simulates, checks and records trial `trial` of an instance (1 for an ordinary scenario)
 /// into an in-memory MCAP file; the trials before it are simulated first, unrecorded.
-pub fn record_in_memory(inst: &Instance, trial: u32, build: &Build) -> Result<(Executed, Vec<u8>), PipelineError> {
+pub fn record_in_memory(inst: &Instance, trial: u32, cx: &Context) -> Result<(Executed, Vec<u8>), PipelineError> {
     let layout = dyad_trace::Layout::for_instance(inst);
-    let mut rec = Recorder::for_trial(std::io::Cursor::new(Vec::new()), inst, &layout, build, trial)
+    let mut rec = Recorder::for_trial(std::io::Cursor::new(Vec::new()), inst, &layout, &cx.build, trial)
         .map_err(|e| PipelineError::Record(e.to_string()))?;
     let mut session;
     let run: Run<'_> = if inst.trials.is_multi() {
-        session = session_at(inst, trial)?;
+        session = session_at(inst, trial, &cx.resources)?;
         next_trial(&mut session)
     } else {
-        single(Sim::new(inst).map_err(PipelineError::Setup)?)
+        single(Sim::new(inst, &cx.resources).map_err(PipelineError::Setup)?)
     };
     let mut err = None;
     let ex = execute(inst, run, &mut |k, row| {
@@ -204,6 +216,7 @@ pub fn record_file(
             Err(e) => {
                 let summary = RunSummary {
                     outcome: format!("error: {e}"),
+                    fault: false,
                     ticks: 0,
                     failed: vec![],
                     first_failure_ns: None,
@@ -235,6 +248,7 @@ pub fn attached_instance(
         .attachments
         .get("robot.urdf")
         .map(|u| String::from_utf8_lossy(u).into_owned());
+    let classifier = rec.attachments.get(dyad_engine::record::CLASSIFIER);
     let meshes: std::collections::BTreeMap<String, Vec<u8>> = rec
         .attachments
         .iter()
@@ -243,11 +257,14 @@ pub fn attached_instance(
                 .map(|uri| (uri.to_string(), bytes.clone()))
         })
         .collect();
-    Some(dyad_dsl::load::load_str_with_files(
+    Some(dyad_dsl::load::load_carried(
         "instance.yaml (attached)",
         &String::from_utf8_lossy(yaml),
-        urdf.as_deref(),
-        &meshes,
+        &dyad_dsl::load::Carried {
+            urdf: urdf.as_deref(),
+            meshes: urdf.as_ref().map(|_| &meshes),
+            classifier: classifier.map(Vec::as_slice),
+        },
     ))
 }
 
@@ -301,8 +318,8 @@ pub fn worst_assisted(assisted: &[Report]) -> Report {
 /// Every trial of a multi-trial instance, checked; the properties by their worst assisted
 /// trial, and how the session ended (a fault ends it; a trial that cannot be set up is a
 /// fault at tick 0).
-pub fn check_trials(inst: &Instance) -> (RunEnd, Result<Report, CheckError>) {
-    let mut session = Session::new(inst);
+pub fn check_trials(inst: &Instance, resources: &Resources) -> (RunEnd, Result<Report, CheckError>) {
+    let mut session = Session::new(inst, resources);
     let mut reports = Vec::new();
     while let Some(next) = next_checked(inst, &mut session, &mut |_, _| {}) {
         let run = match next {
@@ -311,7 +328,7 @@ pub fn check_trials(inst: &Instance) -> (RunEnd, Result<Report, CheckError>) {
                 let end = RunEnd::Fault {
                     tick: 0,
                     t: 0.0,
-                    what: e.message,
+                    what: e.message(),
                 };
                 return (end, Ok(worst_assisted(&[])));
             }
@@ -330,17 +347,22 @@ pub fn check_trials(inst: &Instance) -> (RunEnd, Result<Report, CheckError>) {
 }
 
 /// The explorer's runner: simulate, then check assumptions and properties.
-pub fn evaluate(inst: &Instance) -> Evaluation {
+pub fn evaluate(inst: &Instance, resources: &Resources) -> Evaluation {
     let start = Instant::now();
     // The controller is built even when the first trial is a training trial, so a scenario
     // it cannot run is refused before any trial.
-    let setup = Sim::trial(inst, &Trial::FIRST, dyad_engine::controllers::Memory::default());
+    let setup = Sim::trial(
+        inst,
+        &Trial::FIRST,
+        dyad_engine::controllers::Memory::default(),
+        resources,
+    );
     let sim = match setup {
         Ok(s) => s,
-        Err(e) => return Evaluation::failed(Outcome::Invalid, e.message, start.elapsed().as_secs_f64()),
+        Err(e) => return Evaluation::failed(Outcome::Invalid, e.message(), start.elapsed().as_secs_f64()),
     };
     let (end, checked) = if inst.trials.is_multi() {
-        check_trials(inst)
+        check_trials(inst, resources)
     } else {
         let result = sim.run();
         let checked = dyad_properties::check(inst, &result.trace);
@@ -371,12 +393,12 @@ pub fn evaluate(inst: &Instance) -> Evaluation {
 /// Records a counterexample's trace at `path`: the run itself, or for a multi-trial
 /// instance its first assisted trial that breaks something ([`TrialChecked::breaks`];
 /// trial 1 when none does).
-pub fn record_counterexample(inst: &Instance, path: &Path, build: &Build) -> Result<(), PipelineError> {
+pub fn record_counterexample(inst: &Instance, path: &Path, cx: &Context) -> Result<(), PipelineError> {
     if !inst.trials.is_multi() {
-        let sim = Sim::new(inst).map_err(PipelineError::Setup)?;
-        return record_file(inst, single(sim), path, 1, build).map(|_| ());
+        let sim = Sim::new(inst, &cx.resources).map_err(PipelineError::Setup)?;
+        return record_file(inst, single(sim), path, 1, &cx.build).map(|_| ());
     }
-    let mut session = Session::new(inst);
+    let mut session = Session::new(inst, &cx.resources);
     let mut k = 1;
     while let Some(next) = next_checked(inst, &mut session, &mut |_, _| {}) {
         let run = next.map_err(PipelineError::Setup)?;
@@ -385,6 +407,6 @@ pub fn record_counterexample(inst: &Instance, path: &Path, build: &Build) -> Res
             break;
         }
     }
-    let mut session = session_at(inst, k)?;
-    record_file(inst, next_trial(&mut session), path, k, build).map(|_| ())
+    let mut session = session_at(inst, k, &cx.resources)?;
+    record_file(inst, next_trial(&mut session), path, k, &cx.build).map(|_| ())
 }

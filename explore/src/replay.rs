@@ -5,8 +5,7 @@
 //! same. Otherwise both are decoded and compared message by message
 //! (`dyad_engine::record::read::first_difference`).
 
-use crate::pipeline::{PipelineError, attached_instance, record_in_memory};
-use dyad_engine::record::Build;
+use crate::pipeline::{Context, PipelineError, attached_instance, record_in_memory};
 use dyad_engine::record::read::{Difference, first_difference, headers, inspect};
 use sha2::{Digest, Sha256};
 
@@ -37,8 +36,9 @@ impl std::fmt::Display for BadTrace {
 
 impl std::error::Error for BadTrace {}
 
-/// Replays the trace `bytes` (named `name` in messages) with this `build`.
-pub fn replay(name: &str, bytes: &[u8], build: &Build) -> Result<Replayed, BadTrace> {
+/// Replays the trace `bytes` (named `name` in messages) in the process's context `cx`.
+pub fn replay(name: &str, bytes: &[u8], cx: &Context) -> Result<Replayed, BadTrace> {
+    let build = &cx.build;
     let bad = |m: String| Err(BadTrace(m));
     // Metadata and attachment first (no message decoded): a byte-identical re-recording
     // needs nothing more.
@@ -86,7 +86,7 @@ pub fn replay(name: &str, bytes: &[u8], build: &Build) -> Result<Replayed, BadTr
             ));
         }
     };
-    let (_, replayed) = match record_in_memory(&inst, trial, build) {
+    let (_, replayed) = match record_in_memory(&inst, trial, cx) {
         Ok(r) => r,
         Err(e) => return bad(format!("cannot re-simulate the attached instance: {}", cause(&e))),
     };

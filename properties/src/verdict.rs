@@ -12,6 +12,7 @@
 //! holds), the best witness of a top-level `eventually`, and 0 otherwise; `values` are the
 //! formula's signals at that sample.
 
+use crate::stl::robustness::robustness_and_body;
 use crate::stl::{Columns, MonitorError, horizon, robustness};
 use dyad_dsl::Instance;
 use dyad_dsl::formula::Formula;
@@ -186,9 +187,9 @@ pub fn verdict(
     let (rho, at, cut) = match f {
         Formula::Always(None, body) => {
             let h = horizon(body).samples(p) as usize;
-            let r = robustness(body, c)?;
+            // The whole formula and its body from one evaluation.
+            let (whole, r) = robustness_and_body(f, c)?;
             if h > last {
-                let whole = robustness(f, c)?;
                 (whole[0], 0, true)
             } else {
                 let span = &r[..=last - h];
@@ -199,10 +200,9 @@ pub fn verdict(
                 (span.iter().copied().fold(f64::INFINITY, f64::min), k, false)
             }
         }
-        Formula::Eventually(iv, body) => {
-            let whole = robustness(f, c)?;
+        Formula::Eventually(iv, _) => {
+            let (whole, r) = robustness_and_body(f, c)?;
             let h = horizon(f).samples(p) as usize;
-            let r = robustness(body, c)?;
             let hi = iv.map_or(last, |i| ((i.hi / p).round() as usize).min(last));
             let lo = iv.map_or(0, |i| ((i.lo / p).round() as usize).min(last));
             let k = if lo <= hi { lo + argext(&r[lo..=hi], true) } else { 0 };

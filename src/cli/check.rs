@@ -1,7 +1,8 @@
 //! `dyad check [FILE…]`: explore each scenario family for counterexamples, shrink them, and
 //! save each as a concrete scenario and an MCAP trace.
 
-use super::{Outcome, build, load, report_load_error};
+use super::{Outcome, load, report_load_error};
+use dyad_explore::pipeline::Context;
 use dyad_explore::report::{CheckResult, ScenarioResult};
 use dyad_explore::{Config, Method, Progress, Shard};
 use std::io::IsTerminal;
@@ -136,10 +137,11 @@ pub(crate) fn check_one(
     cfg: &Config,
     out: &Path,
     quiet: bool,
+    cx: &Context,
 ) -> Result<ScenarioResult, String> {
     let scenario = &loaded.scenario;
     let mut reporter = Reporter::new(&scenario.id, cfg.budget, quiet);
-    let checked = dyad_explore::check::check_family(scenario, file, cfg, out, &build(), &mut |p| reporter.update(p));
+    let checked = dyad_explore::check::check_family(scenario, file, cfg, out, cx, &mut |p| reporter.update(p));
     reporter.done();
     checked
 }
@@ -233,6 +235,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     if args.model {
         return model_check(&args, &targets, jobs);
     }
+    let cx = super::context();
     let mut outcome = Outcome::Holds;
     let mut results = Vec::new();
     for target in &targets {
@@ -254,7 +257,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             outcome = outcome.max(Outcome::Invalid);
             continue;
         }
-        match check_one(&loaded, &label, &cfg, &args.out, args.json) {
+        match check_one(&loaded, &label, &cfg, &args.out, args.json, &cx) {
             Ok(r) => {
                 if !args.json {
                     print_table(&r);

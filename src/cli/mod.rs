@@ -94,9 +94,34 @@ pub(crate) fn load(file: Option<&std::path::Path>) -> Result<dyad_dsl::Loaded, d
 
 /// Renders an engine setup error against the scenario's sources.
 pub(crate) fn report_setup_error(loaded: &dyad_dsl::Loaded, e: &dyad_engine::SetupError) {
-    let d = dyad_dsl::Diagnostic::new(dyad_dsl::ErrorKind::UnknownVariant, e.span, e.message.clone())
-        .help("see `dyad explain` for what the scenario asks for; the README lists what this build runs");
+    let d = dyad_dsl::Diagnostic::new(e.kind(), e.span, e.message()).help(e.help());
     report_load_error(&dyad_dsl::Error::single(loaded.sources.clone(), d));
+}
+
+/// Where SNG covers are kept between runs: `DYAD_CACHE_DIR`, else `$XDG_CACHE_HOME/dyad`,
+/// else `$HOME/.cache/dyad`; none when neither is set (the cover is then rebuilt per process).
+pub fn cache_dir() -> Option<std::path::PathBuf> {
+    let env = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(std::path::PathBuf::from)
+    };
+    env("DYAD_CACHE_DIR")
+        .or_else(|| env("XDG_CACHE_HOME").map(|p| p.join("dyad")))
+        .or_else(|| env("HOME").map(|p| p.join(".cache").join("dyad")))
+}
+
+/// What every run of this process shares: this build, and resources whose covers are kept
+/// in [`cache_dir`].
+pub fn context() -> dyad_explore::pipeline::Context {
+    let resources = match cache_dir() {
+        Some(dir) => dyad_engine::Resources::with_store(Box::new(dyad_explore::covers::DiskCovers::new(&dir))),
+        None => dyad_engine::Resources::new(),
+    };
+    dyad_explore::pipeline::Context {
+        build: build(),
+        resources,
+    }
 }
 
 /// Prints a load error to stderr (with colour on a terminal) or as JSON.

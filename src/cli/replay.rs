@@ -29,7 +29,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         Ok(b) => b,
         Err(e) => return bad(args.json, e),
     };
-    let r = match dyad_explore::replay::replay(&args.trace.display().to_string(), &bytes, &super::build()) {
+    let r = match dyad_explore::replay::replay(&args.trace.display().to_string(), &bytes, &super::context()) {
         Ok(r) => r,
         Err(e) => return bad(args.json, e.0),
     };

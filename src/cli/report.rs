@@ -150,7 +150,7 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
         a.subjects,
         scenarios[0].trials.total()
     );
-    let trials = match experiment_s0::run(&scenarios, a.subjects, a.seed, a.jobs) {
+    let trials = match experiment_s0::run(&scenarios, a.subjects, a.seed, a.jobs, &super::context().resources) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: {e}");
@@ -287,7 +287,14 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         a.subjects,
         a.repetitions
     );
-    let trials = match experiment::run(&scenarios, a.subjects, a.repetitions, a.seed, a.jobs) {
+    let trials = match experiment::run(
+        &scenarios,
+        a.subjects,
+        a.repetitions,
+        a.seed,
+        a.jobs,
+        &super::context().resources,
+    ) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: {e}");

@@ -46,7 +46,7 @@ fn load(m: &Model) -> Result<Chain, String> {
     if let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == m.model) {
         return Chain::from_urdf(text, m.ee_link.as_deref()).map_err(|e| {
             // A model with two arms (`mobile-2x7`) is shown one arm at a time.
-            let hint = if m.ee_link.is_none() && e.contains("leaf links") {
+            let hint = if m.ee_link.is_none() && matches!(e, dyad_engine::robots::urdf::UrdfError::Leaves(_)) {
                 " (--ee-link NAME)"
             } else {
                 ""
@@ -57,10 +57,10 @@ fn load(m: &Model) -> Result<Chain, String> {
     let path = PathBuf::from(&m.model);
     if path.extension().is_some_and(|e| e == "urdf") || path.exists() {
         let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let at = |e: String| format!("{}: {e}", path.display());
+        let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
         // The collision meshes, found and read as a scenario reads them.
-        let meshes = dyad_dsl::mesh::read_all(&text, &path).map_err(at)?;
-        return Chain::from_urdf_meshes(&text, m.ee_link.as_deref(), &meshes).map_err(at);
+        let meshes = dyad_dsl::mesh::read_all(&text, &path).map_err(|e| at(&e))?;
+        return Chain::from_urdf_meshes(&text, m.ee_link.as_deref(), &meshes).map_err(|e| at(&e));
     }
     let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).chain(["telepresence"]).collect();
     Err(format!(

@@ -2,7 +2,7 @@
 //! assumptions and properties, print its metrics and verdicts, optionally record it.
 
 use super::print::{num, robustness, unit, verdict_json, verdicts};
-use super::{Outcome, build, load, report_load_error, report_setup_error};
+use super::{Outcome, load, report_load_error, report_setup_error};
 use dyad_explore::pipeline::{self, Executed, PipelineError};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -42,10 +42,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         report_load_error(&dyad_dsl::Error::single(loaded.sources.clone(), d));
         return Ok(Outcome::Invalid);
     }
+    let cx = super::context();
     let setup = dyad_engine::Sim::trial(
         &inst,
         &dyad_engine::Trial::FIRST,
         dyad_engine::controllers::Memory::default(),
+        &cx.resources,
     );
     let sim = match setup {
         Ok(s) => s,
@@ -56,12 +58,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     if inst.trials.is_multi() {
         drop(sim);
-        return super::trials::run(args.record.as_deref(), args.json, &inst);
+        return super::trials::run(args.record.as_deref(), args.json, &inst, &cx);
     }
     let start = Instant::now();
     let executed: Result<Executed, PipelineError> = match &args.record {
         None => pipeline::execute(&inst, pipeline::single(sim), &mut |_, _| {}),
-        Some(path) => pipeline::record_file(&inst, pipeline::single(sim), path, 1, &build()),
+        Some(path) => pipeline::record_file(&inst, pipeline::single(sim), path, 1, &cx.build),
     };
     let ex = match executed {
         Ok(ex) => ex,

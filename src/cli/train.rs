@@ -160,7 +160,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             );
         }
     };
-    let trials = match train::dataset(&scenarios, &cfg, &progress) {
+    let trials = match train::dataset(&scenarios, &cfg, &super::context().resources, &progress) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("\nerror: {e}");

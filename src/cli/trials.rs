@@ -3,12 +3,12 @@
 //! training trial's path, u_D, completion time), optionally each recorded as
 //! `OUT.trial-NN.mcap`. The verdict is each property's worst assisted trial.
 
+use super::Outcome;
 use super::print::{num, robustness, unit, verdict_json, verdicts};
-use super::{Outcome, build};
 use dyad_dsl::Instance;
 use dyad_engine::session::Session;
 use dyad_engine::{RunEnd, Trial};
-use dyad_explore::pipeline::{self, Executed};
+use dyad_explore::pipeline::{self, Context, Executed};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -29,10 +29,10 @@ struct Done {
 
 /// Runs every trial of `inst`, recording each to `record` (as `trial_path` names them)
 /// when given.
-pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance) -> anyhow::Result<Outcome> {
+pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance, cx: &Context) -> anyhow::Result<Outcome> {
     let start = Instant::now();
     let goal = dyad_engine::metrics::final_goal(inst);
-    let mut session = Session::new(inst);
+    let mut session = Session::new(inst, &cx.resources);
     let mut done: Vec<Done> = Vec::new();
     for k in 1..=inst.trials.total() {
         let trial = Trial::of(inst, k);
@@ -41,7 +41,7 @@ pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance) -> anyhow:
         let run = pipeline::next_trial(&mut session);
         let executed = match &path {
             None => pipeline::execute(inst, run, &mut |_, _| {}),
-            Some(p) => pipeline::record_file(inst, run, p, k, &build()),
+            Some(p) => pipeline::record_file(inst, run, p, k, &cx.build),
         };
         let ex = match executed {
             Ok(ex) => ex,

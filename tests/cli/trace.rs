@@ -273,3 +273,47 @@ fn a_user_urdf_travels_with_its_trace() {
     let r = dyad(&["replay", c.to_str().unwrap()]);
     assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
 }
+
+#[test]
+fn a_classifier_model_travels_with_its_trace() {
+    // A conflict resolver naming its own model file: the file's bytes travel in the instance
+    // and its trace (`controller.model`), so a replay needs no file, and a changed file is
+    // refused by the hash the instance was written with.
+    let d = tmp("model-trace");
+    let repo = super::util::repo();
+    std::fs::copy(repo.join("engine/models/conflict-classifier.rf"), d.join("m.rf")).unwrap();
+    let text = std::fs::read_to_string(repo.join("scenarios/conflict/es2-c3.yaml"))
+        .unwrap()
+        .replace(
+            "{ kind: conflict-resolver }",
+            "{ kind: conflict-resolver, model: m.rf }",
+        );
+    assert!(text.contains("model: m.rf"));
+    let file = d.join("mine.yaml");
+    std::fs::write(&file, &text).unwrap();
+    let out = d.join("mine.mcap");
+    let r = record(file.to_str().unwrap(), &out);
+    assert!(r.code <= 1, "{}{}", r.stdout, r.stderr);
+    let r = dyad(&["inspect", out.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(
+        v["attachments"],
+        serde_json::json!(["controller.model", "instance.yaml"]),
+        "{v}"
+    );
+    let explained = dyad(&["explain", file.to_str().unwrap()]);
+    assert!(explained.stdout.contains("model_sha256"), "{}", explained.stdout);
+    std::fs::remove_file(d.join("m.rf")).unwrap();
+    let p = dyad(&["replay", out.to_str().unwrap(), "--json"]);
+    assert_eq!(p.code, 0, "{}{}", p.stdout, p.stderr);
+    let v: serde_json::Value = serde_json::from_str(&p.stdout).unwrap();
+    assert_eq!(v["status"], "identical");
+    // Without the file, the scenario itself no longer loads: the error names it.
+    let r = dyad(&["validate", file.to_str().unwrap()]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("m.rf") && r.stderr.contains("dyad train conflict-classifier"),
+        "{}",
+        r.stderr
+    );
+}

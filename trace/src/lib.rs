@@ -23,7 +23,7 @@
 //! a trace is numbers.
 
 use dyad_dsl::Instance;
-use dyad_dsl::signals::{COMPONENTS, SIGNALS, SignalKind};
+use dyad_dsl::signals::{Body, COMPONENTS, Derived, SIGNALS, SignalKind};
 use std::collections::BTreeMap;
 
 /// The columns of a run.
@@ -74,10 +74,11 @@ impl Layout {
                 l.push(name.to_string());
             }
         }
-        l.push("clearance(object)".into());
-        for d in derived_columns(inst) {
-            if !l.index.contains_key(&d) {
-                l.push(d);
+        l.push(Derived::Clearance(Body::Object).column());
+        for d in derived(inst) {
+            let name = d.column();
+            if !l.index.contains_key(&name) {
+                l.push(name);
             }
         }
         l
@@ -117,15 +118,13 @@ impl Layout {
     }
 }
 
-/// Every derived column (`dist(…)`, `clearance(…)`) the instance's formulas and conditions
-/// read, in name order.
-pub fn derived_columns(inst: &Instance) -> Vec<String> {
-    let mut out = std::collections::BTreeSet::new();
+/// Every derived quantity (`dist(…)`, `clearance(…)`) the instance's formulas and
+/// conditions read, in the order of their column names.
+pub fn derived(inst: &Instance) -> Vec<Derived> {
+    let mut out = BTreeMap::new();
     let mut add = |f: &dyad_dsl::formula::Formula| {
-        for c in f.columns() {
-            if c.starts_with("dist(") || c.starts_with("clearance(") {
-                out.insert(c);
-            }
+        for d in f.derived() {
+            out.insert(d.column(), d);
         }
     };
     for p in inst.assume.iter().chain(&inst.properties) {
@@ -136,7 +135,7 @@ pub fn derived_columns(inst: &Instance) -> Vec<String> {
             add(formula);
         }
     }
-    out.into_iter().collect()
+    out.into_values().collect()
 }
 
 /// A recorded run: columns of equal length, sampled at `dt`.

@@ -119,17 +119,22 @@ fn printed_formulas_parse_back_to_the_same_tree() {
 
 #[test]
 fn state_robustness_follows_the_stl_definitions() {
-    // rho(e <= c) = c - e; and/or = min/max; -> = max(-a, b); enum indicator = ±0.5.
-    let get = |c: &str| match c {
-        "robot.wrench.force.x" => 3.0,
-        "robot.wrench.force.y" => 4.0,
-        "robot.wrench.force.z" => 0.0,
-        "robot.role" => 0.0,
-        "dist(object,B)" => 0.05,
-        "t" => 2.0,
-        _ => f64::NAN,
+    // rho(e <= c) = c - e; and/or = min/max; -> = max(-a, b); enum indicator = ±0.5. The
+    // compiled form on one row, as the engine evaluates `when:` conditions.
+    let columns = [
+        ("robot.wrench.force.x", 3.0),
+        ("robot.wrench.force.y", 4.0),
+        ("robot.wrench.force.z", 0.0),
+        ("robot.role", 0.0),
+        ("dist(object,B)", 0.05),
+        ("t", 2.0),
+    ];
+    let row: Vec<f64> = columns.iter().map(|(_, v)| *v).collect();
+    let r = |t: &str| {
+        let c = dyad_dsl::formula::Compiled::new(&parse(t), &|n| columns.iter().position(|(c, _)| *c == n)).unwrap();
+        assert!(!c.is_temporal());
+        c.eval_row(&row, &mut Vec::new())
     };
-    let r = |t: &str| parse(t).robustness_now(&get);
     assert_eq!(r("norm(robot.wrench.force) <= 40 N"), 35.0);
     assert_eq!(r("norm(robot.wrench.force) >= 40 N"), -35.0);
     assert_eq!(r("robot.role == follower"), 0.5);

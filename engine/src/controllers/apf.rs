@@ -24,7 +24,7 @@
 //! assert!((f(0.47) - 3.75).abs() < 1e-12);
 //! ```
 
-use super::{Command, Controller, Observation};
+use super::{Command, Controller, ControllerError, Observation};
 use crate::math::{V3, v3};
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::ApfParams;
@@ -90,12 +90,15 @@ pub struct Apf {
 
 impl Apf {
     /// The controller of an instance.
-    pub fn new(inst: &Instance, p: &ApfParams, layout: &Layout) -> Result<Apf, String> {
+    pub fn new(inst: &Instance, p: &ApfParams, layout: &Layout) -> Result<Apf, ControllerError> {
         let name = p.target.as_ref().map(|t| t.value()).unwrap_or("");
         let t = inst
             .environment
             .target(name)
-            .ok_or_else(|| format!("APF target `{name}` is not defined"))?;
+            .ok_or_else(|| ControllerError::UndefinedTarget {
+                what: "APF target",
+                name: name.to_string(),
+            })?;
         Ok(Apf {
             target: v3(values(&t.at)),
             start: None,

@@ -20,11 +20,74 @@ pub mod s0;
 
 pub use s0::Memory;
 
+use crate::Resources;
 use crate::math::{Quat, V3};
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::Controller as Spec;
 use dyad_dsl::model::Role;
 use dyad_trace::Layout;
+
+/// Why a controller cannot run an instance.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ControllerError {
+    /// A target the controller heads for is not defined (the language checks this; an
+    /// instance built by hand may not).
+    UndefinedTarget {
+        /// The field that names it, e.g. `APF target`.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// A method that moves S0's virtual plant runs on another plant.
+    NeedsVirtualPlant {
+        /// The method, e.g. ``a 6-D pose plan (`space: pose`)``.
+        method: &'static str,
+        /// What it does with the plant (`moves`, `simulates`).
+        verb: &'static str,
+    },
+    /// The SNG plan cannot be built.
+    Plan(s0::plan::PlanError),
+    /// S0's plan-initialised learner cannot learn from its simulated plan.
+    PlanInit(crate::learning::thmm::HmmError),
+    /// The conflict resolver's classifier model is unusable.
+    Classifier(resolver::forest::ModelError),
+    /// A count parameter is not a whole number ≥ 1.
+    Count {
+        /// The parameter's key.
+        key: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+impl std::fmt::Display for ControllerError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ControllerError::UndefinedTarget { what, name } => write!(f, "{what} `{name}` is not defined"),
+            ControllerError::NeedsVirtualPlant { method, verb } => {
+                write!(
+                    f,
+                    "{method} {verb} S0's virtual plant: set `plant: {{ mode: virtual }}`"
+                )
+            }
+            ControllerError::Plan(e) => write!(f, "{e}"),
+            ControllerError::PlanInit(e) => write!(f, "the simulated plan cannot initialise the learner: {e}"),
+            ControllerError::Classifier(e) => write!(f, "{e}"),
+            ControllerError::Count { key, value } => write!(
+                f,
+                "the conflict resolver's {key} must be a whole number ≥ 1, not {value}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ControllerError {}
+
+impl From<s0::plan::PlanError> for ControllerError {
+    fn from(e: s0::plan::PlanError) -> Self {
+        ControllerError::Plan(e)
+    }
+}
 
 /// What the controller may read this tick.
 #[derive(Clone, Copy, Debug)]
@@ -86,8 +149,15 @@ pub trait Controller {
 /// Builds the controller of an instance, or says why this build cannot. `memory` is what
 /// earlier trials taught a learning controller; `assisted: false` (a training trial) runs it
 /// only to publish its signals while the robot follows ([`passive::Unassisted`]).
-pub fn build(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -> Result<Box<dyn Controller>, String> {
-    let own = build_own(inst, layout, memory, assisted)?;
+/// `resources` holds the plans and classifiers runs share.
+pub fn build(
+    inst: &Instance,
+    layout: &Layout,
+    memory: Memory,
+    assisted: bool,
+    resources: &Resources,
+) -> Result<Box<dyn Controller>, ControllerError> {
+    let own = build_own(inst, layout, memory, assisted, resources)?;
     Ok(if assisted {
         own
     } else {
@@ -95,23 +165,25 @@ pub fn build(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -
     })
 }
 
-fn build_own(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -> Result<Box<dyn Controller>, String> {
+fn build_own(
+    inst: &Instance,
+    layout: &Layout,
+    memory: Memory,
+    assisted: bool,
+    resources: &Resources,
+) -> Result<Box<dyn Controller>, ControllerError> {
     match &inst.robot.controller {
         Spec::Passive => Ok(Box::new(passive::Passive)),
         Spec::Apf(p) => Ok(Box::new(apf::Apf::new(inst, p, layout)?)),
         Spec::ConflictResolver(p) => {
-            let forest = match &p.model {
-                None => resolver::model::builtin(),
-                Some(path) => resolver::model::load(std::path::Path::new(path)),
-            }
-            .map_err(|e| e.0)?;
+            let forest = resolver::model::forest(p, resources).map_err(ControllerError::Classifier)?;
             Ok(Box::new(resolver::ConflictResolver::new(inst, p, forest, layout)?))
         }
         Spec::Sng(p) if p.space == dyad_dsl::controllers::SngSpace::Pose => {
-            Ok(Box::new(s0::pose::PosePlanner::new(inst, p, layout)?))
+            Ok(Box::new(s0::pose::PosePlanner::new(inst, p, layout, resources)?))
         }
         Spec::Sng(_) | Spec::Thmm(_) | Spec::PlanInit(_) | Spec::Homotopy(_) | Spec::Mcdm(_) => {
-            Ok(Box::new(s0::S0::new(inst, layout, memory, assisted)?))
+            Ok(Box::new(s0::S0::new(inst, layout, memory, assisted, resources)?))
         }
     }
 }

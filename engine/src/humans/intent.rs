@@ -16,10 +16,10 @@
 //! `human.torque` is published as 0].
 
 use super::{MinJerk, OrnsteinUhlenbeck};
-use crate::condition::Cond;
 use crate::coupling::BodyState;
 use crate::math::{Quat, V3, v3};
 use dyad_dsl::Instance;
+use dyad_dsl::formula::Compiled;
 use dyad_dsl::model::{Action, Trigger, values};
 use dyad_trace::Layout;
 use rand_chacha::ChaCha8Rng;
@@ -28,7 +28,7 @@ use rand_chacha::ChaCha8Rng;
 enum When {
     At(f64),
     After(f64),
-    Cond(Cond),
+    Cond(Compiled),
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -46,6 +46,8 @@ pub struct IntentDriven {
     last_fired: f64,
     /// Reactions waiting for the dead time: (time, action). Pre-sized to the timeline.
     pending: Vec<(f64, Act)>,
+    /// One value per node of the largest `when:` condition, reused every tick.
+    scratch: Vec<f64>,
     reference: MinJerk,
     goal: u32,
     changed: bool,
@@ -71,7 +73,7 @@ pub struct HumanOutput {
 
 impl IntentDriven {
     /// The human of an instance (conditions compiled against the run's layout).
-    pub fn new(inst: &Instance, layout: &Layout, dt: f64) -> Result<IntentDriven, String> {
+    pub fn new(inst: &Instance, layout: &Layout, dt: f64) -> Result<IntentDriven, super::HumanError> {
         let h = &inst.human;
         let targets = &inst.environment.targets;
         let mut entries = Vec::new();
@@ -79,14 +81,20 @@ impl IntentDriven {
             let when = match &e.trigger {
                 Trigger::At(t) => When::At(t.value()),
                 Trigger::After(d) => When::After(d.value()),
-                Trigger::When { formula, .. } => When::Cond(Cond::compile(formula, layout)?),
+                Trigger::When { formula, .. } => {
+                    let c = Compiled::new(formula, &|n| layout.get(n)).map_err(super::HumanError::MissingColumn)?;
+                    if c.is_temporal() {
+                        return Err(super::HumanError::Temporal);
+                    }
+                    When::Cond(c)
+                }
             };
             let goto = |name: &str| {
                 let i = targets
                     .iter()
                     .position(|t| t.name == name)
-                    .ok_or_else(|| format!("undefined target `{name}`"))?;
-                Ok::<Act, String>(Act::Goto {
+                    .ok_or_else(|| super::HumanError::UndefinedTarget(name.to_string()))?;
+                Ok::<Act, super::HumanError>(Act::Goto {
                     label: i as u32 + 1,
                     at: v3(values(&targets[i].at)),
                 })
@@ -99,8 +107,17 @@ impl IntentDriven {
             entries.push((when, act));
         }
         let start = v3(values(&inst.object.at));
+        let nodes = entries
+            .iter()
+            .map(|(w, _)| match w {
+                When::Cond(c) => c.nodes().len(),
+                _ => 0,
+            })
+            .max()
+            .unwrap_or(0);
         Ok(IntentDriven {
             pending: Vec::with_capacity(entries.len()),
+            scratch: Vec::with_capacity(nodes),
             entries,
             next: 0,
             last_fired: 0.0,
@@ -126,7 +143,7 @@ impl IntentDriven {
             let due = match when {
                 When::At(at) => t >= *at - 1e-12,
                 When::After(d) => t >= self.last_fired + d - 1e-12,
-                When::Cond(c) => c.robustness(row) > 0.0,
+                When::Cond(c) => c.eval_row(row, &mut self.scratch) > 0.0,
             };
             if !due {
                 break;

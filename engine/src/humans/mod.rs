@@ -10,3 +10,28 @@ mod noise;
 pub use intent::IntentDriven;
 pub use minjerk::MinJerk;
 pub use noise::OrnsteinUhlenbeck;
+
+/// Why the human of an instance cannot be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HumanError {
+    /// An intent entry heads for a target the instance does not define (the language
+    /// checks this; an instance built by hand may not).
+    UndefinedTarget(String),
+    /// A `when:` condition reads a column the run does not publish.
+    MissingColumn(String),
+    /// A `when:` condition uses a temporal operator (only state formulas are checked at one
+    /// instant; the language refuses them).
+    Temporal,
+}
+
+impl std::fmt::Display for HumanError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            HumanError::UndefinedTarget(t) => write!(f, "undefined target `{t}`"),
+            HumanError::MissingColumn(c) => write!(f, "the run publishes no column `{c}`"),
+            HumanError::Temporal => f.write_str("a temporal operator cannot be checked at one instant"),
+        }
+    }
+}
+
+impl std::error::Error for HumanError {}

@@ -1,44 +1,58 @@
-//! The SNG cover cached on disk, keyed by everything it depends on, so repeated runs of a
-//! scenario (exploration runs thousands) do not rebuild the map (S0 §II-B: the cover is
+//! SNG covers kept between processes, keyed by everything they depend on, so repeated runs
+//! of a scenario (exploration runs thousands) do not rebuild the map (S0 §II-B: the cover is
 //! built once per map).
 //!
 //! The key material is a text the caller builds from the environment (obstacles and their
 //! poses), the configuration space (kind, sampling box, metric weight), α, Pc and the seed;
-//! the file is `DIR/sng-<sha256 of the key>.json` and stores the key text too, so a hash
-//! collision or a stale file is detected and rebuilt, never trusted. Centres and radii are
-//! written with serde_json's round-trip float format, so a loaded cover is bit-identical to
-//! the built one (determinism: a cached and an uncached run give the same trace). Files are
-//! written to a temporary name and renamed.
+//! a cover is stored under [`name`] (`sng-<sha256 of the key>.json`) as a text that holds
+//! the key too, so a hash collision or a stale entry is detected and rebuilt, never trusted.
+//! Centres and radii are written with serde_json's round-trip float format, so a loaded cover
+//! is bit-identical to the built one (determinism: a cached and an uncached run give the
+//! same trace).
+//!
+//! The engine does no file IO: where covers are kept is the caller's [`CoverStore`] (the
+//! command line's keeps them in a folder), handed to the run in its
+//! [`crate::Resources`].
 
 use super::sng::{Ball, SngError};
 use sha2::{Digest, Sha256};
-use std::path::{Path, PathBuf};
 
 /// Version of the cache format and of the cover algorithm; part of every key.
 pub const VERSION: &str = "dyad-sng-cover/1";
 
-/// Whether the cover came from the cache.
+/// Whether the cover came from the store.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Source {
-    /// Loaded from this file.
+    /// Loaded from the store (or from the run's resources).
     Cache,
-    /// Built now (and stored, if the folder was writable).
+    /// Built now (and stored, if there is a store).
     Built,
 }
 
-/// The file of a key in `dir`.
-pub fn path(dir: &Path, key: &str) -> PathBuf {
+/// Where covers are kept between processes: named entries of text. A store that cannot
+/// write only costs the rebuild next time; one that returns damaged or stale text is
+/// detected ([`decode`]) and the cover rebuilt.
+pub trait CoverStore: Send + Sync {
+    /// The text stored under `name`, if any.
+    fn load(&self, name: &str) -> Option<String>;
+    /// Stores `text` under `name`.
+    fn store(&self, name: &str, text: &str);
+}
+
+/// The entry name of a key: `sng-<first 16 bytes of its SHA-256, hex>.json`.
+pub fn name(key: &str) -> String {
     let h: String = Sha256::digest(format!("{VERSION}\n{key}").as_bytes())
         .iter()
         .take(16)
         .map(|b| format!("{b:02x}"))
         .collect();
-    dir.join(format!("sng-{h}.json"))
+    format!("sng-{h}.json")
 }
 
-fn load(file: &Path, key: &str) -> Option<Vec<Ball>> {
-    let text = std::fs::read_to_string(file).ok()?;
-    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+/// The cover an entry's text holds for `key`, or `None` when the text is damaged, of
+/// another version, or of another key.
+pub fn decode(text: &str, key: &str) -> Option<Vec<Ball>> {
+    let v: serde_json::Value = serde_json::from_str(text).ok()?;
     if v["version"] != VERSION || v["key"] != key {
         return None;
     }
@@ -53,33 +67,30 @@ fn load(file: &Path, key: &str) -> Option<Vec<Ball>> {
         .collect()
 }
 
-fn store(file: &Path, key: &str, balls: &[Ball]) -> std::io::Result<()> {
-    if let Some(d) = file.parent() {
-        std::fs::create_dir_all(d)?;
-    }
+/// The text of an entry holding `balls` for `key`.
+pub fn encode(key: &str, balls: &[Ball]) -> String {
     let rows: Vec<Vec<f64>> = balls
         .iter()
         .map(|b| b.c.iter().copied().chain([b.r]).collect())
         .collect();
-    let text = serde_json::json!({"version": VERSION, "key": key, "balls": rows}).to_string();
-    let tmp = file.with_extension("json.tmp");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, file)
+    serde_json::json!({"version": VERSION, "key": key, "balls": rows}).to_string()
 }
 
-/// The cover for `key`: from `dir` when a valid file is there, else built by `build` and
-/// stored (a folder that cannot be written only costs the rebuild next time).
+/// The cover for `key`: from `store` when a valid entry is there, else built by `build` and
+/// stored.
 pub fn cover(
-    dir: &Path,
+    store: Option<&dyn CoverStore>,
     key: &str,
     build: impl FnOnce() -> Result<Vec<Ball>, SngError>,
 ) -> Result<(Vec<Ball>, Source), SngError> {
-    let file = path(dir, key);
-    if let Some(balls) = load(&file, key) {
+    let entry = name(key);
+    if let Some(balls) = store.and_then(|s| s.load(&entry)).and_then(|t| decode(&t, key)) {
         return Ok((balls, Source::Cache));
     }
     let balls = build()?;
-    let _ = store(&file, key, &balls);
+    if let Some(s) = store {
+        s.store(&entry, &encode(key, &balls));
+    }
     Ok((balls, Source::Built))
 }
 
@@ -88,6 +99,8 @@ mod tests {
     use super::*;
     use crate::planning::sng;
     use rand::SeedableRng;
+    use std::collections::BTreeMap;
+    use std::sync::Mutex;
 
     fn build(seed: u64) -> Result<Vec<Ball>, SngError> {
         let dist = |q: &[f64]| {
@@ -106,34 +119,50 @@ mod tests {
         )
     }
 
+    #[derive(Default)]
+    struct Memory(Mutex<BTreeMap<String, String>>);
+
+    impl CoverStore for Memory {
+        fn load(&self, name: &str) -> Option<String> {
+            self.0.lock().unwrap().get(name).cloned()
+        }
+        fn store(&self, name: &str, text: &str) {
+            self.0.lock().unwrap().insert(name.to_string(), text.to_string());
+        }
+    }
+
     #[test]
     fn built_once_then_loaded_bit_for_bit() {
-        let dir = std::env::temp_dir().join("dyad-sng-cache-test");
-        let _ = std::fs::remove_dir_all(&dir);
+        let store = Memory::default();
         let calls = std::cell::Cell::new(0);
         let counted = |seed| {
             calls.set(calls.get() + 1);
             build(seed)
         };
-        let (a, s1) = cover(&dir, "disc seed 1", || counted(1)).unwrap();
-        let (b, s2) = cover(&dir, "disc seed 1", || counted(1)).unwrap();
+        let (a, s1) = cover(Some(&store), "disc seed 1", || counted(1)).unwrap();
+        let (b, s2) = cover(Some(&store), "disc seed 1", || counted(1)).unwrap();
         assert_eq!((s1, s2, calls.get()), (Source::Built, Source::Cache, 1));
         assert_eq!(a, b, "the loaded cover equals the built one exactly");
-        // Another key is another file.
-        let (_, s3) = cover(&dir, "disc seed 2", || counted(2)).unwrap();
+        // Another key is another entry.
+        let (_, s3) = cover(Some(&store), "disc seed 2", || counted(2)).unwrap();
         assert_eq!((s3, calls.get()), (Source::Built, 2));
-        // A damaged file, or one whose key text differs, is rebuilt, not trusted.
-        let f = path(&dir, "disc seed 1");
-        std::fs::write(
-            &f,
+        // A damaged entry, or one whose key text differs, is rebuilt, not trusted.
+        let n = name("disc seed 1");
+        store.store(
+            &n,
             "{\"version\": \"dyad-sng-cover/1\", \"key\": \"disc seed 1\", \"balls\": [[1, 2]",
-        )
-        .unwrap();
-        let (c, s4) = cover(&dir, "disc seed 1", || counted(1)).unwrap();
+        );
+        let (c, s4) = cover(Some(&store), "disc seed 1", || counted(1)).unwrap();
         assert_eq!((s4, calls.get()), (Source::Built, 3));
         assert_eq!(c, a);
-        let text = std::fs::read_to_string(&f).unwrap().replace("disc seed 1", "other");
-        std::fs::write(&f, text).unwrap();
-        assert_eq!(cover(&dir, "disc seed 1", || counted(1)).unwrap().1, Source::Built);
+        let text = store.load(&n).unwrap().replace("disc seed 1", "other");
+        store.store(&n, &text);
+        assert_eq!(
+            cover(Some(&store), "disc seed 1", || counted(1)).unwrap().1,
+            Source::Built
+        );
+        // Without a store, every call builds.
+        assert_eq!(cover(None, "disc seed 1", || counted(1)).unwrap().1, Source::Built);
+        assert_eq!(calls.get(), 5);
     }
 }

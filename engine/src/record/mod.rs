@@ -51,6 +51,8 @@ pub const LAYOUT_VERSION: &str = "dyad-trace/1";
 
 /// Attachment-name prefix of a user URDF's collision mesh (`robot.mesh:` + its filename).
 pub const MESH_PREFIX: &str = "robot.mesh:";
+/// Attachment name of the conflict resolver's own classifier model file.
+pub const CLASSIFIER: &str = "controller.model";
 /// Rate of `/tf` and `/scene` (Hz).
 pub const SCENE_RATE: f64 = 50.0;
 
@@ -68,6 +70,8 @@ pub struct Build {
 pub struct RunSummary {
     /// `holds`, `violated`, `discarded`, or `simulation fault: …`.
     pub outcome: String,
+    /// Whether the simulation itself failed (the `/log` then has a level-5 entry).
+    pub fault: bool,
     /// Samples recorded.
     pub ticks: u64,
     /// Names of the violated properties.
@@ -95,11 +99,36 @@ pub struct VerdictRecord {
 
 /// Why recording failed.
 #[derive(Debug)]
-pub struct RecordError(pub String);
+pub enum RecordError {
+    /// The MCAP writer failed.
+    Mcap(mcap::McapError),
+    /// The file could not be created, written or renamed into place.
+    File {
+        /// What was being done: `create`, `write`, `rename … to`.
+        action: &'static str,
+        /// The file.
+        path: std::path::PathBuf,
+        /// Where it was renamed to, for `rename`.
+        to: Option<std::path::PathBuf>,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+}
 
 impl std::fmt::Display for RecordError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            RecordError::Mcap(e) => write!(f, "MCAP: {e}"),
+            RecordError::File {
+                action,
+                path,
+                to: Some(to),
+                error,
+            } => write!(f, "cannot {action} {} to {}: {error}", path.display(), to.display()),
+            RecordError::File {
+                action, path, error, ..
+            } => write!(f, "cannot {action} {}: {error}", path.display()),
+        }
     }
 }
 
@@ -107,7 +136,7 @@ impl std::error::Error for RecordError {}
 
 impl From<mcap::McapError> for RecordError {
     fn from(e: mcap::McapError) -> Self {
-        RecordError(format!("MCAP: {e}"))
+        RecordError::Mcap(e)
     }
 }
 
@@ -288,6 +317,20 @@ impl<W: Write + Seek> Recorder<W> {
                     data: std::borrow::Cow::Borrowed(&m.bytes),
                 })?;
             }
+        }
+        if let dyad_dsl::controllers::Controller::ConflictResolver(dyad_dsl::controllers::ResolverParams {
+            model: Some(m),
+            ..
+        }) = &inst.robot.controller
+        {
+            // The classifier the run used, byte for byte (the instance names its SHA-256).
+            writer.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: CLASSIFIER.into(),
+                media_type: "application/octet-stream".into(),
+                data: std::borrow::Cow::Borrowed(&m.bytes),
+            })?;
         }
         let names: Vec<String> = crate::robots::joint_names(&inst.robot.model);
         let joints = match (
@@ -658,7 +701,7 @@ impl<W: Write + Seek> Recorder<W> {
                 )
             })
             .collect();
-        if summary.outcome.starts_with("simulation fault") {
+        if summary.fault {
             logs.push((end_ns, 5, summary.outcome.clone()));
         }
         logs.push((end_ns, 2, format!("run ended: {}", summary.outcome)));
@@ -804,7 +847,12 @@ pub fn record_trial_to_file(
     run: impl FnOnce(&mut dyn FnMut(u64, &[f64])) -> (RunSummary, Vec<VerdictRecord>, u64),
 ) -> Result<(RunSummary, Vec<VerdictRecord>), RecordError> {
     let tmp = path.with_extension("mcap.tmp");
-    let file = std::fs::File::create(&tmp).map_err(|e| RecordError(format!("cannot create {}: {e}", tmp.display())))?;
+    let file = std::fs::File::create(&tmp).map_err(|error| RecordError::File {
+        action: "create",
+        path: tmp.clone(),
+        to: None,
+        error,
+    })?;
     let mut rec = Recorder::for_trial(std::io::BufWriter::new(file), inst, layout, build, trial)?;
     let mut error: Option<RecordError> = None;
     let (summary, verdicts, end_ns) = run(&mut |k, row| {
@@ -818,10 +866,18 @@ pub fn record_trial_to_file(
         return Err(e);
     }
     let mut w = rec.finish(&summary, &verdicts, end_ns)?;
-    w.flush()
-        .map_err(|e| RecordError(format!("cannot write {}: {e}", tmp.display())))?;
+    w.flush().map_err(|error| RecordError::File {
+        action: "write",
+        path: tmp.clone(),
+        to: None,
+        error,
+    })?;
     drop(w);
-    std::fs::rename(&tmp, path)
-        .map_err(|e| RecordError(format!("cannot rename {} to {}: {e}", tmp.display(), path.display())))?;
+    std::fs::rename(&tmp, path).map_err(|error| RecordError::File {
+        action: "rename",
+        path: tmp.clone(),
+        to: Some(path.to_path_buf()),
+        error,
+    })?;
     Ok((summary, verdicts))
 }

@@ -266,11 +266,50 @@ fn field_difference(a: &serde_json::Value, b: &serde_json::Value, path: String) 
 /// Column names, columns, sample period (s).
 pub type SignalColumns = (Vec<String>, Vec<Vec<f64>>, f64);
 
+/// Why a trace's `/signals` cannot be read back as columns.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SignalsError {
+    /// The file's messages cannot be read (the MCAP reader's message).
+    Unreadable(String),
+    /// The `/signals` channel has no `columns` metadata.
+    NoColumns,
+    /// A `/signals` message is not JSON (the parser's message).
+    NotJson(String),
+    /// A `/signals` message has no `values` array.
+    NoValues,
+    /// A message with another number of values than the channel has columns.
+    Width {
+        /// Values in the message.
+        values: usize,
+        /// Columns of the channel.
+        columns: usize,
+    },
+    /// Fewer than two messages: no sample period.
+    TooShort,
+}
+
+impl std::fmt::Display for SignalsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SignalsError::Unreadable(e) => write!(f, "cannot read messages: {e}"),
+            SignalsError::NoColumns => f.write_str("the /signals channel names no columns"),
+            SignalsError::NotJson(e) => write!(f, "a /signals message is not JSON: {e}"),
+            SignalsError::NoValues => f.write_str("a /signals message has no `values`"),
+            SignalsError::Width { values, columns } => {
+                write!(f, "a /signals message has {values} values for {columns} columns")
+            }
+            SignalsError::TooShort => f.write_str("the recording has fewer than two /signals messages"),
+        }
+    }
+}
+
+impl std::error::Error for SignalsError {}
+
 /// The run's columns rebuilt from `/signals` (for `dyad monitor --mcap`): names from the
 /// channel's `columns` metadata, columns, and the sample period from the log times.
-pub fn signal_columns(bytes: &[u8]) -> Result<SignalColumns, String> {
+pub fn signal_columns(bytes: &[u8]) -> Result<SignalColumns, SignalsError> {
     let stream = mcap::MessageStream::new_with_options(bytes, Options::IgnoreEndMagic | Options::ValidateChunkCrcs)
-        .map_err(|e| format!("cannot read messages: {e}"))?;
+        .map_err(|e| SignalsError::Unreadable(e.to_string()))?;
     let mut names: Vec<String> = Vec::new();
     let mut cols: Vec<Vec<f64>> = Vec::new();
     let mut times = Vec::new();
@@ -287,22 +326,20 @@ pub fn signal_columns(bytes: &[u8]) -> Result<SignalColumns, String> {
                 .map(|c| c.split(';').map(String::from).collect())
                 .unwrap_or_default();
             if names.is_empty() {
-                return Err("the /signals channel names no columns".into());
+                return Err(SignalsError::NoColumns);
             }
             cols = vec![Vec::new(); names.len()];
         }
-        let v: serde_json::Value =
-            serde_json::from_slice(&m.data).map_err(|e| format!("a /signals message is not JSON: {e}"))?;
+        let v: serde_json::Value = serde_json::from_slice(&m.data).map_err(|e| SignalsError::NotJson(e.to_string()))?;
         let values = v
             .get("values")
             .and_then(|x| x.as_array())
-            .ok_or("a /signals message has no `values`")?;
+            .ok_or(SignalsError::NoValues)?;
         if values.len() != names.len() {
-            return Err(format!(
-                "a /signals message has {} values for {} columns",
-                values.len(),
-                names.len()
-            ));
+            return Err(SignalsError::Width {
+                values: values.len(),
+                columns: names.len(),
+            });
         }
         for (c, x) in cols.iter_mut().zip(values) {
             // null is written for infinite values (clearance with no obstacle in reach).
@@ -311,7 +348,7 @@ pub fn signal_columns(bytes: &[u8]) -> Result<SignalColumns, String> {
         times.push(m.log_time);
     }
     if times.len() < 2 {
-        return Err("the recording has fewer than two /signals messages".into());
+        return Err(SignalsError::TooShort);
     }
     let period = (times[1] - times[0]) as f64 * 1e-9;
     Ok((names, cols, period))

@@ -1,8 +1,6 @@
 //! The channels' JSON Schemas: Foxglove's own for the well-known types (vendored from
 //! `@foxglove/schemas` 2.1.0, see `engine/schemas/README.md`), Dyad's for the rest.
 
-use std::sync::OnceLock;
-
 const FOXGLOVE: &str = include_str!("../../schemas/foxglove-schemas-2.1.0.json");
 
 const TIME: &str = r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#;
@@ -55,9 +53,10 @@ fn dyad(name: &str) -> String {
     )
 }
 
-/// The schema text of a schema name.
+/// The schema text of a schema name. A Foxglove schema is read from the vendored bundle
+/// each time (a recording asks for four, once each: 45 kB of JSON, well under a
+/// millisecond), so the engine keeps no process-wide state.
 pub fn schema(name: &str) -> String {
-    static FG: OnceLock<serde_json::Value> = OnceLock::new();
     if name == "foxglove.JointStates" {
         // Not in the vendored @foxglove/schemas 2.1.0 bundle: written here with Foxglove's
         // field names (notes/mcap.md §3), every field required.
@@ -66,7 +65,7 @@ pub fn schema(name: &str) -> String {
         );
     }
     if name.starts_with("foxglove.") {
-        let all = FG.get_or_init(|| serde_json::from_str(FOXGLOVE).unwrap_or(serde_json::Value::Null));
+        let all: serde_json::Value = serde_json::from_str(FOXGLOVE).unwrap_or(serde_json::Value::Null);
         return all.get(name).map(|v| v.to_string()).unwrap_or_default();
     }
     dyad(name)

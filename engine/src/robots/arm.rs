@@ -42,6 +42,7 @@
 //! 0.99 s against 0.48 s, the whole 1 s budget. And the force limit (`limits.force`, the
 //! stall of `coupling.rs`) would have to become a matter of motor torques for every model.]
 
+use super::RobotError;
 use super::urdf::{Chain, Geometry, JointKind};
 use super::{Robot, ToObstacles};
 use crate::math::{Pose, Quat, V3};
@@ -498,22 +499,17 @@ pub(super) fn movable_dofs(chain: &Chain) -> Vec<Dof> {
         .collect()
 }
 
-/// Why an arm cannot be set up.
-#[derive(Debug, PartialEq)]
-pub struct ArmError(pub String);
-
 impl Arm {
     /// The arm `chain` with its base at `base` (world), its flange brought to `ee` by inverse
     /// kinematics from `home`, holding `home`'s flange orientation.
-    pub fn new(chain: Chain, base: Pose, home: &[f64], ee: V3, gravity: V3, dt: f64) -> Result<Arm, ArmError> {
+    pub fn new(chain: Chain, base: Pose, home: &[f64], ee: V3, gravity: V3, dt: f64) -> Result<Arm, RobotError> {
         let dofs = movable_dofs(&chain);
         if home.len() != dofs.len() {
-            return Err(ArmError(format!(
-                "{} has {} joints but its home configuration has {}",
-                chain.name,
-                dofs.len(),
-                home.len()
-            )));
+            return Err(RobotError::Home {
+                robot: chain.name.clone(),
+                joints: dofs.len(),
+                home: home.len(),
+            });
         }
         let q0 = solve_ik(&chain, &dofs, home, base.inverse_transform_point(ee))?;
         let mut physics = PhysicsWorld::new();
@@ -542,7 +538,7 @@ impl Arm {
             let link = physics
                 .multibody_joints
                 .insert(parent, h, joint, true)
-                .ok_or_else(|| ArmError(format!("joint `{}` closes a loop", j.name)))?;
+                .ok_or_else(|| RobotError::Loop(j.name.clone()))?;
             bodies.push(h);
             links.push(link);
         }
@@ -652,10 +648,10 @@ impl Arm {
 
 /// Joint positions that put the end-effector link at `target` (base frame) with `home`'s
 /// orientation, by damped least squares from `home`.
-pub(super) fn solve_ik(chain: &Chain, dofs: &[Dof], home: &[f64], target: V3) -> Result<Vec<f64>, ArmError> {
+pub(super) fn solve_ik(chain: &Chain, dofs: &[Dof], home: &[f64], target: V3) -> Result<Vec<f64>, RobotError> {
     let f0 = frames(chain, home);
     let Some(start) = f0.last().copied() else {
-        return Err(ArmError(format!("{} has no joints", chain.name)));
+        return Err(RobotError::NoJoints(chain.name.clone()));
     };
     let mut q = home.to_vec();
     let mut err = f64::INFINITY;
@@ -679,12 +675,12 @@ pub(super) fn solve_ik(chain: &Chain, dofs: &[Dof], home: &[f64], target: V3) ->
         }
     }
     if err > 1e-4 {
-        let p = target;
-        return Err(ArmError(format!(
-            "{} cannot put its flange at ({:.3}, {:.3}, {:.3}) m from its base with its home \
-             orientation (closest {:.3} m away): move the robot's base or the grasp",
-            chain.name, p.x, p.y, p.z, err
-        )));
+        return Err(RobotError::Unreachable {
+            robot: chain.name.clone(),
+            ee_link: chain.ee_link.clone(),
+            target: [target.x, target.y, target.z],
+            miss: err,
+        });
     }
     Ok(q)
 }

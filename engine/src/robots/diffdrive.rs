@@ -53,10 +53,6 @@ pub const BODY: (f64, f64, f64) = (0.25, 0.02, 1.40);
 /// (m/s, rad/s).
 const IGNORED: (f64, f64) = (1e-3, 1e-3);
 
-/// Why a base cannot hold the grasp where the run starts it.
-#[derive(Debug, PartialEq)]
-pub struct BaseError(pub String);
-
 /// A differential-drive base.
 #[derive(Clone, Debug)]
 pub struct DiffDrive {
@@ -75,21 +71,18 @@ impl DiffDrive {
     /// A base at rest whose handle is at `handle`, facing away from `base` (its axle lies
     /// on the line from `base` to the handle, [`HANDLE`] behind it). `base` only gives the
     /// direction; it must not be straight below or above the handle.
-    pub fn new(handle: V3, base: V3) -> Result<DiffDrive, BaseError> {
+    pub fn new(handle: V3, base: V3) -> Result<DiffDrive, super::RobotError> {
         let (dx, dy) = (handle.x - base.x, handle.y - base.y);
         if dx.hypot(dy) < 1e-6 {
-            return Err(BaseError(format!(
-                "the telepresence base faces from `robot.base` toward the grasp, but both are at \
-                 ({:.3}, {:.3}) m in the plane: put the base behind the grasp",
-                handle.x, handle.y
-            )));
+            return Err(super::RobotError::BaseUnderGrasp {
+                at: [handle.x, handle.y],
+            });
         }
         if !(MAST.0..=MAST.1).contains(&handle.z) {
-            return Err(BaseError(format!(
-                "the telepresence base's handle reaches {:.2}–{:.2} m above the floor, but the \
-                 grasp starts at {:.3} m: move the object or the grasp",
-                MAST.0, MAST.1, handle.z
-            )));
+            return Err(super::RobotError::HandleHeight {
+                range: MAST,
+                height: handle.z,
+            });
         }
         let heading = dy.atan2(dx);
         Ok(DiffDrive {
@@ -302,7 +295,7 @@ mod tests {
     #[test]
     fn refuses_a_grasp_the_mast_cannot_reach() {
         let e = DiffDrive::new(V3::new(1.0, 0.0, 0.1), V3::ZERO).unwrap_err();
-        assert!(e.0.contains("0.100 m"), "{}", e.0);
+        assert!(e.to_string().contains("0.100 m"), "{e}");
         assert!(DiffDrive::new(V3::new(0.0, 0.0, 0.9), V3::ZERO).is_err());
     }
 }

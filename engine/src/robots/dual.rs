@@ -105,10 +105,6 @@ pub fn joint_names() -> Vec<String> {
     names
 }
 
-/// Why the dual-arm robot cannot be set up.
-#[derive(Debug, PartialEq)]
-pub struct DualError(pub String);
-
 /// One arm's chain (from the world anchor through the base) and how its joints map onto
 /// the robot's 17.
 struct Side {
@@ -155,8 +151,13 @@ impl DualArm {
     /// The robot from its URDF text, its world anchor at `base`, the bar's midpoint
     /// brought to `grasp` with both hands level across it (the arms' spacing apart, along
     /// the base's y), by inverse kinematics of each arm from [`HOME`] with the base still.
-    pub fn new(urdf: &str, base: Pose, grasp: V3, gravity: V3, dt: f64) -> Result<DualArm, DualError> {
-        let err = |e: String| DualError(format!("built-in model `{MODEL}`: {e}"));
+    pub fn new(urdf: &str, base: Pose, grasp: V3, gravity: V3, dt: f64) -> Result<DualArm, super::RobotError> {
+        let err = |e: super::urdf::UrdfError| {
+            super::RobotError::Urdf(super::urdf::UrdfError::Builtin {
+                name: MODEL.to_string(),
+                why: Box::new(e),
+            })
+        };
         let chains = [
             Chain::from_urdf(urdf, Some(HANDS[0])).map_err(err)?,
             Chain::from_urdf(urdf, Some(HANDS[1])).map_err(err)?,
@@ -176,7 +177,11 @@ impl DualArm {
             .collect();
         let n = ldofs.len() + rdofs.len() - nbase;
         if n != HOME.len() {
-            return Err(DualError(format!("{MODEL} has {n} joints, its home {}", HOME.len())));
+            return Err(super::RobotError::Home {
+                robot: MODEL.to_string(),
+                joints: n,
+                home: HOME.len(),
+            });
         }
         let dofs: Vec<Dof> = ldofs
             .iter()
@@ -210,7 +215,7 @@ impl DualArm {
             let home: Vec<f64> = map.iter().map(|&g| HOME[g]).collect();
             let side = if s == 0 { 0.5 } else { -0.5 };
             let target = base.inverse_transform_point(grasp) + V3::new(0.0, side * mount_gap, 0.0);
-            let q = solve_ik(chain, &held, &home, target).map_err(|e| DualError(e.0))?;
+            let q = solve_ik(chain, &held, &home, target)?;
             for (k, &g) in map.iter().enumerate() {
                 q0[g] = q[k];
             }
@@ -248,7 +253,7 @@ impl DualArm {
                 let link = physics
                     .multibody_joints
                     .insert(parent, h, chain_joint(j), true)
-                    .ok_or_else(|| DualError(format!("joint `{}` closes a loop", j.name)))?;
+                    .ok_or_else(|| super::RobotError::Loop(j.name.clone()))?;
                 if let Some(k) = cdofs.iter().position(|d| d.joint == i) {
                     links[map[k]] = Some(link);
                 }
@@ -257,10 +262,11 @@ impl DualArm {
         }
         let links: Vec<MultibodyJointHandle> = links.into_iter().flatten().collect();
         if links.len() != n {
-            return Err(DualError(format!(
-                "{MODEL}: {} of its {n} joints are in the multibody",
-                links.len()
-            )));
+            return Err(super::RobotError::Incomplete {
+                robot: MODEL.to_string(),
+                linked: links.len(),
+                joints: n,
+            });
         }
 
         // Collision shapes: the chassis (the base's last link) and each arm's links beyond
@@ -377,7 +383,7 @@ impl DualArm {
                     .build(),
                 true,
             )
-            .ok_or_else(|| DualError("the grasp bar closes a loop in the multibody".into()))?;
+            .ok_or_else(|| super::RobotError::Loop("the grasp bar".into()))?;
         let in_right = hands[1].inverse() * bar_pose;
         robot.physics.impulse_joints.insert(
             rh,

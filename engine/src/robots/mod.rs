@@ -19,6 +19,107 @@ use crate::math::{Pose, Quat, V3};
 use rapier3d_f64::parry::bounding_volume::Aabb;
 use rapier3d_f64::parry::shape::Shape;
 
+/// Why a robot cannot be set up for a run: each names the user's own robot, link or joint.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum RobotError {
+    /// The URDF does not give a chain this build simulates.
+    Urdf(urdf::UrdfError),
+    /// The end-effector link cannot reach where the grasp starts.
+    Unreachable {
+        /// The robot.
+        robot: String,
+        /// Its end-effector link.
+        ee_link: String,
+        /// Where it must be, in its base frame (m).
+        target: [f64; 3],
+        /// How close inverse kinematics came (m).
+        miss: f64,
+    },
+    /// A chain with no joints to move.
+    NoJoints(String),
+    /// A home configuration of another length than the chain's joints.
+    Home {
+        /// The robot.
+        robot: String,
+        /// Its movable joints.
+        joints: usize,
+        /// The home's length.
+        home: usize,
+    },
+    /// A joint that closes a loop in the multibody.
+    Loop(String),
+    /// Not every joint of a model made it into the multibody.
+    Incomplete {
+        /// The model.
+        robot: String,
+        /// Joints in the multibody.
+        linked: usize,
+        /// Joints of the model.
+        joints: usize,
+    },
+    /// The telepresence base's axle direction is undefined: `robot.base` is straight below
+    /// or above the grasp.
+    BaseUnderGrasp {
+        /// The grasp's position in the plane (m).
+        at: [f64; 2],
+    },
+    /// The telepresence base's handle cannot reach the grasp's height.
+    HandleHeight {
+        /// The handle's range above the floor (m).
+        range: (f64, f64),
+        /// The grasp's height (m).
+        height: f64,
+    },
+}
+
+impl std::fmt::Display for RobotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RobotError::Urdf(e) => write!(f, "{e}"),
+            RobotError::Unreachable {
+                robot,
+                ee_link,
+                target: [x, y, z],
+                miss,
+            } => write!(
+                f,
+                "{robot} cannot put its end-effector link `{ee_link}` at ({x:.3}, {y:.3}, {z:.3}) m from its base with its home \
+                 orientation (closest {miss:.3} m away): move the robot's base or the grasp"
+            ),
+            RobotError::NoJoints(r) => write!(f, "{r} has no joints"),
+            RobotError::Home { robot, joints, home } => {
+                write!(f, "{robot} has {joints} joints but its home configuration has {home}")
+            }
+            RobotError::Loop(j) => write!(f, "joint `{j}` closes a loop"),
+            RobotError::Incomplete { robot, linked, joints } => {
+                write!(f, "{robot}: {linked} of its {joints} joints are in the multibody")
+            }
+            RobotError::BaseUnderGrasp { at: [x, y] } => write!(
+                f,
+                "the telepresence base faces from `robot.base` toward the grasp, but both are at \
+                 ({x:.3}, {y:.3}) m in the plane: put the base behind the grasp"
+            ),
+            RobotError::HandleHeight {
+                range: (lo, hi),
+                height,
+            } => write!(
+                f,
+                "the telepresence base's handle reaches {lo:.2}–{hi:.2} m above the floor, but the \
+                 grasp starts at {height:.3} m: move the object or the grasp"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for RobotError {}
+
+impl From<urdf::UrdfError> for RobotError {
+    fn from(e: urdf::UrdfError) -> Self {
+        RobotError::Urdf(e)
+    }
+}
+
 /// What `robot.clearance` asks of the world: `to_obstacles(shape, pose, aabb, below)` gives
 /// min(below, the shape's clearance at its world pose), `aabb` a world box that contains the
 /// shape (the robot's, transformed from one computed once: a hull's exact box costs a pass

@@ -172,20 +172,245 @@ pub struct Chain {
     pub collisions: Vec<Vec<Collision>>,
 }
 
+/// Why a URDF does not give a chain this build can simulate: each names the user's own link,
+/// joint or mesh.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum UrdfError {
+    /// urdf-rs could not read the text (its message).
+    Parse(String),
+    /// A joint names a link the file does not define.
+    UndefinedLink {
+        /// The joint.
+        joint: String,
+        /// `parent` or `child`.
+        role: &'static str,
+        /// The link it names.
+        link: String,
+    },
+    /// Every link is some joint's child: the joints form a loop.
+    NoRoot,
+    /// More than one link is nobody's child.
+    Roots(Vec<String>),
+    /// The scenario's `ee_link` is not a link of the file.
+    NoSuchLink(String),
+    /// No `ee_link` was given and the tree has several leaves.
+    Leaves(Vec<String>),
+    /// The end effector is not connected to the root.
+    NotConnected {
+        /// The link reached.
+        link: String,
+        /// The root.
+        root: String,
+    },
+    /// Walking up from the end effector never reaches the root.
+    Loop,
+    /// A joint type this build does not simulate (floating, planar).
+    JointType {
+        /// The joint.
+        joint: String,
+        /// Its type, as urdf-rs names it.
+        kind: String,
+    },
+    /// A movable joint whose axis is zero.
+    ZeroAxis(String),
+    /// A joint whose lower limit is above its upper one (or not a number).
+    Limits {
+        /// The joint.
+        joint: String,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+    /// A link's mass is negative or not finite.
+    Mass {
+        /// The link.
+        link: String,
+        /// Its mass.
+        mass: f64,
+    },
+    /// A link's inertia has a non-finite entry.
+    InertiaNotFinite(String),
+    /// A link's inertia is not that of any body.
+    Inertia {
+        /// The link.
+        link: String,
+        /// Its principal moments (kg·m²).
+        moments: [f64; 3],
+    },
+    /// A collision primitive with a negative, zero or non-finite size.
+    CollisionSize {
+        /// The link.
+        link: String,
+        /// The primitive, as read.
+        geometry: String,
+    },
+    /// A collision mesh whose file was not read with the URDF.
+    MeshNotRead {
+        /// The link.
+        link: String,
+        /// The `filename` the URDF writes.
+        uri: String,
+    },
+    /// A collision mesh whose `<mesh scale>` has a zero or non-finite factor.
+    MeshScale {
+        /// The link.
+        link: String,
+        /// The `filename`.
+        uri: String,
+        /// The scale.
+        scale: [f64; 3],
+    },
+    /// A collision mesh that spans no volume.
+    MeshFlat {
+        /// The link.
+        link: String,
+        /// The `filename`.
+        uri: String,
+        /// Its vertices.
+        vertices: usize,
+    },
+    /// A collision mesh whose sampled hull is degenerate.
+    MeshDegenerate {
+        /// The link.
+        link: String,
+        /// The `filename`.
+        uri: String,
+    },
+    /// A built-in model this build does not have.
+    NoBuiltin(String),
+    /// A problem in a built-in model's URDF.
+    Builtin {
+        /// The model.
+        name: String,
+        /// The problem.
+        why: Box<UrdfError>,
+    },
+    /// A problem in a user's URDF file.
+    InFile {
+        /// The file, as the scenario names it.
+        path: String,
+        /// The problem.
+        why: Box<UrdfError>,
+    },
+}
+
+impl std::fmt::Display for UrdfError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mesh = |link: &str, uri: &str| format!("link `{link}`'s collision mesh `{uri}`");
+        match self {
+            UrdfError::Parse(e) => write!(f, "not a URDF robot: {e}"),
+            UrdfError::UndefinedLink { joint, role, link } => write!(
+                f,
+                "joint `{joint}` names {role} link `{link}`, which is not defined: add <link name=\"{link}\"/> or fix the name"
+            ),
+            UrdfError::NoRoot => f.write_str("no root link: the joints form a loop"),
+            UrdfError::Roots(r) => write!(f, "{} root links ({}): a robot has one", r.len(), r.join(", ")),
+            UrdfError::NoSuchLink(e) => write!(f, "no link named `{e}` (ee_link)"),
+            UrdfError::Leaves(l) => write!(
+                f,
+                "the tree has {} leaf links ({}): name the end effector with ee_link",
+                l.len(),
+                l.join(", ")
+            ),
+            UrdfError::NotConnected { link, root } => write!(f, "link `{link}` is not connected to the root `{root}`"),
+            UrdfError::Loop => f.write_str("the joints form a loop"),
+            UrdfError::JointType { joint, kind } => write!(
+                f,
+                "joint `{joint}` is {kind}: only revolute, continuous, prismatic and fixed joints are supported"
+            ),
+            UrdfError::ZeroAxis(j) => write!(f, "joint `{j}` has a zero axis"),
+            UrdfError::Limits { joint, lower, upper } => {
+                write!(f, "joint `{joint}` has lower limit {lower} above upper {upper}")
+            }
+            UrdfError::Mass { link, mass } => {
+                write!(f, "link `{link}` has mass {mass}: a mass is a finite number ≥ 0 kg")
+            }
+            UrdfError::InertiaNotFinite(l) => write!(f, "link `{l}` has a non-finite inertia"),
+            UrdfError::Inertia {
+                link,
+                moments: [a, b, c],
+            } => write!(
+                f,
+                "link `{link}` has an inertia that no body has (principal moments {a:.3e}, {b:.3e}, {c:.3e} kg·m²): \
+                 they must be ≥ 0 and each at most the sum of the other two"
+            ),
+            UrdfError::CollisionSize { link, geometry } => write!(
+                f,
+                "link `{link}` has a collision {geometry} with a negative, zero or non-finite size"
+            ),
+            UrdfError::MeshNotRead { link, uri } => write!(
+                f,
+                "{} was not read: load the URDF from its file (a scenario or `dyad robot show PATH`)",
+                mesh(link, uri)
+            ),
+            UrdfError::MeshScale { link, uri, scale } => write!(
+                f,
+                "{} has scale {scale:?}: each factor is a finite, non-zero number",
+                mesh(link, uri)
+            ),
+            UrdfError::MeshFlat { link, uri, vertices } => write!(
+                f,
+                "{} is flat or degenerate ({vertices} vertices span no volume), so it has no convex hull to measure: \
+                 give it thickness, or use a <box>",
+                mesh(link, uri)
+            ),
+            UrdfError::MeshDegenerate { link, uri } => {
+                write!(f, "{}: its simplified hull is degenerate", mesh(link, uri))
+            }
+            UrdfError::NoBuiltin(n) => write!(f, "no built-in robot `{n}`"),
+            UrdfError::Builtin { name, why } => write!(f, "built-in model `{name}`: {why}"),
+            UrdfError::InFile { path, why } => write!(f, "{path}: {why}"),
+        }
+    }
+}
+
+impl std::error::Error for UrdfError {}
+
+/// Why forward kinematics has no answer.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FkError {
+    /// Not one position per movable joint.
+    Count {
+        /// The robot.
+        robot: String,
+        /// Its movable joints.
+        joints: usize,
+        /// Positions given.
+        given: usize,
+    },
+    /// A position that is not a finite number.
+    NotANumber(f64),
+}
+
+impl std::fmt::Display for FkError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FkError::Count { robot, joints, given } => {
+                write!(f, "{robot} has {joints} joints but {given} positions were given")
+            }
+            FkError::NotANumber(x) => write!(f, "joint position {x} is not a number"),
+        }
+    }
+}
+
+impl std::error::Error for FkError {}
+
 /// A link's `<inertial>` in its own frame, or why it is not physical.
-fn inertial(l: &urdf_rs::Link) -> Result<Inertial, String> {
+fn inertial(l: &urdf_rs::Link) -> Result<Inertial, UrdfError> {
     let i = &l.inertial;
     let m = i.mass.value;
     if !m.is_finite() || m < 0.0 {
-        return Err(format!(
-            "link `{}` has mass {m}: a mass is a finite number ≥ 0 kg",
-            l.name
-        ));
+        return Err(UrdfError::Mass {
+            link: l.name.clone(),
+            mass: m,
+        });
     }
     let t = &i.inertia;
     let local = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
     if local.iter().any(|x| !x.is_finite()) {
-        return Err(format!("link `{}` has a non-finite inertia", l.name));
+        return Err(UrdfError::InertiaNotFinite(l.name.clone()));
     }
     // A physical inertia tensor is positive semi-definite and its principal moments obey the
     // triangle inequality (each ≤ the sum of the other two).
@@ -193,11 +418,10 @@ fn inertial(l: &urdf_rs::Link) -> Result<Inertial, String> {
     let tol = 1e-12 * eig.amax().max(1.0);
     let (a, b, c) = (eig[0], eig[1], eig[2]);
     if a < -tol || b < -tol || c < -tol || a > b + c + tol || b > a + c + tol || c > a + b + tol {
-        return Err(format!(
-            "link `{}` has an inertia that no body has (principal moments {a:.3e}, {b:.3e}, {c:.3e} kg·m²): \
-             they must be ≥ 0 and each at most the sum of the other two",
-            l.name
-        ));
+        return Err(UrdfError::Inertia {
+            link: l.name.clone(),
+            moments: [a, b, c],
+        });
     }
     let o = iso(&i.origin);
     let r = o.rotation.to_rotation_matrix().into_inner();
@@ -209,15 +433,13 @@ fn inertial(l: &urdf_rs::Link) -> Result<Inertial, String> {
 }
 
 /// A mesh's convex hull, scaled, or why it has none.
-fn hull(link: &str, uri: &str, scale: [f64; 3], meshes: &[UrdfMesh]) -> Result<Geometry, String> {
-    let what = format!("link `{link}`'s collision mesh `{uri}`");
-    let mesh = meshes.iter().find(|m| m.uri == uri).ok_or_else(|| {
-        format!("{what} was not read: load the URDF from its file (a scenario or `dyad robot show PATH`)")
-    })?;
+fn hull(link: &str, uri: &str, scale: [f64; 3], meshes: &[UrdfMesh]) -> Result<Geometry, UrdfError> {
+    let (link, uri) = (link.to_string(), uri.to_string());
+    let Some(mesh) = meshes.iter().find(|m| m.uri == uri) else {
+        return Err(UrdfError::MeshNotRead { link, uri });
+    };
     if scale.iter().any(|s| !s.is_finite() || *s == 0.0) {
-        return Err(format!(
-            "{what} has scale {scale:?}: each factor is a finite, non-zero number"
-        ));
+        return Err(UrdfError::MeshScale { link, uri, scale });
     }
     let points: Vec<rapier3d_f64::math::Vector> = mesh
         .points
@@ -225,12 +447,10 @@ fn hull(link: &str, uri: &str, scale: [f64; 3], meshes: &[UrdfMesh]) -> Result<G
         .map(|p| rapier3d_f64::math::Vector::new(p[0] * scale[0], p[1] * scale[1], p[2] * scale[2]))
         .collect();
     // parry builds a "hull" of coplanar points too; a hull without volume is refused here.
-    let flat = || {
-        format!(
-            "{what} is flat or degenerate ({} vertices span no volume), so it has no convex hull to measure: \
-             give it thickness, or use a <box>",
-            points.len()
-        )
+    let flat = || UrdfError::MeshFlat {
+        link: link.clone(),
+        uri: uri.clone(),
+        vertices: points.len(),
     };
     if points.is_empty() {
         return Err(flat());
@@ -246,9 +466,12 @@ fn hull(link: &str, uri: &str, scale: [f64; 3], meshes: &[UrdfMesh]) -> Result<G
             return Err(flat());
         }
     }
-    let (kept, margin) = simplify(&hull)?;
+    let (kept, margin) = simplify(&hull).ok_or_else(|| UrdfError::MeshDegenerate {
+        link: link.clone(),
+        uri: uri.clone(),
+    })?;
     Ok(Geometry::Mesh {
-        uri: uri.to_string(),
+        uri,
         vertices: hull.points().len(),
         hull: kept.iter().map(|p| [p.x, p.y, p.z]).collect(),
         margin,
@@ -267,13 +490,11 @@ pub const MAX_HULL_VERTICES: usize = 512;
 /// rounded hull contains the original (a convex set's δ-neighbourhood is convex), and lies
 /// within that margin of it, so a clearance is understated by at most the margin, never
 /// overstated.
-fn simplify(
-    hull: &rapier3d_f64::parry::shape::ConvexPolyhedron,
-) -> Result<(Vec<rapier3d_f64::math::Vector>, f64), String> {
+fn simplify(hull: &rapier3d_f64::parry::shape::ConvexPolyhedron) -> Option<(Vec<rapier3d_f64::math::Vector>, f64)> {
     use rapier3d_f64::parry::query::PointQuery;
     let pts = hull.points();
     if pts.len() <= MAX_HULL_VERTICES {
-        return Ok((pts.to_vec(), 0.0));
+        return Some((pts.to_vec(), 0.0));
     }
     let mut nearest: Vec<f64> = pts.iter().map(|p| p.distance_squared(pts[0])).collect();
     let mut kept = vec![pts[0]];
@@ -288,8 +509,7 @@ fn simplify(
             *d = d.min(q.distance_squared(p));
         }
     }
-    let small = rapier3d_f64::parry::shape::ConvexPolyhedron::from_convex_hull(&kept)
-        .ok_or("its simplified hull is degenerate")?;
+    let small = rapier3d_f64::parry::shape::ConvexPolyhedron::from_convex_hull(&kept)?;
     let margin = pts
         .iter()
         .map(|p| {
@@ -297,11 +517,11 @@ fn simplify(
             if proj.is_inside { 0.0 } else { proj.point.distance(*p) }
         })
         .fold(0.0, f64::max);
-    Ok((kept, margin))
+    Some((kept, margin))
 }
 
 /// A link's collision shapes, a mesh as its convex hull (`meshes`: the files the DSL read).
-fn collisions(l: &urdf_rs::Link, meshes: &[UrdfMesh]) -> Result<Vec<Collision>, String> {
+fn collisions(l: &urdf_rs::Link, meshes: &[UrdfMesh]) -> Result<Vec<Collision>, UrdfError> {
     let mut out = Vec::new();
     for c in &l.collision {
         let geometry = match &c.geometry {
@@ -321,10 +541,10 @@ fn collisions(l: &urdf_rs::Link, meshes: &[UrdfMesh]) -> Result<Vec<Collision>, 
             Geometry::Mesh { .. } => vec![1.0],
         };
         if dims.iter().any(|d| !d.is_finite() || *d < 0.0) || dims.iter().all(|d| *d == 0.0) {
-            return Err(format!(
-                "link `{}` has a collision {geometry:?} with a negative, zero or non-finite size",
-                l.name
-            ));
+            return Err(UrdfError::CollisionSize {
+                link: l.name.clone(),
+                geometry: format!("{geometry:?}"),
+            });
         }
         out.push(Collision {
             origin: iso(&c.origin),
@@ -342,25 +562,30 @@ fn iso(p: &urdf_rs::Pose) -> Isometry3<f64> {
 
 impl Chain {
     /// A built-in model by name.
-    pub fn builtin(name: &str) -> Option<Result<Chain, String>> {
-        BUILTIN
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(n, text)| Chain::from_urdf(text, None).map_err(|e| format!("built-in model `{n}`: {e}")))
+    pub fn builtin(name: &str) -> Option<Result<Chain, UrdfError>> {
+        BUILTIN.iter().find(|(n, _)| *n == name).map(|(n, text)| {
+            Chain::from_urdf(text, None).map_err(|e| UrdfError::Builtin {
+                name: n.to_string(),
+                why: Box::new(e),
+            })
+        })
     }
 
     /// The chain of a scenario's articulated robot: a built-in model, or the user's URDF
     /// text as the instance carries it. `None` for the models without joints (`cartesian`,
     /// `telepresence`).
-    pub fn for_model(model: &dyad_dsl::model::RobotModel) -> Option<Result<Chain, String>> {
+    pub fn for_model(model: &dyad_dsl::model::RobotModel) -> Option<Result<Chain, UrdfError>> {
         use dyad_dsl::model::RobotModel;
         match model {
             RobotModel::Cartesian | RobotModel::Telepresence => None,
             RobotModel::Arm(name) => {
-                Some(Chain::builtin(name).unwrap_or_else(|| Err(format!("no built-in robot `{name}`"))))
+                Some(Chain::builtin(name).unwrap_or_else(|| Err(UrdfError::NoBuiltin(name.to_string()))))
             }
             RobotModel::Urdf(u) => Some(
-                Chain::from_urdf_meshes(&u.text, Some(&u.ee_link), &u.meshes).map_err(|e| format!("{}: {e}", u.path)),
+                Chain::from_urdf_meshes(&u.text, Some(&u.ee_link), &u.meshes).map_err(|e| UrdfError::InFile {
+                    path: u.path.clone(),
+                    why: Box::new(e),
+                }),
             ),
         }
     }
@@ -368,21 +593,22 @@ impl Chain {
     /// Parses URDF text; the end effector is `ee_link`, or the one leaf link when the tree is
     /// a single chain. A collision mesh is refused: its file was not read (see
     /// [`Chain::from_urdf_meshes`]).
-    pub fn from_urdf(text: &str, ee_link: Option<&str>) -> Result<Chain, String> {
+    pub fn from_urdf(text: &str, ee_link: Option<&str>) -> Result<Chain, UrdfError> {
         Chain::from_urdf_meshes(text, ee_link, &[])
     }
 
     /// [`Chain::from_urdf`] with the collision meshes the DSL read for it
     /// (`dyad_dsl::mesh`), each measured as its convex hull.
-    pub fn from_urdf_meshes(text: &str, ee_link: Option<&str>, meshes: &[UrdfMesh]) -> Result<Chain, String> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| format!("not a URDF robot: {e}"))?;
+    pub fn from_urdf_meshes(text: &str, ee_link: Option<&str>, meshes: &[UrdfMesh]) -> Result<Chain, UrdfError> {
+        let robot = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Parse(e.to_string()))?;
         for j in &robot.joints {
             for (role, l) in [("parent", &j.parent.link), ("child", &j.child.link)] {
                 if !robot.links.iter().any(|x| x.name == *l) {
-                    return Err(format!(
-                        "joint `{}` names {role} link `{l}`, which is not defined: add <link name=\"{l}\"/> or fix the name",
-                        j.name
-                    ));
+                    return Err(UrdfError::UndefinedLink {
+                        joint: j.name.clone(),
+                        role,
+                        link: l.clone(),
+                    });
                 }
             }
         }
@@ -395,20 +621,14 @@ impl Chain {
             .collect();
         let root = match roots.as_slice() {
             [r] => r.to_string(),
-            [] => return Err("no root link: the joints form a loop".into()),
-            many => {
-                return Err(format!(
-                    "{} root links ({}): a robot has one",
-                    many.len(),
-                    many.join(", ")
-                ));
-            }
+            [] => return Err(UrdfError::NoRoot),
+            many => return Err(UrdfError::Roots(many.iter().map(|s| s.to_string()).collect())),
         };
         let parents: Vec<&str> = robot.joints.iter().map(|j| j.parent.link.as_str()).collect();
         let ee = match ee_link {
             Some(e) => {
                 if !robot.links.iter().any(|l| l.name == e) {
-                    return Err(format!("no link named `{e}` (ee_link)"));
+                    return Err(UrdfError::NoSuchLink(e.to_string()));
                 }
                 e.to_string()
             }
@@ -421,13 +641,7 @@ impl Chain {
                     .collect();
                 match leaves.as_slice() {
                     [l] => l.to_string(),
-                    many => {
-                        return Err(format!(
-                            "the tree has {} leaf links ({}): name the end effector with ee_link",
-                            many.len(),
-                            many.join(", ")
-                        ));
-                    }
+                    many => return Err(UrdfError::Leaves(many.iter().map(|s| s.to_string()).collect())),
                 }
             }
         };
@@ -439,9 +653,12 @@ impl Chain {
                 .joints
                 .iter()
                 .find(|j| j.child.link == at)
-                .ok_or_else(|| format!("link `{at}` is not connected to the root `{root}`"))?;
+                .ok_or_else(|| UrdfError::NotConnected {
+                    link: at.clone(),
+                    root: root.clone(),
+                })?;
             if path.len() > robot.joints.len() {
-                return Err("the joints form a loop".into());
+                return Err(UrdfError::Loop);
             }
             let kind = match j.joint_type {
                 urdf_rs::JointType::Revolute => JointKind::Revolute,
@@ -449,23 +666,24 @@ impl Chain {
                 urdf_rs::JointType::Prismatic => JointKind::Prismatic,
                 urdf_rs::JointType::Fixed => JointKind::Fixed,
                 ref other => {
-                    return Err(format!(
-                        "joint `{}` is {other:?}: only revolute, continuous, prismatic and fixed joints are supported",
-                        j.name
-                    ));
+                    return Err(UrdfError::JointType {
+                        joint: j.name.clone(),
+                        kind: format!("{other:?}"),
+                    });
                 }
             };
             let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
-            let axis = Unit::try_new(axis, 1e-12).ok_or_else(|| format!("joint `{}` has a zero axis", j.name))?;
+            let axis = Unit::try_new(axis, 1e-12).ok_or_else(|| UrdfError::ZeroAxis(j.name.clone()))?;
             let (lower, upper) = match kind {
                 JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
                 _ => (j.limit.lower, j.limit.upper),
             };
             if kind != JointKind::Fixed && (lower.is_nan() || upper.is_nan() || lower > upper) {
-                return Err(format!(
-                    "joint `{}` has lower limit {lower} above upper {upper}",
-                    j.name
-                ));
+                return Err(UrdfError::Limits {
+                    joint: j.name.clone(),
+                    lower,
+                    upper,
+                });
             }
             path.push(Joint {
                 name: j.name.clone(),
@@ -486,7 +704,11 @@ impl Chain {
                 .links
                 .iter()
                 .find(|l| l.name == name)
-                .ok_or_else(|| format!("joint child link `{name}` is not defined"))
+                .ok_or_else(|| UrdfError::UndefinedLink {
+                    joint: String::new(),
+                    role: "child",
+                    link: name.to_string(),
+                })
                 .and_then(inertial)
         };
         let mut inertials = vec![link(&root)?];
@@ -549,17 +771,16 @@ impl Chain {
     }
 
     /// The end-effector link's pose in the root frame for joint positions `q` (rad, m).
-    pub fn fk(&self, q: &[f64]) -> Result<Isometry3<f64>, String> {
+    pub fn fk(&self, q: &[f64]) -> Result<Isometry3<f64>, FkError> {
         if q.len() != self.dof() {
-            return Err(format!(
-                "{} has {} joints but {} positions were given",
-                self.name,
-                self.dof(),
-                q.len()
-            ));
+            return Err(FkError::Count {
+                robot: self.name.clone(),
+                joints: self.dof(),
+                given: q.len(),
+            });
         }
         if let Some(x) = q.iter().find(|x| !x.is_finite()) {
-            return Err(format!("joint position {x} is not a number"));
+            return Err(FkError::NotANumber(*x));
         }
         let mut t = Isometry3::identity();
         let mut k = 0;

@@ -132,10 +132,10 @@ fn an_unreachable_grasp_is_refused() {
     let e = Arm::new(chain, Pose::IDENTITY, &home, V3::new(2.0, 0.0, 0.3), G, DT)
         .err()
         .unwrap();
+    let e = e.to_string();
     assert!(
-        e.0.contains("ur5 cannot put its flange") && e.0.contains("move the robot's base"),
-        "{}",
-        e.0
+        e.contains("ur5 cannot put its end-effector link `flange`") && e.contains("move the robot's base"),
+        "{e}"
     );
 }
 
@@ -225,7 +225,7 @@ fn the_planar_device_moves_in_its_plane_only() {
     let e = Arm::new(chain, Pose::IDENTITY, &[0.0, 0.0], V3::new(0.1, 0.0, 0.05), G, DT)
         .err()
         .unwrap();
-    assert!(e.0.contains("cannot put its flange"), "{}", e.0);
+    assert!(e.to_string().contains("cannot put its end-effector link"), "{e}");
 }
 
 /// `robot.clearance` measures the links beyond the first joint's: held straight out, the

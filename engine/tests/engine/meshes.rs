@@ -91,13 +91,17 @@ fn a_box_mesh_is_measured_as_its_scaled_corners() {
 fn flat_meshes_and_zero_scales_are_refused() {
     let flat = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 4 3\n";
     let m = dyad_dsl::mesh::from_bytes("flat.obj", String::new(), flat.as_bytes().to_vec()).unwrap();
-    let e = Chain::from_urdf_meshes(&box_urdf("flat.obj", "1 1 1"), None, &[m]).unwrap_err();
+    let e = Chain::from_urdf_meshes(&box_urdf("flat.obj", "1 1 1"), None, &[m])
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("link `a`") && e.contains("flat.obj") && e.contains("no convex hull"),
         "{e}"
     );
     let stl = dyad_dsl::mesh::from_bytes("box.stl", String::new(), unit_box_stl()).unwrap();
-    let e = Chain::from_urdf_meshes(&box_urdf("box.stl", "1 0 1"), None, &[stl]).unwrap_err();
+    let e = Chain::from_urdf_meshes(&box_urdf("box.stl", "1 0 1"), None, &[stl])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("link `a`") && e.contains("scale"), "{e}");
 }
 

@@ -1,5 +1,6 @@
 //! Physics checked against closed forms: the F/T sensor, contact, clearance.
 
+use super::util::res;
 use super::util::{col, instance, run, scenario, scenario_for};
 use dyad_engine::world::ALLOWED_PENETRATION;
 
@@ -215,8 +216,9 @@ fn an_object_that_starts_inside_an_obstacle_is_refused_before_running() {
         "    controller: { kind: passive }",
         "  obstacles:\n    - { name: post, box: [0.1 m, 0.1 m, 1 m], at: [0.3, 0, 0.1] }",
     ));
-    let e = dyad_engine::Sim::new(&inst).err().expect("refused");
-    assert!(e.message.contains("inside an obstacle"), "{}", e.message);
+    let e = dyad_engine::Sim::new(&inst, res()).err().expect("refused");
+    assert!(e.message().contains("inside an obstacle"), "{e}");
+    assert_eq!(e.kind(), dyad_dsl::ErrorKind::Placement);
 }
 
 /// The shipped UR5 ES2 run (`scenarios/conflict/es2-c2-ur5.yaml`, nominal), its tick (s) and

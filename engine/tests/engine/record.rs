@@ -1,6 +1,7 @@
 //! MCAP recording: round trips, summary statistics, topic/time reads, Foxglove schemas,
 //! damaged files.
 
+use super::util::res;
 use dyad_engine::Sim;
 use dyad_engine::record::read::{inspect, signal_columns};
 use dyad_engine::record::{Build, Recorder, RunSummary, record_to_file};
@@ -24,11 +25,12 @@ fn build() -> Build {
 fn record(inst: &dyad_dsl::Instance) -> (dyad_engine::RunResult, Vec<u8>) {
     let layout = Layout::for_instance(inst);
     let mut rec = Recorder::new(std::io::Cursor::new(Vec::new()), inst, &layout, &build()).unwrap();
-    let r = Sim::new(inst)
+    let r = Sim::new(inst, res())
         .unwrap()
         .run_with(&mut |k, row| rec.tick(k, row).unwrap());
     let summary = RunSummary {
         outcome: "holds".into(),
+        fault: false,
         ticks: r.trace.len() as u64,
         failed: vec![],
         first_failure_ns: None,
@@ -176,10 +178,11 @@ fn files_are_written_through_a_temporary_name() {
     let path = dir.join("run.mcap");
     let layout = Layout::for_instance(&inst);
     record_to_file(&path, &inst, &layout, &build(), |sink| {
-        let r = Sim::new(&inst).unwrap().run_with(sink);
+        let r = Sim::new(&inst, res()).unwrap().run_with(sink);
         (
             RunSummary {
                 outcome: "holds".into(),
+                fault: false,
                 ticks: r.trace.len() as u64,
                 failed: vec![],
                 first_failure_ns: None,

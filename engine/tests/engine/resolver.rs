@@ -3,6 +3,7 @@
 //! provenance, the controller's role switch on an intent change, and S3's headline over
 //! simulated subjects.
 
+use super::util::res;
 use dyad_engine::Sim;
 use dyad_engine::controllers::resolver::features::N_FEATURES;
 use dyad_engine::controllers::resolver::forest::Forest;
@@ -65,10 +66,10 @@ fn model_files_round_trip_and_damage_is_an_error() {
     assert_eq!(Forest::from_bytes(&bytes).unwrap(), f);
     // Independent of the thread count.
     assert_eq!(Forest::fit(&x, &y, &LABELS, 8, 3, 1).unwrap().to_bytes(), bytes);
-    assert!(Forest::from_bytes(b"hello").unwrap_err().0.contains("magic"));
+    assert!(Forest::from_bytes(b"hello").unwrap_err().to_string().contains("magic"));
     let mut v = bytes.clone();
     v[8] = 9;
-    assert!(Forest::from_bytes(&v).unwrap_err().0.contains("version 9"));
+    assert!(Forest::from_bytes(&v).unwrap_err().to_string().contains("version 9"));
     let cut = &bytes[..bytes.len() - 10];
     assert!(Forest::from_bytes(cut).is_err());
     let mut flipped = bytes.clone();
@@ -88,8 +89,6 @@ fn model_files_round_trip_and_damage_is_an_error() {
         }
     }
     assert!(caught > 0);
-    let e = model::load(std::path::Path::new("/nonexistent/m.rf")).unwrap_err();
-    assert!(e.0.contains("dyad train conflict-classifier"), "{e}");
 }
 
 #[test]
@@ -130,7 +129,7 @@ fn training_is_reproducible_and_uses_every_label() {
         threads: 2,
         ..TrainConfig::default()
     };
-    let trials = train::dataset(&scenarios, &cfg, &|_, _| {}).unwrap();
+    let trials = train::dataset(&scenarios, &cfg, res(), &|_, _| {}).unwrap();
     assert_eq!(trials.len(), 8);
     assert_eq!(trials.iter().filter(|t| t.test).count(), 2);
     let (f1, r1) = train::fit(&trials, &cfg, vec![]).unwrap();
@@ -141,6 +140,7 @@ fn training_is_reproducible_and_uses_every_label() {
             threads: 1,
             ..cfg.clone()
         },
+        res(),
         &|_, _| {},
     )
     .unwrap();
@@ -155,7 +155,7 @@ fn training_is_reproducible_and_uses_every_label() {
 
 #[test]
 fn the_shipped_model_is_the_output_of_the_training_command_on_the_shipped_scenarios() {
-    let f = model::builtin().unwrap();
+    let f = model::builtin(res()).unwrap();
     let info = f.info();
     assert_eq!(info.trees, 100, "S3: 100 trees");
     let p = &info.provenance;
@@ -171,7 +171,7 @@ fn the_shipped_model_is_the_output_of_the_training_command_on_the_shipped_scenar
     let files = dyad_dsl::load::scenario_files(&repo().join("scenarios/conflict/training"));
     let scenarios: Vec<_> = files.iter().map(|f| dyad_dsl::load_file(f).unwrap().scenario).collect();
     assert_eq!(scenarios.len(), 16, "TS1-TS16");
-    let trials = train::dataset(&scenarios, &cfg, &|_, _| {}).unwrap();
+    let trials = train::dataset(&scenarios, &cfg, res(), &|_, _| {}).unwrap();
     assert_eq!(
         train::data_hash(&trials),
         p["data_sha256"].as_str().unwrap(),
@@ -187,7 +187,7 @@ fn the_shipped_model_is_the_output_of_the_training_command_on_the_shipped_scenar
 #[test]
 fn after_a_direction_change_the_resolver_follows_then_pulls_toward_the_new_goal() {
     let inst = load("scenarios/conflict/es2-c3.yaml").nominal();
-    let r = Sim::new(&inst).unwrap().run();
+    let r = Sim::new(&inst, res()).unwrap().run();
     assert!(r.end.is_completed());
     let tr = &r.trace;
     let lat = dyad_engine::metrics::conflict_latency(tr).expect("the robot follows after the change");

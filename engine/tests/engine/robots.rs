@@ -211,25 +211,27 @@ fn the_planar_device_s_handle_is_its_axes_positions() {
 
 #[test]
 fn bad_descriptions_are_refused_with_the_reason() {
-    let e = Chain::from_urdf("<robot name='x'><link name='a'/><link name='b'/></robot>", None).unwrap_err();
+    let e = Chain::from_urdf("<robot name='x'><link name='a'/><link name='b'/></robot>", None)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("2 root links"), "{e}");
-    let e = Chain::from_urdf("not xml", None).unwrap_err();
+    let e = Chain::from_urdf("not xml", None).unwrap_err().to_string();
     assert!(e.contains("not a URDF robot"), "{e}");
     let two = "<robot name='y'><link name='a'/><link name='b'/><link name='c'/>\
                <joint name='j1' type='fixed'><parent link='a'/><child link='b'/></joint>\
                <joint name='j2' type='fixed'><parent link='a'/><child link='c'/></joint></robot>";
-    let e = Chain::from_urdf(two, None).unwrap_err();
+    let e = Chain::from_urdf(two, None).unwrap_err().to_string();
     assert!(e.contains("name the end effector with ee_link"), "{e}");
     assert_eq!(Chain::from_urdf(two, Some("c")).unwrap().joints.len(), 1);
     let ur5 = Chain::builtin("ur5").unwrap().unwrap();
-    assert!(ur5.fk(&[0.0; 5]).unwrap_err().contains("6 joints but 5"));
+    assert!(ur5.fk(&[0.0; 5]).unwrap_err().to_string().contains("6 joints but 5"));
     assert!(ur5.fk(&[0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0]).is_err());
     assert_eq!(ur5.out_of_limits(&[0.0, 0.0, 4.0, 0.0, 0.0, 0.0]).len(), 1);
     let e = Chain::from_urdf(
         "<robot name='z'><link name='a'><collision><geometry><sphere radius='-0.1'/></geometry></collision></link></robot>",
         None,
     )
-    .unwrap_err();
+    .unwrap_err().to_string();
     assert!(e.contains("link `a`") && e.contains("collision"), "{e}");
     // A mesh whose file was not read is refused, naming the link and the file.
     let e = Chain::from_urdf(
@@ -237,7 +239,7 @@ fn bad_descriptions_are_refused_with_the_reason() {
          <collision><geometry><box size='0.1 0.2 0.3'/></geometry></collision></link></robot>",
         None,
     )
-    .unwrap_err();
+    .unwrap_err().to_string();
     assert!(
         e.contains("link `a`") && e.contains("package://nowhere/x.stl") && e.contains("not read"),
         "{e}"
@@ -351,7 +353,8 @@ fn malformed_urdfs_name_the_element() {
     for (text, ee, want) in cases {
         let e = Chain::from_urdf(&text, ee)
             .err()
-            .unwrap_or_else(|| panic!("accepted: {text}"));
+            .unwrap_or_else(|| panic!("accepted: {text}"))
+            .to_string();
         assert!(e.contains(want), "`{e}` does not name `{want}`");
     }
 }

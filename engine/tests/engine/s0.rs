@@ -1,6 +1,7 @@
 //! S0's controllers in the shipped maze: the learner carried across trials, trials that are
 //! pure functions of the instance, and the plan's own path checked against the obstacles.
 
+use super::util::res;
 use dyad_engine::controllers::s0::{controller::Planner, plan};
 use dyad_engine::session::Session;
 
@@ -24,7 +25,7 @@ fn command_norm_max(r: &dyad_engine::RunResult) -> f64 {
 fn the_learner_learns_from_assisted_trials_only_and_keeps_what_it_learned() {
     let inst = maze("thmm");
     assert_eq!((inst.trials.training, inst.trials.count), (5, 5));
-    let mut s = Session::new(&inst);
+    let mut s = Session::new(&inst, res());
     let mut forces = Vec::new();
     while let Some(r) = s.run_next(&mut |_, _| {}) {
         let r = r.unwrap();
@@ -49,12 +50,12 @@ fn the_learner_learns_from_assisted_trials_only_and_keeps_what_it_learned() {
 #[test]
 fn a_trial_is_the_same_whether_or_not_the_trials_before_it_were_watched() {
     let inst = maze("mcdm");
-    let mut a = Session::new(&inst);
+    let mut a = Session::new(&inst, res());
     let mut last = None;
     for _ in 0..7 {
         last = Some(a.run_next(&mut |_, _| {}).unwrap().unwrap());
     }
-    let mut b = Session::new(&inst);
+    let mut b = Session::new(&inst, res());
     b.skip_to(7).unwrap();
     let again = b.run_next(&mut |_, _| {}).unwrap().unwrap();
     let last = last.unwrap();
@@ -72,11 +73,13 @@ fn a_trial_is_the_same_whether_or_not_the_trials_before_it_were_watched() {
 #[test]
 fn the_plans_own_path_is_collision_free_and_a_path_through_the_block_is_not() {
     let inst = maze("sng");
-    let (p, _) = plan::plan(&inst, [0.075, 0.40], 0.99, 0.99).unwrap();
+    let planned = plan::plan(&inst, [0.075, 0.40], 0.99, 0.99, res()).unwrap();
+    let p = planned.plan.clone();
     let space = plan::space(&inst).unwrap();
     assert_eq!(space.radius, 0.01);
     let planner = Planner {
         plan: p.clone(),
+        plan_key: planned.key.clone(),
         gain: 400.0,
         speed: 0.025,
         max_force: 20.0,
@@ -127,7 +130,7 @@ fn door(controller: Option<&str>) -> dyad_dsl::Instance {
 #[test]
 fn the_6d_plan_tilts_the_board_through_the_door_and_stays_clear() {
     let inst = door(None);
-    let r = dyad_engine::Sim::new(&inst).unwrap().run();
+    let r = dyad_engine::Sim::new(&inst, res()).unwrap().run();
     assert!(r.end.is_completed(), "{:?}", r.end);
     let (x, roll) = (
         r.trace.column("object.pose.x").unwrap(),
@@ -166,7 +169,7 @@ fn the_6d_plan_tilts_the_board_through_the_door_and_stays_clear() {
 fn without_the_plan_the_partner_drives_the_level_board_into_the_door_frame() {
     // The tilt is the plan's: the same partner with a passive robot hits the jamb.
     let inst = door(Some("passive"));
-    let r = dyad_engine::Sim::new(&inst).unwrap().run();
+    let r = dyad_engine::Sim::new(&inst, res()).unwrap().run();
     let clearance = r.trace.column("clearance(object)").unwrap();
     let x = r.trace.column("object.pose.x").unwrap();
     let hit = clearance

@@ -1,6 +1,7 @@
 //! Every shipped scenario: it loads, and this build either runs it to completion or refuses
 //! it with a setup error naming the controller it lacks.
 
+use super::util::res;
 use dyad_engine::Sim;
 use std::path::PathBuf;
 
@@ -18,14 +19,14 @@ fn every_shipped_scenario_runs_or_is_refused_with_a_reason() {
     for p in shipped() {
         let s = dyad_dsl::load_file(&p).unwrap().scenario;
         for inst in [s.nominal(), s.instantiate(1), s.instantiate(2)] {
-            match Sim::new(&inst) {
+            match Sim::new(&inst, res()) {
                 Ok(sim) => {
                     let r = sim.run();
                     assert!(r.end.is_completed(), "{}: {:?}", p.display(), r.end);
                     assert_eq!(r.trace.len() as u64, inst.ticks() + 1);
                     ran += 1;
                 }
-                Err(e) => assert!(e.message.contains("not implemented"), "{}: {}", p.display(), e.message),
+                Err(e) => panic!("{}: cannot be set up: {e}", p.display()),
             }
         }
     }

@@ -41,10 +41,16 @@ pub fn instance(text: &str) -> Instance {
 
 /// Runs an instance.
 pub fn run(inst: &Instance) -> RunResult {
-    Sim::new(inst).unwrap_or_else(|e| panic!("{e:?}")).run()
+    Sim::new(inst, res()).unwrap_or_else(|e| panic!("{e:?}")).run()
 }
 
 /// Column `name` of a run.
 pub fn col<'a>(r: &'a RunResult, name: &str) -> &'a [f64] {
     r.trace.column(name).unwrap_or_else(|| panic!("no column {name}"))
+}
+
+/// The resources the tests' runs share (every plan they keep is a function of its key).
+pub fn res() -> &'static dyad_engine::Resources {
+    static R: std::sync::OnceLock<dyad_engine::Resources> = std::sync::OnceLock::new();
+    R.get_or_init(dyad_engine::Resources::new)
 }

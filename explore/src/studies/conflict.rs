@@ -9,8 +9,8 @@
 //! S3's within-subject design (6 subjects, each condition × scenario twice).
 
 use dyad_dsl::model::Scenario;
-use dyad_engine::Sim;
 use dyad_engine::metrics::{conflict_latency, final_goal, metrics};
+use dyad_engine::{Resources, Sim};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -53,6 +53,7 @@ pub fn run(
     repetitions: usize,
     seed: u64,
     threads: usize,
+    resources: &Resources,
 ) -> Result<Vec<TrialResult>, ExperimentError> {
     let mut plan = Vec::new();
     for sc in scenarios {
@@ -72,7 +73,7 @@ pub fn run(
             .map(|(sc, s, r)| {
                 let vals = sc.draw_subject(seed, *s);
                 let inst = sc.instantiate_with(sc.seed.wrapping_add(1000 * *s as u64 + *r as u64), &vals);
-                let sim = Sim::new(&inst).map_err(|e| ExperimentError::Setup(format!("{}: {}", sc.id, e.message)))?;
+                let sim = Sim::new(&inst, resources).map_err(|e| ExperimentError::Setup(format!("{}: {e}", sc.id)))?;
                 let res = sim.run();
                 if !res.end.is_completed() {
                     return Err(ExperimentError::Fault(format!("{} subject {s}: {:?}", sc.id, res.end)));

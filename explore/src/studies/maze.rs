@@ -11,6 +11,7 @@
 
 use crate::pipeline::next_checked;
 use dyad_dsl::model::Scenario;
+use dyad_engine::Resources;
 use dyad_engine::metrics::{final_goal, metrics_with};
 use dyad_engine::session::Session;
 use serde::Serialize;
@@ -37,7 +38,13 @@ pub struct StudyTrial {
 }
 
 /// Runs every file × participant (in parallel, in a fixed order).
-pub fn run(scenarios: &[Scenario], subjects: usize, seed: u64, threads: usize) -> Result<Vec<StudyTrial>, String> {
+pub fn run(
+    scenarios: &[Scenario],
+    subjects: usize,
+    seed: u64,
+    threads: usize,
+    resources: &Resources,
+) -> Result<Vec<StudyTrial>, String> {
     let plan: Vec<(&Scenario, usize)> = scenarios
         .iter()
         .flat_map(|sc| (0..subjects).map(move |s| (sc, s)))
@@ -53,14 +60,14 @@ pub fn run(scenarios: &[Scenario], subjects: usize, seed: u64, threads: usize) -
                 let vals = sc.draw_subject(seed, *s);
                 let inst = sc.instantiate_with(sc.seed.wrapping_add(1000 * *s as u64), &vals);
                 let goal = final_goal(&inst);
-                let mut session = Session::new(&inst);
+                let mut session = Session::new(&inst, resources);
                 let mut rows = Vec::new();
                 loop {
                     let reference = session.reference().map(|r| r.to_vec());
                     let Some(next) = next_checked(&inst, &mut session, &mut |_, _| {}) else {
                         break;
                     };
-                    let run = next.map_err(|e| format!("{}: {}", sc.id, e.message))?;
+                    let run = next.map_err(|e| format!("{}: {e}", sc.id))?;
                     if !run.result.end.is_completed() {
                         return Err(format!("{} subject {s}: {:?}", sc.id, run.result.end));
                     }

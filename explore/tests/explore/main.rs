@@ -6,3 +6,4 @@ mod family;
 mod model;
 mod pipeline;
 mod studies;
+mod util;

@@ -19,7 +19,7 @@ fn s3_headline_over_simulated_subjects() {
             scenarios.push(load(&format!("scenarios/conflict/es{k}-c{j}.yaml")));
         }
     }
-    let t = conflict::run(&scenarios, 4, 1, 1, 2).unwrap();
+    let t = conflict::run(&scenarios, 4, 1, 1, 2, crate::util::res()).unwrap();
     let f = |id: &str| conflict::mean_of(&t, id, "F_H_AVE");
     let tct = |id: &str| conflict::mean_of(&t, id, "TCT");
     // S3: under C3 the human's mean force is lower than under C1 and C2 in ES2 and ES3.

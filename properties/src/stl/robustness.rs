@@ -18,7 +18,8 @@
 //! brute-force evaluator under proptest).
 
 use super::window::{Extreme, pick, sliding};
-use dyad_dsl::formula::{CmpOp, Expr, Formula, Interval, cmp_robustness, iff};
+use dyad_dsl::formula::compiled::{Arith, Binary, Logic, Step, Temporal};
+use dyad_dsl::formula::{CmpOp, Compiled, Expr, Formula, Interval, Node, cmp_robustness, iff};
 use std::fmt;
 
 /// Columns the monitor can read: a trace, a CSV file.
@@ -136,6 +137,13 @@ impl Val<'_> {
             Val::V(v) => v,
         }
     }
+    fn nan_at(&self) -> Option<usize> {
+        match self {
+            Val::C(v) => v.is_nan().then_some(0),
+            Val::S(s) => s.iter().position(|v| v.is_nan()),
+            Val::V(s) => s.iter().position(|v| v.is_nan()),
+        }
+    }
 }
 
 /// Combines two values elementwise (constants stay constants).
@@ -162,168 +170,236 @@ fn map(a: Val<'_>, f: impl Fn(f64) -> f64) -> Val<'_> {
     }
 }
 
-fn values<'a>(e: &Expr, c: &'a dyn Columns) -> Result<Val<'a>, MonitorError> {
-    let out = match e {
-        Expr::Const(v) => return Ok(Val::C(*v)),
-        Expr::Column(name) => return Ok(Val::S(column(c, name)?)),
-        Expr::EnumIs {
-            column: name, index, ..
-        } => {
-            let i = *index as f64;
-            return Ok(Val::V(
-                column(c, name)?
-                    .iter()
-                    .map(|v| if *v == i { 1.0 } else { 0.0 })
-                    .collect(),
-            ));
-        }
-        Expr::Neg(a) => map(values(a, c)?, |v| -v),
-        Expr::Add(a, b) => combine(values(a, c)?, values(b, c)?, |p, q| p + q),
-        Expr::Sub(a, b) => combine(values(a, c)?, values(b, c)?, |p, q| p - q),
-        Expr::Mul(a, b) => combine(values(a, c)?, values(b, c)?, |p, q| p * q),
-        Expr::Div(a, b) => combine(values(a, c)?, values(b, c)?, |p, q| p / q),
-        Expr::Abs(a) => map(values(a, c)?, f64::abs),
-        Expr::Norm(v) => {
-            let (x, y, z) = (
-                column(c, &format!("{v}.x"))?,
-                column(c, &format!("{v}.y"))?,
-                column(c, &format!("{v}.z"))?,
-            );
-            Val::V(
-                x.iter()
-                    .zip(y)
-                    .zip(z)
-                    .map(|((a, b), c)| (a * a + b * b + c * c).sqrt())
-                    .collect(),
-            )
-        }
-        Expr::Min(v) | Expr::Max(v) => {
-            let is_min = matches!(e, Expr::Min(_));
-            let mut acc = Val::C(if is_min { f64::INFINITY } else { f64::NEG_INFINITY });
-            for x in v {
-                acc = combine(acc, values(x, c)?, if is_min { f64::min } else { f64::max });
-            }
-            acc
-        }
+/// A formula compiled against some columns (`dyad_dsl::formula::Compiled`), with the
+/// expression each node computes and the names of the columns it reads, in the order it
+/// first reads them.
+struct Program<'f> {
+    compiled: Compiled,
+    sources: Vec<Option<&'f Expr>>,
+    names: Vec<String>,
+}
+
+/// Compiles `f` (or the expression `e`), numbering the columns it reads as it meets them.
+fn program<'f>(f: Option<&'f Formula>, e: Option<&'f Expr>) -> Result<Program<'f>, MonitorError> {
+    let names = std::cell::RefCell::new(Vec::<String>::new());
+    let index = |name: &str| {
+        let mut v = names.borrow_mut();
+        Some(v.iter().position(|n| n == name).unwrap_or_else(|| {
+            v.push(name.to_string());
+            v.len() - 1
+        }))
     };
-    let nan = match &out {
-        Val::C(v) => v.is_nan().then_some(0),
-        Val::S(s) => s.iter().position(|v| v.is_nan()),
-        Val::V(s) => s.iter().position(|v| v.is_nan()),
-    };
-    if let Some(k) = nan {
-        return Err(MonitorError::NotANumber {
-            what: e.to_string(),
-            t: k as f64 * c.period(),
-        });
+    let (compiled, sources) = match (f, e) {
+        (Some(f), _) => Compiled::with_sources(f, &index),
+        (None, Some(e)) => Compiled::expression(e, &index),
+        (None, None) => return Err(MonitorError::Empty),
     }
-    Ok(out)
+    .map_err(MonitorError::MissingSignal)?;
+    Ok(Program {
+        compiled,
+        sources,
+        names: names.into_inner(),
+    })
+}
+
+/// Evaluates a program over `n` samples: one pass over its nodes in post-order, each
+/// node's values taken from its operands' (which are then dropped, unless `keep` asks for
+/// them). Returns the root's values, and those of node `keep`.
+///
+/// Errors come in the order a reader of the formula meets them: a bound that is not a
+/// whole number of samples first (checked before anything is evaluated), then a missing or
+/// NaN column where the evaluation first reads it, or an expression that is NaN where it is
+/// computed.
+fn evaluate<'c>(
+    p: &Program<'_>,
+    c: &'c dyn Columns,
+    keep: Option<usize>,
+) -> Result<(Vec<f64>, Option<Vec<f64>>), MonitorError> {
+    let (n, period) = (c.samples(), c.period());
+    if n == 0 {
+        return Err(MonitorError::Empty);
+    }
+    let nodes = p.compiled.nodes();
+    for node in nodes {
+        if let Node::Temporal(_, iv, _) | Node::Binary(_, iv, _, _) = node {
+            bounds(iv, period)?;
+        }
+    }
+    // Columns are fetched (and checked for NaN) once, where they are first read.
+    let mut fetched: Vec<Option<&'c [f64]>> = vec![None; p.names.len()];
+    let mut col = |k: usize| -> Result<&'c [f64], MonitorError> {
+        if let Some(s) = fetched[k] {
+            return Ok(s);
+        }
+        let s = column(c, &p.names[k])?;
+        fetched[k] = Some(s);
+        Ok(s)
+    };
+    let mut vals: Vec<Option<Val<'_>>> = Vec::with_capacity(nodes.len());
+    let mut kept = None;
+    // The values of operand `i`: moved out (a tree uses each once), or copied for `keep`.
+    fn take<'a>(
+        vals: &mut [Option<Val<'a>>],
+        i: usize,
+        keep: Option<usize>,
+        kept: &mut Option<Vec<f64>>,
+        n: usize,
+    ) -> Val<'a> {
+        let v = vals[i].take().unwrap_or(Val::C(f64::NAN));
+        if keep == Some(i) {
+            let copy = match &v {
+                Val::C(c) => vec![*c; n],
+                Val::S(s) => s.to_vec(),
+                Val::V(x) => x.clone(),
+            };
+            *kept = Some(copy);
+        }
+        v
+    }
+    let rob = |v: Val<'_>| v.into_vec(n);
+    for (i, node) in nodes.iter().enumerate() {
+        let mut t = |k: usize| take(&mut vals, k, keep, &mut kept, n);
+        let out: Val<'_> = match *node {
+            Node::Const(c) => Val::C(c),
+            Node::Column(k) => Val::S(col(k)?),
+            Node::EnumIs { column: k, index } => {
+                Val::V(col(k)?.iter().map(|v| if *v == index { 1.0 } else { 0.0 }).collect())
+            }
+            Node::Norm([x, y, z]) => {
+                let (x, y, z) = (col(x)?, col(y)?, col(z)?);
+                Val::V(
+                    x.iter()
+                        .zip(y)
+                        .zip(z)
+                        .map(|((a, b), c)| (a * a + b * b + c * c).sqrt())
+                        .collect(),
+                )
+            }
+            Node::Neg(a) => map(t(a), |v| -v),
+            Node::Abs(a) => map(t(a), f64::abs),
+            Node::Arith(op, a, b) => {
+                let (x, y) = (t(a), t(b));
+                match op {
+                    // min/max as the monitor always took them (f64::min/max).
+                    Arith::Min => combine(x, y, f64::min),
+                    Arith::Max => combine(x, y, f64::max),
+                    op => combine(x, y, |p, q| op.apply(p, q)),
+                }
+            }
+            Node::Bool(b) => Val::V(vec![if b { f64::INFINITY } else { f64::NEG_INFINITY }; n]),
+            Node::Cmp(op, a, b) => {
+                let (l, r) = (t(a), t(b));
+                // One loop per operator, so the comparison is not re-decided per sample.
+                Val::V(
+                    match op {
+                        CmpOp::Lt | CmpOp::Le => combine(l, r, |x, y| y - x),
+                        CmpOp::Gt | CmpOp::Ge => combine(l, r, |x, y| x - y),
+                        CmpOp::Eq => combine(l, r, |x, y| cmp_robustness(x, CmpOp::Eq, y)),
+                        CmpOp::Ne => combine(l, r, |x, y| cmp_robustness(x, CmpOp::Ne, y)),
+                    }
+                    .into_vec(n),
+                )
+            }
+            Node::Indicator(a) => Val::V(map(t(a), |v| v - 0.5).into_vec(n)),
+            Node::Not(a) => {
+                let mut v = rob(t(a));
+                v.iter_mut().for_each(|x| *x = -*x);
+                Val::V(v)
+            }
+            Node::Logic(op, a, b) => {
+                let (x, y) = (rob(t(a)), rob(t(b)));
+                let g: fn(f64, f64) -> f64 = match op {
+                    Logic::And => f64::min,
+                    Logic::Or => f64::max,
+                    Logic::Implies => |x, y| (-x).max(y),
+                    Logic::Iff => iff,
+                };
+                Val::V(x.iter().zip(&y).map(|(p, q)| g(*p, *q)).collect())
+            }
+            Node::Temporal(op, iv, a) => {
+                let (lo, hi) = bounds(&iv, period)?;
+                let x = rob(t(a));
+                Val::V(match op {
+                    Temporal::Always => sliding(&x, lo, hi, Extreme::Min),
+                    Temporal::Eventually => sliding(&x, lo, hi, Extreme::Max),
+                    Temporal::Historically => sliding(&x, hi.map_or(-(n as i64), |h| -h), Some(-lo), Extreme::Min),
+                    Temporal::Once => sliding(&x, hi.map_or(-(n as i64), |h| -h), Some(-lo), Extreme::Max),
+                })
+            }
+            Node::Binary(op, iv, a, b) => {
+                let (lo, hi) = bounds(&iv, period)?;
+                let (mut phi, mut psi) = (rob(t(a)), rob(t(b)));
+                Val::V(match op {
+                    Binary::Until => until(&phi, &psi, lo, hi),
+                    Binary::Since => {
+                        // since is until on the reversed trace: reversing maps the witness
+                        // window [k−b, k−a] to [k'+a, k'+b] and φ's range (j, k] to [k', j').
+                        phi.reverse();
+                        psi.reverse();
+                        let mut out = until(&phi, &psi, lo, hi);
+                        out.reverse();
+                        out
+                    }
+                })
+            }
+            Node::Step(op, a) => {
+                let x = rob(t(a));
+                Val::V(match op {
+                    Step::Rise => (0..n)
+                        .map(|k| if k == 0 { x[0] } else { (-x[k - 1]).min(x[k]) })
+                        .collect(),
+                    Step::Fall => (0..n)
+                        .map(|k| if k == 0 { -x[0] } else { x[k - 1].min(-x[k]) })
+                        .collect(),
+                    Step::Prev => (0..n).map(|k| if k == 0 { f64::INFINITY } else { x[k - 1] }).collect(),
+                    Step::Next => (0..n)
+                        .map(|k| if k + 1 == n { f64::INFINITY } else { x[k + 1] })
+                        .collect(),
+                })
+            }
+        };
+        // An expression that is NaN somewhere is an error naming it (a column's own NaN was
+        // found when it was fetched).
+        if let Some(e) = p.sources[i]
+            && !matches!(node, Node::Column(_))
+            && let Some(k) = out.nan_at()
+        {
+            return Err(MonitorError::NotANumber {
+                what: e.to_string(),
+                t: k as f64 * period,
+            });
+        }
+        vals.push(Some(out));
+    }
+    if keep == Some(nodes.len() - 1) {
+        let root = vals.pop().flatten().map_or_else(Vec::new, |v| v.into_vec(n));
+        return Ok((root.clone(), Some(root)));
+    }
+    let root = vals.pop().flatten().map_or_else(Vec::new, |v| v.into_vec(n));
+    Ok((root, kept))
 }
 
 /// Values of an expression at every sample.
 pub fn eval_expr(e: &Expr, c: &dyn Columns) -> Result<Vec<f64>, MonitorError> {
-    Ok(values(e, c)?.into_vec(c.samples()))
+    Ok(evaluate(&program(None, Some(e))?, c, None)?.0)
 }
 
 /// ρ(φ, k) for every sample k.
 pub fn robustness(f: &Formula, c: &dyn Columns) -> Result<Vec<f64>, MonitorError> {
-    let n = c.samples();
-    if n == 0 {
-        return Err(MonitorError::Empty);
-    }
-    let p = c.period();
-    let zip = |a: &Formula, b: &Formula, g: fn(f64, f64) -> f64| -> Result<Vec<f64>, MonitorError> {
-        let (x, y) = (robustness(a, c)?, robustness(b, c)?);
-        Ok(x.iter().zip(&y).map(|(p, q)| g(*p, *q)).collect())
+    Ok(evaluate(&program(Some(f), None)?, c, None)?.0)
+}
+
+/// ρ(φ, k) for every sample k, and ρ of its top operator's (first) operand — the body of a
+/// top-level `always` or `eventually` — from one evaluation.
+pub fn robustness_and_body(f: &Formula, c: &dyn Columns) -> Result<(Vec<f64>, Vec<f64>), MonitorError> {
+    let p = program(Some(f), None)?;
+    let body = match p.compiled.nodes().last() {
+        Some(Node::Temporal(_, _, a)) | Some(Node::Step(_, a)) | Some(Node::Not(a)) => Some(*a),
+        _ => None,
     };
-    Ok(match f {
-        Formula::Bool(b) => vec![if *b { f64::INFINITY } else { f64::NEG_INFINITY }; n],
-        Formula::Cmp { lhs, op, rhs } => {
-            let (l, r) = (values(lhs, c)?, values(rhs, c)?);
-            // One loop per operator, so the comparison is not re-decided per sample.
-            match op {
-                CmpOp::Lt | CmpOp::Le => combine(l, r, |x, y| y - x),
-                CmpOp::Gt | CmpOp::Ge => combine(l, r, |x, y| x - y),
-                CmpOp::Eq => combine(l, r, |x, y| cmp_robustness(x, CmpOp::Eq, y)),
-                CmpOp::Ne => combine(l, r, |x, y| cmp_robustness(x, CmpOp::Ne, y)),
-            }
-            .into_vec(n)
-        }
-        Formula::Indicator(e) => map(values(e, c)?, |v| v - 0.5).into_vec(n),
-        Formula::Not(a) => {
-            let mut v = robustness(a, c)?;
-            v.iter_mut().for_each(|x| *x = -*x);
-            v
-        }
-        Formula::And(a, b) => zip(a, b, f64::min)?,
-        Formula::Or(a, b) => zip(a, b, f64::max)?,
-        Formula::Implies(a, b) => zip(a, b, |x, y| (-x).max(y))?,
-        Formula::Iff(a, b) => zip(a, b, iff)?,
-        Formula::Always(iv, a) => {
-            let (lo, hi) = bounds(iv, p)?;
-            sliding(&robustness(a, c)?, lo, hi, Extreme::Min)
-        }
-        Formula::Eventually(iv, a) => {
-            let (lo, hi) = bounds(iv, p)?;
-            sliding(&robustness(a, c)?, lo, hi, Extreme::Max)
-        }
-        Formula::Historically(iv, a) => {
-            let (lo, hi) = bounds(iv, p)?;
-            sliding(
-                &robustness(a, c)?,
-                hi.map_or(-(n as i64), |h| -h),
-                Some(-lo),
-                Extreme::Min,
-            )
-        }
-        Formula::Once(iv, a) => {
-            let (lo, hi) = bounds(iv, p)?;
-            sliding(
-                &robustness(a, c)?,
-                hi.map_or(-(n as i64), |h| -h),
-                Some(-lo),
-                Extreme::Max,
-            )
-        }
-        Formula::Until(iv, a, b) => {
-            let (lo, hi) = bounds(iv, p)?;
-            until(&robustness(a, c)?, &robustness(b, c)?, lo, hi)
-        }
-        Formula::Since(iv, a, b) => {
-            let (lo, hi) = bounds(iv, p)?;
-            // since is until on the reversed trace: reversing maps the witness window
-            // [k−b, k−a] to [k'+a, k'+b] and φ's range (j, k] to [k', j').
-            let mut phi = robustness(a, c)?;
-            let mut psi = robustness(b, c)?;
-            phi.reverse();
-            psi.reverse();
-            let mut out = until(&phi, &psi, lo, hi);
-            out.reverse();
-            out
-        }
-        Formula::Rise(a) => {
-            let x = robustness(a, c)?;
-            (0..n)
-                .map(|k| if k == 0 { x[0] } else { (-x[k - 1]).min(x[k]) })
-                .collect()
-        }
-        Formula::Fall(a) => {
-            let x = robustness(a, c)?;
-            (0..n)
-                .map(|k| if k == 0 { -x[0] } else { x[k - 1].min(-x[k]) })
-                .collect()
-        }
-        Formula::Prev(a) => {
-            let x = robustness(a, c)?;
-            (0..n).map(|k| if k == 0 { f64::INFINITY } else { x[k - 1] }).collect()
-        }
-        Formula::Next(a) => {
-            let x = robustness(a, c)?;
-            (0..n)
-                .map(|k| if k + 1 == n { f64::INFINITY } else { x[k + 1] })
-                .collect()
-        }
-    })
+    let (root, kept) = evaluate(&p, c, body)?;
+    let body = kept.unwrap_or_else(|| root.clone());
+    Ok((root, body))
 }
 
 /// φ U[lo,hi] ψ with φ needed on [k, j).

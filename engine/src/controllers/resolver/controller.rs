@@ -28,7 +28,7 @@ use super::forest::Forest;
 use super::roles::{self, RoleInputs, RoleParams, RoleState, Vote};
 use super::voting::VotingBuffer;
 use crate::controllers::apf::hybrid_apf;
-use crate::controllers::{Command, Controller, Observation};
+use crate::controllers::{Command, Controller, ControllerError, Observation};
 use crate::math::{V3, v3};
 use crate::sensors::SampleHold;
 use dyad_dsl::Instance;
@@ -84,19 +84,22 @@ fn label(v: Vote) -> u32 {
     }
 }
 
-fn count(n: f64, what: &str) -> Result<usize, String> {
+fn count(n: f64, key: &'static str) -> Result<usize, ControllerError> {
     if n.is_finite() && n >= 1.0 && n.fract() == 0.0 && n <= 1e6 {
         Ok(n as usize)
     } else {
-        Err(format!(
-            "the conflict resolver's {what} must be a whole number ≥ 1, not {n}"
-        ))
+        Err(ControllerError::Count { key, value: n })
     }
 }
 
 impl ConflictResolver {
     /// The controller of an instance, with its classifier.
-    pub fn new(inst: &Instance, p: &ResolverParams, forest: Arc<Forest>, layout: &Layout) -> Result<Self, String> {
+    pub fn new(
+        inst: &Instance,
+        p: &ResolverParams,
+        forest: Arc<Forest>,
+        layout: &Layout,
+    ) -> Result<Self, ControllerError> {
         let sensor_hz = inst.robot.sensor_rate.value();
         let window = count(p.vote_window.value(), "vote_window")?;
         let hop = count(p.vote_hop.value(), "vote_hop")?;

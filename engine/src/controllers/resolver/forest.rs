@@ -87,18 +87,45 @@ pub struct Forest {
     trees: Vec<Vec<Node>>,
 }
 
-/// Why a model could not be trained, read or written.
+/// Why a model could not be trained, read or used.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ModelError(pub String);
+pub enum ModelError {
+    /// Training input that cannot be fitted (what is wrong with it).
+    Training(String),
+    /// smartcore failed, or the layout of its trees is not the one this build reads.
+    Smartcore(String),
+    /// Bytes that are not a valid `.rf` model (what is wrong with them).
+    File(String),
+    /// A model file that cannot be used, and which.
+    Unusable {
+        /// The file, as the scenario names it (or the shipped model's path).
+        file: String,
+        /// Why.
+        why: Box<ModelError>,
+    },
+}
 
 impl std::fmt::Display for ModelError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            ModelError::Training(s) | ModelError::Smartcore(s) | ModelError::File(s) => f.write_str(s),
+            ModelError::Unusable { file, why } => write!(f, "the classifier model {file}: {why}"),
+        }
     }
 }
 
-fn err(s: impl Into<String>) -> ModelError {
-    ModelError(s.into())
+impl std::error::Error for ModelError {}
+
+fn smartcore(s: impl Into<String>) -> ModelError {
+    ModelError::Smartcore(s.into())
+}
+
+fn file(s: impl Into<String>) -> ModelError {
+    ModelError::File(s.into())
+}
+
+fn training(s: impl Into<String>) -> ModelError {
+    ModelError::Training(s.into())
 }
 
 /// The smartcore model type one chunk is grown as.
@@ -119,13 +146,13 @@ fn grow_chunk(
     y: &Vec<u32>,
     params: RandomForestClassifierParameters,
 ) -> Result<Smart, ModelError> {
-    RandomForestClassifier::fit(x, y, params).map_err(|e| err(format!("smartcore could not fit the forest: {e}")))
+    RandomForestClassifier::fit(x, y, params).map_err(|e| smartcore(format!("smartcore could not fit the forest: {e}")))
 }
 
 /// Copies smartcore's trees into the flat form through their serde representation.
 fn flatten(model: &Smart, labels: &[u32]) -> Result<Vec<Vec<Node>>, ModelError> {
-    let v = serde_json::to_value(model).map_err(|e| err(format!("cannot read smartcore's trees: {e}")))?;
-    let bad = |what: &str| err(format!("smartcore's tree layout changed ({what}); update forest.rs"));
+    let v = serde_json::to_value(model).map_err(|e| smartcore(format!("cannot read smartcore's trees: {e}")))?;
+    let bad = |what: &str| smartcore(format!("smartcore's tree layout changed ({what}); update forest.rs"));
     let classes: Vec<u32> = v["classes"]
         .as_array()
         .ok_or_else(|| bad("classes"))?
@@ -226,7 +253,7 @@ fn preorder(nodes: &[Grown]) -> Option<Vec<Node>> {
 
 fn matrix(x: &[[f64; N_FEATURES]]) -> Result<DenseMatrix<f64>, ModelError> {
     let flat: Vec<f64> = x.iter().flat_map(|r| r.iter().copied()).collect();
-    DenseMatrix::new(x.len(), N_FEATURES, flat, false).map_err(|e| err(format!("bad training matrix: {e}")))
+    DenseMatrix::new(x.len(), N_FEATURES, flat, false).map_err(|e| training(format!("bad training matrix: {e}")))
 }
 
 impl Forest {
@@ -241,20 +268,20 @@ impl Forest {
         threads: usize,
     ) -> Result<Forest, ModelError> {
         if x.len() != y.len() || x.is_empty() {
-            return Err(err(format!("{} feature rows for {} labels", x.len(), y.len())));
+            return Err(training(format!("{} feature rows for {} labels", x.len(), y.len())));
         }
         if let Some(l) = y.iter().find(|l| !labels.contains(l)) {
-            return Err(err(format!("label {l} is not one of {labels:?}")));
+            return Err(training(format!("label {l} is not one of {labels:?}")));
         }
         if n_trees == 0 || n_trees > u16::MAX as usize * CHUNKS {
-            return Err(err(format!("cannot grow {n_trees} trees")));
+            return Err(training(format!("cannot grow {n_trees} trees")));
         }
         let m = matrix(x)?;
         let yv: Vec<u32> = y.to_vec();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads.max(1))
             .build()
-            .map_err(|e| err(format!("cannot start the training threads: {e}")))?;
+            .map_err(|e| training(format!("cannot start the training threads: {e}")))?;
         let chunks: Vec<usize> = (0..CHUNKS)
             .filter(|&j| chunk_params(n_trees, seed, j).n_trees > 0)
             .collect();
@@ -359,55 +386,55 @@ impl Forest {
     /// Reads a model file's bytes; every defect is an error saying what is wrong.
     pub fn from_bytes(b: &[u8]) -> Result<Forest, ModelError> {
         if b.len() < 16 || &b[..8] != MAGIC {
-            return Err(err("not a dyad classifier model (bad magic bytes)"));
+            return Err(file("not a dyad classifier model (bad magic bytes)"));
         }
         let u32_at = |o: usize| u32::from_le_bytes([b[o], b[o + 1], b[o + 2], b[o + 3]]);
         let version = u32_at(8);
         if version != FORMAT {
-            return Err(err(format!(
+            return Err(file(format!(
                 "model format version {version}; this build reads version {FORMAT} (retrain it with `dyad train conflict-classifier`)"
             )));
         }
         let meta_len = u32_at(12) as usize;
         let body_at = 16 + meta_len + 8;
         if b.len() < body_at {
-            return Err(err("the model file is truncated in its header"));
+            return Err(file("the model file is truncated in its header"));
         }
         let info: ModelInfo =
-            serde_json::from_slice(&b[16..16 + meta_len]).map_err(|e| err(format!("bad model metadata: {e}")))?;
+            serde_json::from_slice(&b[16..16 + meta_len]).map_err(|e| file(format!("bad model metadata: {e}")))?;
         if info.features != FEATURE_SET {
-            return Err(err(format!(
+            return Err(file(format!(
                 "the model was trained on features `{}`, this build computes `{FEATURE_SET}`",
                 info.features
             )));
         }
         if info.labels.is_empty() || info.labels.len() > 8 {
-            return Err(err(format!("bad label list {:?}", info.labels)));
+            return Err(file(format!("bad label list {:?}", info.labels)));
         }
         let mut n8 = [0u8; 8];
         n8.copy_from_slice(&b[16 + meta_len..body_at]);
         let body_len = u64::from_le_bytes(n8) as usize;
         if body_len > 1 << 30 {
-            return Err(err(format!("the model claims {body_len} bytes of trees")));
+            return Err(file(format!("the model claims {body_len} bytes of trees")));
         }
         let body = zstd::bulk::decompress(&b[body_at..], body_len)
-            .map_err(|e| err(format!("the model's trees are damaged: {e}")))?;
+            .map_err(|e| file(format!("the model's trees are damaged: {e}")))?;
         if body.len() != body_len {
-            return Err(err("the model's trees are truncated"));
+            return Err(file("the model's trees are truncated"));
         }
         let mut trees = Vec::with_capacity(info.trees);
         let mut o = 0usize;
         let take = |o: &mut usize, n: usize| -> Result<&[u8], ModelError> {
             let s = body
                 .get(*o..*o + n)
-                .ok_or_else(|| err("the model's trees are truncated"))?;
+                .ok_or_else(|| file("the model's trees are truncated"))?;
             *o += n;
             Ok(s)
         };
         for ti in 0..info.trees {
             let count = u32::from_le_bytes(take(&mut o, 4)?.try_into().unwrap_or([0; 4])) as usize;
             if count == 0 || count > body_len / 16 + 1 {
-                return Err(err(format!("tree {ti} has {count} nodes")));
+                return Err(file(format!("tree {ti} has {count} nodes")));
             }
             let mut nodes = Vec::with_capacity(count);
             for _ in 0..count {
@@ -431,13 +458,13 @@ impl Forest {
                         && (n.no as usize) < count
                 };
                 if !ok {
-                    return Err(err(format!("tree {ti} node {i} is malformed")));
+                    return Err(file(format!("tree {ti} node {i} is malformed")));
                 }
             }
             trees.push(nodes);
         }
         if o != body.len() {
-            return Err(err("the model has bytes after its last tree"));
+            return Err(file("the model has bytes after its last tree"));
         }
         Ok(Forest { info, trees })
     }
@@ -461,7 +488,7 @@ impl Forest {
         let model = grow_chunk(&m, &yv, params)?;
         let predicted = model
             .predict(&matrix(rows)?)
-            .map_err(|e| err(format!("smartcore could not predict: {e}")))?;
+            .map_err(|e| smartcore(format!("smartcore could not predict: {e}")))?;
         let trees = flatten(&model, labels)?;
         let info = ModelInfo {
             features: FEATURE_SET.into(),

@@ -30,9 +30,9 @@
 
 use super::features::{N_FEATURES, at_origin, features};
 use super::forest::{Forest, ModelError};
-use crate::Sim;
 use crate::math::{V3, v3};
 use crate::sensors::SampleHold;
+use crate::{Resources, Sim};
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::Controller as Spec;
 use dyad_dsl::model::{Scenario, values};
@@ -46,6 +46,53 @@ use sha2::{Digest, Sha256};
 pub const LABELS: [u32; 3] = [1, 2, 3];
 /// Label names by value − 1.
 pub const LABEL_NAMES: [&str; 3] = ["WH", "CD", "CP"];
+
+/// Why the training experiment cannot run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TrainError {
+    /// A training scenario's robot is not a fixed-target `apf`.
+    NotApf(String),
+    /// Its APF target is not defined.
+    UndefinedTarget(String),
+    /// A training instance cannot be set up.
+    Setup(crate::SetupError),
+    /// A training run did not complete.
+    Incomplete {
+        /// The scenario.
+        scenario: String,
+        /// How it ended.
+        end: crate::RunEnd,
+    },
+    /// A training run's trace lacks a column the samples need.
+    MissingColumn(String),
+    /// A training run recorded nothing.
+    Empty,
+    /// The worker threads could not start.
+    Threads(String),
+}
+
+impl std::fmt::Display for TrainError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TrainError::NotApf(id) => {
+                write!(
+                    f,
+                    "training scenario `{id}` must give the robot `kind: apf` with a fixed target"
+                )
+            }
+            TrainError::UndefinedTarget(t) => write!(f, "APF target `{t}` is not defined"),
+            TrainError::Setup(e) => write!(f, "{e}"),
+            TrainError::Incomplete { scenario, end } => {
+                write!(f, "training scenario `{scenario}` did not complete: {end:?}")
+            }
+            TrainError::MissingColumn(c) => write!(f, "the trace has no `{c}`"),
+            TrainError::Empty => f.write_str("the run recorded no ticks"),
+            TrainError::Threads(e) => write!(f, "cannot start the simulation threads: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for TrainError {}
 
 /// How to train.
 #[derive(Clone, Debug, Serialize)]
@@ -155,32 +202,29 @@ pub fn label(human_goal: V3, robot_target: V3, start: V3, object: V3, catchment:
 
 /// The labelled samples of one simulated trial of a training instance (robot: `apf` with a
 /// fixed target).
-pub fn samples(inst: &Instance) -> Result<(Vec<[f64; N_FEATURES]>, Vec<u32>), String> {
+pub fn samples(inst: &Instance, resources: &Resources) -> Result<(Vec<[f64; N_FEATURES]>, Vec<u32>), TrainError> {
     let Spec::Apf(apf) = &inst.robot.controller else {
-        return Err(format!(
-            "training scenario `{}` must give the robot `kind: apf` with a fixed target",
-            inst.id
-        ));
+        return Err(TrainError::NotApf(inst.id.clone()));
     };
     let target_name = apf.target.as_ref().map(|t| t.value().to_string()).unwrap_or_default();
     let robot_target = v3(values(
         &inst
             .environment
             .target(&target_name)
-            .ok_or_else(|| format!("APF target `{target_name}` is not defined"))?
+            .ok_or_else(|| TrainError::UndefinedTarget(target_name.clone()))?
             .at,
     ));
     let targets: Vec<V3> = inst.environment.targets.iter().map(|t| v3(values(&t.at))).collect();
-    let sim = Sim::new(inst).map_err(|e| e.message)?;
+    let sim = Sim::new(inst, resources).map_err(TrainError::Setup)?;
     let run = sim.run();
     if !run.end.is_completed() {
-        return Err(format!(
-            "training scenario `{}` did not complete: {:?}",
-            inst.id, run.end
-        ));
+        return Err(TrainError::Incomplete {
+            scenario: inst.id.clone(),
+            end: run.end,
+        });
     }
     let tr = &run.trace;
-    let col = |n: &str| tr.column(n).ok_or_else(|| format!("the trace has no `{n}`"));
+    let col = |n: &str| tr.column(n).ok_or_else(|| TrainError::MissingColumn(n.to_string()));
     let (hx, hy, hz) = (col("human.force.x")?, col("human.force.y")?, col("human.force.z")?);
     let (htx, hty, htz) = (col("human.torque.x")?, col("human.torque.y")?, col("human.torque.z")?);
     let (wx, wy, wz) = (
@@ -233,13 +277,13 @@ fn trial_window(
     targets: &[V3],
     goal: &[f64],
     tolerance: f64,
-) -> Result<(usize, usize), String> {
-    let col = |n: &str| tr.column(n).ok_or_else(|| format!("the trace has no `{n}`"));
+) -> Result<(usize, usize), TrainError> {
+    let col = |n: &str| tr.column(n).ok_or_else(|| TrainError::MissingColumn(n.to_string()));
     let (vx, vy) = (col("object.vel.x")?, col("object.vel.y")?);
     let (px, py, pz) = (col("object.pose.x")?, col("object.pose.y")?, col("object.pose.z")?);
     let n = tr.len();
     if n == 0 {
-        return Err("the run recorded no ticks".into());
+        return Err(TrainError::Empty);
     }
     let speed = |k: usize| vx[k].hypot(vy[k]);
     let vmax = (0..n).map(speed).fold(0.0, f64::max);
@@ -269,8 +313,9 @@ fn trial_window(
 pub fn dataset(
     scenarios: &[Scenario],
     cfg: &TrainConfig,
+    resources: &Resources,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Vec<Trial>, String> {
+) -> Result<Vec<Trial>, TrainError> {
     let mut plan = Vec::new();
     for s in 0..cfg.subjects {
         for sc in scenarios {
@@ -284,8 +329,8 @@ pub fn dataset(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(cfg.threads.max(1))
         .build()
-        .map_err(|e| format!("cannot start the simulation threads: {e}"))?;
-    let runs: Vec<Result<Trial, String>> = pool.install(|| {
+        .map_err(|e| TrainError::Threads(e.to_string()))?;
+    let runs: Vec<Result<Trial, TrainError>> = pool.install(|| {
         use rayon::prelude::*;
         plan.par_iter()
             .map(|(sc, s, r)| {
@@ -293,7 +338,7 @@ pub fn dataset(
                 let run_seed =
                     sc.seed ^ (cfg.seed.wrapping_mul(0x2545_F491_4F6C_DD1D)) ^ ((*s as u64) << 32) ^ (*r as u64);
                 let inst = sc.instantiate_with(run_seed, &vals);
-                let (rows, labels) = samples(&inst)?;
+                let (rows, labels) = samples(&inst, resources)?;
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(n, total);
                 Ok(Trial {
@@ -388,7 +433,7 @@ pub fn fit(trials: &[Trial], cfg: &TrainConfig, scenarios: Vec<String>) -> Resul
     }
     let present: Vec<u32> = LABELS.iter().copied().filter(|l| y.contains(l)).collect();
     if present.len() < 2 {
-        return Err(ModelError(format!(
+        return Err(ModelError::Training(format!(
             "the training data hold only the labels {present:?}; the training scenarios must produce harmony and conflicts"
         )));
     }

@@ -10,15 +10,15 @@
 use super::fusion;
 use super::learner::{Learner, Memory};
 use super::plan;
-use crate::controllers::{Command, Controller, Observation};
+use crate::Resources;
+use crate::controllers::{Command, Controller, ControllerError, Observation};
 use crate::math::V3;
 use crate::planning::sng::{self, Plan};
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::{Controller as Spec, SngParams, ThmmParams};
 use dyad_dsl::model::{Plant, Role, values};
 use dyad_trace::Layout;
-use std::collections::BTreeMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Arc;
 
 /// Which of S0's conditions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,6 +39,8 @@ pub enum Mode {
 pub struct Planner {
     /// The plan.
     pub plan: Arc<Plan>,
+    /// The key that names it (`plan::Planned::key`).
+    pub plan_key: String,
     /// K_v (N·s/m).
     pub gain: f64,
     /// ẋ_d (m/s).
@@ -48,15 +50,19 @@ pub struct Planner {
 }
 
 impl Planner {
-    fn new(inst: &Instance, p: &SngParams) -> Result<Planner, String> {
+    fn new(inst: &Instance, p: &SngParams, resources: &Resources) -> Result<Planner, ControllerError> {
         let goal = inst
             .environment
             .target(p.goal.value())
-            .ok_or_else(|| format!("undefined target `{}`", p.goal.value()))?;
+            .ok_or_else(|| ControllerError::UndefinedTarget {
+                what: "SNG goal",
+                name: p.goal.value().to_string(),
+            })?;
         let g = values(&goal.at);
-        let (plan, _) = plan::plan(inst, [g[0], g[1]], p.alpha.value(), p.confidence.value())?;
+        let planned = plan::plan(inst, [g[0], g[1]], p.alpha.value(), p.confidence.value(), resources)?;
         Ok(Planner {
-            plan,
+            plan: planned.plan,
+            plan_key: planned.key,
             gain: p.gain.value(),
             speed: p.speed.value(),
             max_force: p.max_force.value(),
@@ -136,11 +142,6 @@ pub fn simulated_plan(
     demo
 }
 
-fn path_clearances() -> &'static Mutex<BTreeMap<String, f64>> {
-    static TABLE: OnceLock<Mutex<BTreeMap<String, f64>>> = OnceLock::new();
-    TABLE.get_or_init(|| Mutex::new(BTreeMap::new()))
-}
-
 /// An S0 controller.
 pub struct S0 {
     mode: Mode,
@@ -157,17 +158,24 @@ impl S0 {
     /// The controller of an instance, starting from what earlier trials taught it.
     /// `assisted: false` (a training trial, where it only publishes) skips plan-init's
     /// simulated demonstration and its EM, which nothing would use.
-    pub fn new(inst: &Instance, layout: &Layout, memory: Memory, assisted: bool) -> Result<S0, String> {
+    pub fn new(
+        inst: &Instance,
+        layout: &Layout,
+        memory: Memory,
+        assisted: bool,
+        resources: &Resources,
+    ) -> Result<S0, ControllerError> {
         let (mode, sng, thmm): (Mode, Option<&SngParams>, Option<&ThmmParams>) = match &inst.robot.controller {
             Spec::Sng(p) => (Mode::Sng, Some(p), None),
             Spec::Thmm(p) => (Mode::Thmm, None, Some(p)),
             Spec::PlanInit(p) => (Mode::PlanInit, Some(&p.sng), Some(&p.thmm)),
             Spec::Homotopy(p) => (Mode::Homotopy, Some(&p.sng), Some(&p.thmm)),
             Spec::Mcdm(p) => (Mode::Mcdm, Some(&p.sng), Some(&p.thmm)),
-            other => return Err(format!("`{}` is not an S0 controller", other.kind())),
+            // Only S0's kinds are built here (`controllers::build`); the others follow.
+            _ => (Mode::Sng, None, None),
         };
         let dt = 1.0 / inst.rate.value();
-        let planner = sng.map(|p| Planner::new(inst, p)).transpose()?;
+        let planner = sng.map(|p| Planner::new(inst, p, resources)).transpose()?;
         let mut memory = memory;
         let learner = match thmm {
             None => None,
@@ -179,13 +187,14 @@ impl S0 {
                     && let Some(pl) = &planner
                 {
                     let Plant::Virtual { mass, damping } = &inst.robot.plant else {
-                        return Err("plan-init simulates S0's virtual plant: set `plant: { mode: virtual }`".into());
+                        return Err(ControllerError::NeedsVirtualPlant {
+                            method: "plan-init",
+                            verb: "simulates",
+                        });
                     };
                     let at = values(&inst.object.at);
                     let demo = pl.simulate([at[0], at[1]], mass.value(), damping.value(), dt);
-                    memory
-                        .learn(demo, states)
-                        .map_err(|e| format!("the simulated plan cannot initialise the learner: {e}"))?;
+                    memory.learn(demo, states).map_err(ControllerError::PlanInit)?;
                 }
                 Some(Learner::new(
                     states,
@@ -198,30 +207,25 @@ impl S0 {
             }
         };
         // The plan's own path from the start (u_h = 0) and its clearance, once per plan and
-        // plant (exploration builds this controller thousands of times).
+        // plant (exploration builds this controller thousands of times). It depends on the
+        // plan (its cover's key and goal), the start, the plant and the law's gains.
         let path_clearance = match (&planner, &inst.robot.plant) {
             (Some(pl), Plant::Virtual { mass, damping }) => {
+                let at = values(&inst.object.at);
                 let key = format!(
-                    "{:p} {} {} {} {} {} {}",
-                    Arc::as_ptr(&pl.plan),
+                    "planar path\n{}start {:?}\nplant {} {} {dt}\nlaw {} {} {}",
+                    pl.plan_key,
+                    at,
                     mass.value(),
                     damping.value(),
-                    dt,
                     pl.gain,
                     pl.speed,
                     pl.max_force
                 );
-                let table = path_clearances();
-                let known = table.lock().ok().and_then(|t| t.get(&key).copied());
-                known.unwrap_or_else(|| {
-                    let at = values(&inst.object.at);
+                resources.clearance(&key, || {
                     let demo = pl.simulate([at[0], at[1]], mass.value(), damping.value(), dt);
                     let path: Vec<[f64; 2]> = demo.iter().map(|o| [o[1], o[2]]).collect();
-                    let c = plan::path_clearance(inst, &path);
-                    if let Ok(mut t) = table.lock() {
-                        t.insert(key, c);
-                    }
-                    c
+                    plan::path_clearance(inst, &path)
                 })
             }
             _ => f64::NAN,

@@ -1,6 +1,6 @@
 //! The SNG feedback plan of an instance: the cover of the plane the object moves in, built
-//! once per environment and kept on disk and in memory, and the navigation function toward
-//! the controller's goal (ALGORITHMS.md §1).
+//! once per environment and kept in the run's [`Resources`] (and the store they were given),
+//! and the navigation function toward the controller's goal (ALGORITHMS.md §1).
 //!
 //! Configuration space [DECISION: the issue leaves it open]: the object's reference point
 //! in the horizontal plane at its starting height; the obstacles grow by the object's planar
@@ -19,7 +19,8 @@
 //! (not from the run's seed): every instance of a family in the same environment shares one
 //! map, as S0 builds one map per scene, and the map is the same on every machine.
 
-use crate::planning::cache::{self, Source};
+use crate::Resources;
+use crate::planning::cache::Source;
 use crate::planning::cspace::{PointSpace, PoseSpace};
 use crate::planning::sng::{self, Ball, Plan};
 use crate::world::obstacle_shapes;
@@ -27,9 +28,51 @@ use dyad_dsl::Instance;
 use dyad_dsl::model::{Shape, values};
 use rand::SeedableRng;
 use sha2::{Digest, Sha256};
-use std::collections::BTreeMap;
-use std::path::PathBuf;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Arc;
+
+/// Why there is no plan.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlanError {
+    /// The sampling box is the obstacles' bounding box, and there are no obstacles.
+    NoObstacles,
+    /// The cover could not be built.
+    Cover(sng::SngError),
+    /// The goal is not free for the object (its reference point in the plane).
+    GoalNotFree {
+        /// The goal (x, y), m.
+        goal: [f64; 2],
+        /// The object's planar radius (m).
+        radius: f64,
+    },
+    /// The goal pose does not fit among the obstacles.
+    GoalPoseNotFree {
+        /// The goal position, m.
+        at: [f64; 3],
+    },
+}
+
+impl std::fmt::Display for PlanError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PlanError::NoObstacles => f.write_str(
+                "the SNG planner samples the obstacles' bounding box, and this scenario has no obstacles: add walls around the workspace",
+            ),
+            PlanError::Cover(e) => write!(f, "the SNG cover: {e}"),
+            PlanError::GoalNotFree { goal, radius } => write!(
+                f,
+                "the planner's goal ({:.3}, {:.3}) m is not free for the object (radius {radius:.3} m): move the target away from the obstacles",
+                goal[0], goal[1]
+            ),
+            PlanError::GoalPoseNotFree { at } => write!(
+                f,
+                "the planner's goal pose at ({:.3}, {:.3}, {:.3}) m does not fit among the obstacles: move the target away from them",
+                at[0], at[1], at[2]
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PlanError {}
 
 /// The planar configuration space of an instance's object.
 pub struct Space {
@@ -63,10 +106,10 @@ pub fn planar_radius(shape: &Shape) -> f64 {
 }
 
 /// The obstacles' bounding box in x and y, the planners' sampling box, or why there is none.
-fn obstacles_box(inst: &Instance) -> Result<([f64; 2], [f64; 2]), String> {
+fn obstacles_box(inst: &Instance) -> Result<([f64; 2], [f64; 2]), PlanError> {
     let shapes = obstacle_shapes(inst);
     if shapes.is_empty() {
-        return Err("the SNG planner samples the obstacles' bounding box, and this scenario has no obstacles: add walls around the workspace".into());
+        return Err(PlanError::NoObstacles);
     }
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for o in &shapes {
@@ -78,7 +121,7 @@ fn obstacles_box(inst: &Instance) -> Result<([f64; 2], [f64; 2]), String> {
 }
 
 /// The space of an instance, or why there is none (no obstacles to bound it).
-pub fn space(inst: &Instance) -> Result<Space, String> {
+pub fn space(inst: &Instance) -> Result<Space, PlanError> {
     let (lo, hi) = obstacles_box(inst)?;
     Ok(Space {
         points: PointSpace::new(inst, lo, hi),
@@ -129,22 +172,6 @@ fn obstacles_key(inst: &Instance, k: &mut String) {
     }
 }
 
-/// Where covers are kept: `DYAD_CACHE_DIR`, else `$XDG_CACHE_HOME/dyad`, else
-/// `$HOME/.cache/dyad`; none when neither is set (the cover is then rebuilt per process).
-pub fn cache_dir() -> Option<PathBuf> {
-    let env = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
-    env("DYAD_CACHE_DIR")
-        .or_else(|| env("XDG_CACHE_HOME").map(|p| p.join("dyad")))
-        .or_else(|| env("HOME").map(|p| p.join(".cache").join("dyad")))
-}
-
-type Plans = Mutex<BTreeMap<String, Arc<Plan>>>;
-
-fn plans() -> &'static Plans {
-    static PLANS: OnceLock<Plans> = OnceLock::new();
-    PLANS.get_or_init(|| Mutex::new(BTreeMap::new()))
-}
-
 /// Builds the cover of `space` (no cache).
 pub fn build_cover(space: &Space, key: &str, alpha: f64, pc: f64) -> Result<Vec<Ball>, sng::SngError> {
     let (lo, hi) = space.bounds();
@@ -170,54 +197,65 @@ fn fmt(x: f64) -> String {
     ryu::Buffer::new().format(x).to_string()
 }
 
-/// The plan for `key` toward `goal`: from the in-process table, else from the disk cache's
-/// cover, else built; and where it came from.
+/// A plan, where its cover came from, and the key that names it (its cover's key and its
+/// goal: everything the plan depends on).
+#[derive(Clone, Debug)]
+pub struct Planned {
+    /// The plan.
+    pub plan: Arc<Plan>,
+    /// Where its cover came from.
+    pub source: Source,
+    /// Its key.
+    pub key: String,
+}
+
+/// The plan for `key` toward `goal`, from the run's resources (module docs).
 fn plan_for(
+    resources: &Resources,
     key: &str,
     goal: &[f64],
     dist: &(dyn Fn(&[f64]) -> f64 + Sync),
     build_cover: &dyn Fn() -> Result<Vec<Ball>, sng::SngError>,
-    goal_error: &dyn Fn() -> String,
-) -> Result<(Arc<Plan>, Source), String> {
+    goal_error: &dyn Fn() -> PlanError,
+) -> Result<Planned, PlanError> {
     let mut plan_key = format!("{key}goal");
     for g in goal {
         plan_key.push(' ');
         plan_key.push_str(&fmt(*g));
     }
-    if let Some(p) = plans().lock().map_err(|_| "the plan table is poisoned")?.get(&plan_key) {
-        return Ok((p.clone(), Source::Cache));
-    }
-    let (balls, source) = match cache_dir() {
-        Some(dir) => cache::cover(&dir, key, build_cover),
-        None => build_cover().map(|b| (b, Source::Built)),
-    }
-    .map_err(|e| format!("the SNG cover: {e}"))?;
-    let plan = Plan::new(balls, goal, dist).map_err(|e| match e {
-        sng::SngError::GoalInObstacle => goal_error(),
-        e => e.to_string(),
-    })?;
-    let plan = Arc::new(plan);
-    if let Ok(mut t) = plans().lock() {
-        t.insert(plan_key, plan.clone());
-    }
-    Ok((plan, source))
+    let (plan, source) = resources.plan(
+        &plan_key,
+        key,
+        build_cover,
+        |balls| {
+            Plan::new(balls, goal, dist).map_err(|e| match e {
+                sng::SngError::GoalInObstacle => goal_error(),
+                e => PlanError::Cover(e),
+            })
+        },
+        PlanError::Cover,
+    )?;
+    Ok(Planned {
+        plan,
+        source,
+        key: plan_key,
+    })
 }
 
-/// The plan toward `goal` (x, y), from the in-process table, else from the disk cache's
-/// cover, else built; and where the cover came from.
-pub fn plan(inst: &Instance, goal: [f64; 2], alpha: f64, pc: f64) -> Result<(Arc<Plan>, Source), String> {
+/// The plan toward `goal` (x, y), from the run's resources (else built); and where the
+/// cover came from.
+pub fn plan(inst: &Instance, goal: [f64; 2], alpha: f64, pc: f64, resources: &Resources) -> Result<Planned, PlanError> {
     let space = space(inst)?;
     let key = key(inst, &space, alpha, pc);
     plan_for(
+        resources,
         &key,
         &goal,
         &|q| space.dist(q),
         &|| build_cover(&space, &key, alpha, pc),
-        &|| {
-            format!(
-                "the planner's goal ({:.3}, {:.3}) m is not free for the object (radius {:.3} m): move the target away from the obstacles",
-                goal[0], goal[1], space.radius
-            )
+        &|| PlanError::GoalNotFree {
+            goal,
+            radius: space.radius,
         },
     )
 }
@@ -230,7 +268,7 @@ pub const POSE_PITCH: f64 = 5.0 * std::f64::consts::PI / 180.0;
 pub const POSE_YAW: f64 = 10.0 * std::f64::consts::PI / 180.0;
 
 /// The 6-D pose space of an instance's object (module docs: the sampling box).
-pub fn pose_space(inst: &Instance) -> Result<PoseSpace, String> {
+pub fn pose_space(inst: &Instance) -> Result<PoseSpace, PlanError> {
     let (lo, hi) = obstacles_box(inst)?;
     let at = values(&inst.object.at);
     let rpy = values(&inst.object.rotation);
@@ -303,18 +341,17 @@ pub fn pose_plan(
     alpha: f64,
     pc: f64,
     r_min: f64,
-) -> Result<(Arc<Plan>, Source), String> {
+    resources: &Resources,
+) -> Result<Planned, PlanError> {
     let key = pose_key(inst, space, alpha, pc, r_min);
     plan_for(
+        resources,
         &key,
         &goal,
         &|q| space.dist(q),
         &|| build_pose_cover(space, &key, alpha, pc, r_min),
-        &|| {
-            format!(
-                "the planner's goal pose at ({:.3}, {:.3}, {:.3}) m does not fit among the obstacles: move the target away from them",
-                goal[0], goal[1], goal[2]
-            )
+        &|| PlanError::GoalPoseNotFree {
+            at: [goal[0], goal[1], goal[2]],
         },
     )
 }

@@ -15,7 +15,8 @@
 //! translational; the bound covers the rotation too].
 
 use super::plan;
-use crate::controllers::{Command, Controller, Observation};
+use crate::Resources;
+use crate::controllers::{Command, Controller, ControllerError, Observation};
 use crate::math::{V3, rates_for, rpy_axes, rpy_from_quat, torque_for};
 use crate::planning::cspace::PoseSpace;
 use crate::planning::sng::{self, Plan};
@@ -24,8 +25,7 @@ use dyad_dsl::Instance;
 use dyad_dsl::controllers::SngParams;
 use dyad_dsl::model::{Plant, Role, values};
 use dyad_trace::Layout;
-use std::collections::BTreeMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Arc;
 
 /// The 6-D planner.
 pub struct PosePlanner {
@@ -44,47 +44,54 @@ pub struct PosePlanner {
 /// Longest simulated plan (s).
 const PLAN_HORIZON: f64 = 120.0;
 
-fn path_clearances() -> &'static Mutex<BTreeMap<String, f64>> {
-    static TABLE: OnceLock<Mutex<BTreeMap<String, f64>>> = OnceLock::new();
-    TABLE.get_or_init(|| Mutex::new(BTreeMap::new()))
-}
-
 impl PosePlanner {
     /// The planner of an instance whose `sng` controller plans the pose.
-    pub fn new(inst: &Instance, p: &SngParams, layout: &Layout) -> Result<PosePlanner, String> {
+    pub fn new(
+        inst: &Instance,
+        p: &SngParams,
+        layout: &Layout,
+        resources: &Resources,
+    ) -> Result<PosePlanner, ControllerError> {
         let Plant::Virtual { mass, damping } = &inst.robot.plant else {
-            return Err(
-                "a 6-D pose plan (`space: pose`) moves S0's virtual plant: set `plant: { mode: virtual }`".into(),
-            );
+            return Err(ControllerError::NeedsVirtualPlant {
+                method: "a 6-D pose plan (`space: pose`)",
+                verb: "moves",
+            });
         };
         let goal = inst
             .environment
             .target(p.goal.value())
-            .ok_or_else(|| format!("undefined target `{}`", p.goal.value()))?;
+            .ok_or_else(|| ControllerError::UndefinedTarget {
+                what: "SNG goal",
+                name: p.goal.value().to_string(),
+            })?;
         let g = values(&goal.at);
         let space = plan::pose_space(inst)?;
         let r = space.radius;
         // The goal pose: the target's position, the object's starting orientation.
         let rpy = values(&inst.object.rotation);
         let goal_q = [g[0], g[1], g[2], r * rpy[0], r * rpy[1], r * rpy[2]];
-        let (plan, _) = plan::pose_plan(
+        let planned = plan::pose_plan(
             inst,
             &space,
             goal_q,
             p.alpha.value(),
             p.confidence.value(),
             p.min_radius.value(),
+            resources,
         )?;
+        let plan = planned.plan;
         let dt = 1.0 / inst.rate.value();
         let (gain, speed, max_force) = (p.gain.value(), p.speed.value(), p.max_force.value());
+        // The plan's own path's clearance depends on the plan, the start, the plant and the law.
         let key = format!(
-            "{:p} {} {} {dt} {gain} {speed} {max_force}",
-            Arc::as_ptr(&plan),
+            "pose path\n{}start {:?} {rpy:?}\nplant {} {} {dt}\nlaw {gain} {speed} {max_force}",
+            planned.key,
+            values(&inst.object.at),
             mass.value(),
             damping.value()
         );
-        let known = path_clearances().lock().ok().and_then(|t| t.get(&key).copied());
-        let path_clearance = known.unwrap_or_else(|| {
+        let path_clearance = resources.clearance(&key, || {
             let mut plant = PoseAdmittance::new(
                 mass.value(),
                 damping.value(),
@@ -94,11 +101,7 @@ impl PosePlanner {
                 rpy,
             );
             let path = simulate(&plan, &mut plant, gain, speed, max_force, PLAN_HORIZON);
-            let c = swept_clearance(&space, &path);
-            if let Ok(mut t) = path_clearances().lock() {
-                t.insert(key, c);
-            }
-            c
+            swept_clearance(&space, &path)
         });
         let col = |n: &str| layout.get(n).unwrap_or(usize::MAX);
         Ok(PosePlanner {

@@ -1,267 +1,22 @@
-//! Temporal formulas: the typed AST, its lowering from the grammar, and its unit checks.
-//!
-//! Properties, assumptions and `when:` conditions are Signal Temporal Logic formulas over the
-//! signals of [`crate::signals`]. Lowering resolves every name against a [`Vocabulary`]
-//! (signals, targets, bodies), checks dimensions (a force is never compared with a length;
-//! bare numbers take the unit of the other side) and turns enum comparisons such as
-//! `robot.role == follower` into 0/1 indicators thresholded at 0.5 (DESIGN.md "Properties").
-//!
-//! Quantities that need geometry (`dist(object, B)`, `clearance(object)`) become *derived
-//! columns* named by their canonical text; the engine publishes them because it knows the
-//! instance's geometry. The monitor only ever reads columns.
-//!
-//! ```
-//! use dyad_dsl::formula::{parse_formula, Formula, ScenarioVocabulary};
-//! let vocab = ScenarioVocabulary::for_controller("passive", &["B"], &[]);
-//! let f = parse_formula("always norm(robot.wrench.force) <= 40 N", &vocab).unwrap();
-//! assert!(matches!(f, Formula::Always(None, _)));
-//! assert_eq!(f.to_string(), "always (norm(robot.wrench.force) <= 40)");
-//! ```
+//! From the grammar's parse tree to the typed AST: names resolved against a vocabulary,
+//! dimensions checked, enum comparisons turned into indicators, size and depth bounded.
 
+use super::ast::{CmpOp, Expr, Formula, Interval};
+use super::vocabulary::{NameInfo, Vocabulary};
 use crate::diag::{ErrorKind, did_you_mean};
 use crate::parse::{Grammar, MAX_NESTING, Rule, TextError, pest_error, quantity};
-use crate::signals::{self, BODIES, COMPONENTS, SignalKind};
+use crate::signals::{BODIES, Body, COMPONENTS, Derived, Point};
 use crate::units::Dim;
 use pest::Parser;
 use pest::iterators::Pair;
-use std::collections::BTreeSet;
-use std::fmt;
 
-/// A time window `[lo, hi]` in seconds, relative to the evaluation instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Interval {
-    /// Lower bound (s), ≥ 0.
-    pub lo: f64,
-    /// Upper bound (s), ≥ lo.
-    pub hi: f64,
-}
+/// Most nodes a formula may have (operators, operands, constants and signals). Real
+/// properties have tens; the bound keeps every walk over a formula short.
+pub const MAX_NODES: usize = 2000;
+/// Deepest a formula may nest (a flat chain `a and b and …` nests one level per term).
+pub const MAX_DEPTH: usize = 200;
 
-/// Comparison operators. Strict and non-strict comparisons have the same robustness.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CmpOp {
-    /// `<`
-    Lt,
-    /// `<=`
-    Le,
-    /// `>`
-    Gt,
-    /// `>=`
-    Ge,
-    /// `==`: robustness −|a − b|, never positive.
-    Eq,
-    /// `!=`: robustness |a − b|.
-    Ne,
-}
-
-/// A numeric expression over trace columns.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Expr {
-    /// A constant in SI.
-    Const(f64),
-    /// A scalar column (`t`, `object.pose.x`, `clearance(object)`, `robot.role`).
-    Column(String),
-    /// 1 where the enum column equals the label with this index, else 0.
-    EnumIs {
-        /// The enum column.
-        column: String,
-        /// Label index.
-        index: u32,
-        /// The label.
-        label: String,
-    },
-    /// −e.
-    Neg(Box<Expr>),
-    /// a + b.
-    Add(Box<Expr>, Box<Expr>),
-    /// a − b.
-    Sub(Box<Expr>, Box<Expr>),
-    /// a · b.
-    Mul(Box<Expr>, Box<Expr>),
-    /// a / b.
-    Div(Box<Expr>, Box<Expr>),
-    /// |e|.
-    Abs(Box<Expr>),
-    /// Euclidean norm of a vector signal (columns `v.x`, `v.y`, `v.z`).
-    Norm(String),
-    /// Smallest argument.
-    Min(Vec<Expr>),
-    /// Largest argument.
-    Max(Vec<Expr>),
-}
-
-/// A signal temporal logic formula.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Formula {
-    /// `true` (+∞) or `false` (−∞).
-    Bool(bool),
-    /// `lhs op rhs`.
-    Cmp {
-        /// Left side.
-        lhs: Expr,
-        /// Operator.
-        op: CmpOp,
-        /// Right side.
-        rhs: Expr,
-    },
-    /// A 0/1 signal thresholded at 0.5 (robustness value − 0.5).
-    Indicator(Expr),
-    /// `not f`.
-    Not(Box<Formula>),
-    /// `a and b`.
-    And(Box<Formula>, Box<Formula>),
-    /// `a or b`.
-    Or(Box<Formula>, Box<Formula>),
-    /// `a -> b`.
-    Implies(Box<Formula>, Box<Formula>),
-    /// `a iff b`.
-    Iff(Box<Formula>, Box<Formula>),
-    /// `always[a, b] f` (unbounded when `None`).
-    Always(Option<Interval>, Box<Formula>),
-    /// `eventually[a, b] f`.
-    Eventually(Option<Interval>, Box<Formula>),
-    /// `once[a, b] f` (past).
-    Once(Option<Interval>, Box<Formula>),
-    /// `historically[a, b] f` (past).
-    Historically(Option<Interval>, Box<Formula>),
-    /// `a until[a, b] b`.
-    Until(Option<Interval>, Box<Formula>, Box<Formula>),
-    /// `a since[a, b] b` (past).
-    Since(Option<Interval>, Box<Formula>, Box<Formula>),
-    /// `rise f`: f became true on this tick.
-    Rise(Box<Formula>),
-    /// `fall f`: f became false on this tick.
-    Fall(Box<Formula>),
-    /// `prev f` (weak at the first tick).
-    Prev(Box<Formula>),
-    /// `next f` (weak at the last tick).
-    Next(Box<Formula>),
-}
-
-/// What a signal name means to the formula checker.
-#[derive(Clone, Debug, PartialEq)]
-pub enum NameInfo {
-    /// A scalar column with its dimension (`None`: unknown, e.g. a CSV column).
-    Scalar(Option<Dim>),
-    /// A 3-vector signal.
-    Vector(Dim),
-    /// An enum signal with its labels.
-    Enum(Vec<String>),
-    /// A 0/1 signal (event or flag).
-    Indicator,
-}
-
-/// The names a formula may use.
-pub trait Vocabulary {
-    /// What `name` is, if it is a signal.
-    fn signal(&self, name: &str) -> Option<NameInfo>;
-    /// Every signal name (for "did you mean").
-    fn signal_names(&self) -> Vec<String>;
-    /// Whether `name` is a point that `dist`/`clearance` accept (body or target).
-    fn is_point(&self, name: &str) -> bool;
-    /// Whether `name` is a body `clearance` accepts.
-    fn is_body(&self, name: &str) -> bool;
-    /// Every point name.
-    fn point_names(&self) -> Vec<String>;
-}
-
-/// The vocabulary of a scenario: the signal list filtered by controller, plus its targets.
-#[derive(Clone, Debug)]
-pub struct ScenarioVocabulary {
-    controller: String,
-    targets: Vec<String>,
-    obstacles: Vec<String>,
-    joints: Vec<crate::model::JointMotion>,
-    /// Whether the robot has a body (`BODY_SIGNALS`).
-    body: bool,
-}
-
-impl ScenarioVocabulary {
-    /// Vocabulary for a scenario whose robot runs `controller`, with these targets and
-    /// obstacles.
-    pub fn for_controller(controller: &str, targets: &[&str], obstacles: &[&str]) -> ScenarioVocabulary {
-        ScenarioVocabulary {
-            controller: controller.to_string(),
-            targets: targets.iter().map(|s| s.to_string()).collect(),
-            obstacles: obstacles.iter().map(|s| s.to_string()).collect(),
-            joints: Vec::new(),
-            body: false,
-        }
-    }
-
-    /// The same vocabulary for a robot whose movable joints move as `joints` says (its
-    /// per-joint signals `robot.joints.q.j1` …, in rad or m).
-    pub fn with_joints(mut self, joints: &[crate::model::JointMotion]) -> ScenarioVocabulary {
-        self.joints = joints.to_vec();
-        self.body |= !joints.is_empty();
-        self
-    }
-
-    /// The vocabulary of a robot that has a body even without joints (a mobile base).
-    pub fn with_body(mut self, body: bool) -> ScenarioVocabulary {
-        self.body |= body;
-        self
-    }
-}
-
-impl Vocabulary for ScenarioVocabulary {
-    fn signal(&self, name: &str) -> Option<NameInfo> {
-        if let Some(d) = signals::joint_signal(name, &self.joints) {
-            return Some(NameInfo::Scalar(Some(d)));
-        }
-        if let Some((_, d, _)) = signals::BODY_SIGNALS.iter().find(|(n, _, _)| *n == name)
-            && self.body
-        {
-            return Some(NameInfo::Scalar(Some(*d)));
-        }
-        let spec = signals::signal(name).filter(|s| s.available_for(&self.controller))?;
-        Some(match spec.kind {
-            SignalKind::Scalar => NameInfo::Scalar(Some(spec.dim)),
-            SignalKind::Vector => NameInfo::Vector(spec.dim),
-            SignalKind::Enum(labels) => NameInfo::Enum(labels.iter().map(|s| s.to_string()).collect()),
-            SignalKind::TargetEnum => NameInfo::Enum(target_labels(&self.targets)),
-            SignalKind::Event | SignalKind::Flag => NameInfo::Indicator,
-        })
-    }
-    fn signal_names(&self) -> Vec<String> {
-        signals::SIGNALS
-            .iter()
-            .filter(|s| s.available_for(&self.controller))
-            .map(|s| s.name.to_string())
-            .chain(
-                signals::JOINT_SIGNALS
-                    .iter()
-                    .flat_map(|(b, _, _, _)| (1..=self.joints.len()).map(move |i| signals::joint_column(b, i))),
-            )
-            .chain(
-                signals::BODY_SIGNALS
-                    .iter()
-                    .filter(|_| self.body)
-                    .map(|(n, _, _)| n.to_string()),
-            )
-            .collect()
-    }
-    fn is_point(&self, name: &str) -> bool {
-        BODIES.iter().any(|(b, _)| *b == name) || self.targets.iter().any(|t| t == name)
-    }
-    fn is_body(&self, name: &str) -> bool {
-        name == "object"
-    }
-    fn point_names(&self) -> Vec<String> {
-        let mut v: Vec<String> = BODIES.iter().map(|(b, _)| b.to_string()).collect();
-        v.extend(self.targets.iter().cloned());
-        v.extend(self.obstacles.iter().cloned());
-        v
-    }
-}
-
-/// Labels of `human.goal`: `none`, then the targets in name order.
-pub fn target_labels(targets: &[String]) -> Vec<String> {
-    let mut v = vec!["none".to_string()];
-    v.extend(targets.iter().cloned());
-    v
-}
-
-/// Parses and checks a formula.
+/// Parses and checks a formula, within [`MAX_NODES`] and [`MAX_DEPTH`].
 pub fn parse_formula(text: &str, vocab: &dyn Vocabulary) -> Result<Formula, TextError> {
     let mut pairs = Grammar::parse(Rule::formula_text, text).map_err(|e| pest_error(e, "formula"))?;
     let top = pairs.next().and_then(|p| p.into_inner().next());
@@ -269,9 +24,23 @@ pub fn parse_formula(text: &str, vocab: &dyn Vocabulary) -> Result<Formula, Text
         return Err(TextError::new(0..text.len().max(1), ErrorKind::Syntax, "empty formula")
             .expected("a formula such as `always norm(robot.wrench.force) <= 40 N`"));
     };
-    let mut cx = Lower { vocab, depth: 0 };
+    let mut cx = Lower {
+        vocab,
+        depth: 0,
+        nodes: 0,
+    };
     let lowered = cx.lower(f)?;
-    cx.to_formula(lowered, 0..text.len())
+    let formula = cx.to_formula(lowered, 0..text.len())?;
+    let depth = formula.depth();
+    if depth > MAX_DEPTH {
+        return Err(TextError::new(
+            0..text.len().max(1),
+            ErrorKind::Limit,
+            format!("the formula nests {depth} levels deep, more than the limit of {MAX_DEPTH}"),
+        )
+        .help("split it into several properties"));
+    }
+    Ok(formula)
 }
 
 #[derive(Clone, Debug)]
@@ -306,6 +75,8 @@ enum Lowered {
 struct Lower<'a> {
     vocab: &'a dyn Vocabulary,
     depth: usize,
+    /// Parse-tree nodes lowered so far: the AST has no more nodes than this.
+    nodes: usize,
 }
 
 fn range(p: &Pair<Rule>) -> std::ops::Range<usize> {
@@ -322,6 +93,15 @@ fn dim_text(d: DimInfo) -> String {
 impl Lower<'_> {
     fn lower(&mut self, p: Pair<Rule>) -> Result<Lowered, TextError> {
         self.depth += 1;
+        self.nodes += 1;
+        if self.nodes > MAX_NODES {
+            return Err(TextError::new(
+                range(&p),
+                ErrorKind::Limit,
+                format!("the formula has more than {MAX_NODES} terms"),
+            )
+            .help("split it into several properties"));
+        }
         if self.depth > MAX_NESTING * 16 {
             return Err(
                 TextError::new(range(&p), ErrorKind::Limit, "the formula is nested too deeply").help(format!(
@@ -653,29 +433,28 @@ impl Lower<'_> {
             }
             "dist" => {
                 arity(2)?;
-                let mut names = Vec::new();
+                let mut points = Vec::new();
                 for (a, ar) in &args {
-                    match &a.kind {
-                        Kind::Point(n) => names.push(n.clone()),
+                    let name = match &a.kind {
+                        Kind::Point(n) => n,
                         // A body whose position is itself a signal (human.hand).
-                        Kind::Vector(v) if BODIES.iter().any(|(b, _)| b == v) => names.push(v.clone()),
-                        _ => {
-                            return Err(self.not_point(a, ar.clone()));
-                        }
-                    }
+                        Kind::Vector(v) if BODIES.iter().any(|(b, _)| b == v) => v,
+                        _ => return Err(self.not_point(a, ar.clone())),
+                    };
+                    points.push(Body::named(name).map_or_else(|| Point::Target(name.clone()), Point::Body));
                 }
-                out(
-                    Expr::Column(format!("dist({},{})", names[0], names[1])),
-                    DimInfo::Known(Dim::LENGTH),
-                )
+                let b = points.pop().ok_or_else(|| internal(&rg))?;
+                let a = points.pop().ok_or_else(|| internal(&rg))?;
+                out(Expr::Derived(Derived::Dist(a, b)), DimInfo::Known(Dim::LENGTH))
             }
             "clearance" => {
                 arity(1)?;
                 let (a, ar) = &args[0];
                 match &a.kind {
-                    Kind::Point(n) if self.vocab.is_body(n) => {
-                        out(Expr::Column(format!("clearance({n})")), DimInfo::Known(Dim::LENGTH))
-                    }
+                    Kind::Point(n) if self.vocab.is_body(n) => match Body::named(n) {
+                        Some(b) => out(Expr::Derived(Derived::Clearance(b)), DimInfo::Known(Dim::LENGTH)),
+                        None => Err(internal(ar)),
+                    },
                     _ => Err(
                         TextError::new(ar.clone(), ErrorKind::UndefinedName, "`clearance` takes a body")
                             .expected("`object`"),
@@ -891,213 +670,4 @@ fn mul_dim(a: DimInfo, b: DimInfo, div: bool) -> DimInfo {
 
 fn internal(rg: &std::ops::Range<usize>) -> TextError {
     TextError::new(rg.clone(), ErrorKind::Internal, "unexpected parse tree")
-}
-
-impl Formula {
-    /// Whether the formula uses a temporal or step operator (a `when:` condition must not).
-    pub fn is_temporal(&self) -> bool {
-        use Formula::*;
-        match self {
-            Bool(_) | Cmp { .. } | Indicator(_) => false,
-            Not(a) => a.is_temporal(),
-            And(a, b) | Or(a, b) | Implies(a, b) | Iff(a, b) => a.is_temporal() || b.is_temporal(),
-            _ => true,
-        }
-    }
-
-    /// Every column the formula reads (vectors as their three components).
-    pub fn columns(&self) -> BTreeSet<String> {
-        let mut out = BTreeSet::new();
-        self.visit_exprs(&mut |e| e.columns_into(&mut out));
-        out
-    }
-
-    /// Calls `f` on every expression at the leaves.
-    pub fn visit_exprs(&self, f: &mut dyn FnMut(&Expr)) {
-        use Formula::*;
-        match self {
-            Bool(_) => {}
-            Cmp { lhs, rhs, .. } => {
-                f(lhs);
-                f(rhs)
-            }
-            Indicator(e) => f(e),
-            Not(a)
-            | Always(_, a)
-            | Eventually(_, a)
-            | Once(_, a)
-            | Historically(_, a)
-            | Rise(a)
-            | Fall(a)
-            | Prev(a)
-            | Next(a) => a.visit_exprs(f),
-            And(a, b) | Or(a, b) | Implies(a, b) | Iff(a, b) | Until(_, a, b) | Since(_, a, b) => {
-                a.visit_exprs(f);
-                b.visit_exprs(f)
-            }
-        }
-    }
-
-    /// Robustness of a non-temporal formula at one instant, reading columns through `get`.
-    /// Temporal operators are not defined at an instant and give NaN (callers check
-    /// [`Formula::is_temporal`] first).
-    pub fn robustness_now(&self, get: &dyn Fn(&str) -> f64) -> f64 {
-        use Formula::*;
-        match self {
-            Bool(b) => {
-                if *b {
-                    f64::INFINITY
-                } else {
-                    f64::NEG_INFINITY
-                }
-            }
-            Cmp { lhs, op, rhs } => cmp_robustness(lhs.eval(get), *op, rhs.eval(get)),
-            Indicator(e) => e.eval(get) - 0.5,
-            Not(a) => -a.robustness_now(get),
-            And(a, b) => a.robustness_now(get).min(b.robustness_now(get)),
-            Or(a, b) => a.robustness_now(get).max(b.robustness_now(get)),
-            Implies(a, b) => (-a.robustness_now(get)).max(b.robustness_now(get)),
-            Iff(a, b) => iff(a.robustness_now(get), b.robustness_now(get)),
-            _ => f64::NAN,
-        }
-    }
-}
-
-/// Robustness of `a iff b`: −|a − b| (RTAMT), and −0 when both are the same infinity
-/// (where the difference would be NaN).
-pub fn iff(a: f64, b: f64) -> f64 {
-    if a == b { -0.0 } else { -(a - b).abs() }
-}
-
-/// Robustness of `a op b` (DESIGN.md / notes/stl.md §2).
-pub fn cmp_robustness(a: f64, op: CmpOp, b: f64) -> f64 {
-    match op {
-        CmpOp::Lt | CmpOp::Le => b - a,
-        CmpOp::Gt | CmpOp::Ge => a - b,
-        CmpOp::Eq => -(a - b).abs(),
-        CmpOp::Ne => (a - b).abs(),
-    }
-}
-
-impl Expr {
-    fn columns_into(&self, out: &mut BTreeSet<String>) {
-        match self {
-            Expr::Const(_) => {}
-            Expr::Column(c) | Expr::EnumIs { column: c, .. } => {
-                out.insert(c.clone());
-            }
-            Expr::Norm(v) => {
-                for c in COMPONENTS {
-                    out.insert(format!("{v}.{c}"));
-                }
-            }
-            Expr::Neg(a) | Expr::Abs(a) => a.columns_into(out),
-            Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
-                a.columns_into(out);
-                b.columns_into(out)
-            }
-            Expr::Min(v) | Expr::Max(v) => v.iter().for_each(|e| e.columns_into(out)),
-        }
-    }
-
-    /// Value at one instant, reading columns through `get`.
-    pub fn eval(&self, get: &dyn Fn(&str) -> f64) -> f64 {
-        match self {
-            Expr::Const(c) => *c,
-            Expr::Column(c) => get(c),
-            Expr::EnumIs { column, index, .. } => {
-                if get(column) == *index as f64 {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-            Expr::Neg(a) => -a.eval(get),
-            Expr::Add(a, b) => a.eval(get) + b.eval(get),
-            Expr::Sub(a, b) => a.eval(get) - b.eval(get),
-            Expr::Mul(a, b) => a.eval(get) * b.eval(get),
-            Expr::Div(a, b) => a.eval(get) / b.eval(get),
-            Expr::Abs(a) => a.eval(get).abs(),
-            Expr::Norm(v) => {
-                let x = get(&format!("{v}.x"));
-                let y = get(&format!("{v}.y"));
-                let z = get(&format!("{v}.z"));
-                (x * x + y * y + z * z).sqrt()
-            }
-            Expr::Min(v) => v.iter().map(|e| e.eval(get)).fold(f64::INFINITY, f64::min),
-            Expr::Max(v) => v.iter().map(|e| e.eval(get)).fold(f64::NEG_INFINITY, f64::max),
-        }
-    }
-}
-
-impl fmt::Display for Expr {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Expr::Const(c) => write!(f, "{c}"),
-            Expr::Column(c) => {
-                // Derived columns print as the call they came from.
-                if let Some(args) = c.strip_prefix("dist(") {
-                    write!(f, "dist({}", args.replace(',', ", "))
-                } else {
-                    f.write_str(c)
-                }
-            }
-            Expr::EnumIs { column, label, .. } => write!(f, "{column} == {label}"),
-            Expr::Neg(a) => write!(f, "-({a})"),
-            Expr::Add(a, b) => write!(f, "({a} + {b})"),
-            Expr::Sub(a, b) => write!(f, "({a} - {b})"),
-            Expr::Mul(a, b) => write!(f, "({a} * {b})"),
-            Expr::Div(a, b) => write!(f, "({a} / {b})"),
-            Expr::Abs(a) => write!(f, "abs({a})"),
-            Expr::Norm(v) => write!(f, "norm({v})"),
-            Expr::Min(v) | Expr::Max(v) => {
-                let name = if matches!(self, Expr::Min(_)) { "min" } else { "max" };
-                let parts: Vec<String> = v.iter().map(|e| e.to_string()).collect();
-                write!(f, "{name}({})", parts.join(", "))
-            }
-        }
-    }
-}
-
-fn iv(i: &Option<Interval>) -> String {
-    match i {
-        Some(i) => format!("[{} s, {} s]", i.lo, i.hi),
-        None => String::new(),
-    }
-}
-
-impl fmt::Display for Formula {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        use Formula::*;
-        match self {
-            Bool(b) => write!(f, "{b}"),
-            Cmp { lhs, op, rhs } => {
-                let o = match op {
-                    CmpOp::Lt => "<",
-                    CmpOp::Le => "<=",
-                    CmpOp::Gt => ">",
-                    CmpOp::Ge => ">=",
-                    CmpOp::Eq => "==",
-                    CmpOp::Ne => "!=",
-                };
-                write!(f, "{lhs} {o} {rhs}")
-            }
-            Indicator(e) => write!(f, "{e}"),
-            Not(a) => write!(f, "not ({a})"),
-            And(a, b) => write!(f, "({a}) and ({b})"),
-            Or(a, b) => write!(f, "({a}) or ({b})"),
-            Implies(a, b) => write!(f, "({a}) -> ({b})"),
-            Iff(a, b) => write!(f, "({a}) iff ({b})"),
-            Always(i, a) => write!(f, "always{} ({a})", iv(i)),
-            Eventually(i, a) => write!(f, "eventually{} ({a})", iv(i)),
-            Once(i, a) => write!(f, "once{} ({a})", iv(i)),
-            Historically(i, a) => write!(f, "historically{} ({a})", iv(i)),
-            Until(i, a, b) => write!(f, "({a}) until{} ({b})", iv(i)),
-            Since(i, a, b) => write!(f, "({a}) since{} ({b})", iv(i)),
-            Rise(a) => write!(f, "rise ({a})"),
-            Fall(a) => write!(f, "fall ({a})"),
-            Prev(a) => write!(f, "prev ({a})"),
-            Next(a) => write!(f, "next ({a})"),
-        }
-    }
 }

@@ -1,0 +1,100 @@
+//! What a run needs besides its instance, handed in explicitly: the SNG plans (and the
+//! store their covers are kept in between processes), the clearance of each plan's own path,
+//! and the conflict resolver's classifiers.
+//!
+//! Everything a [`Resources`] holds is a pure function of its key — a cover of its key text,
+//! a plan of its cover and goal, a classifier of its file's bytes — so handing the same
+//! value to many runs (the explorer's hundreds, on every thread) cannot change any of them:
+//! it only saves rebuilding. A run is a pure function of its instance and the build; the
+//! resources are where that function keeps its work. There is no process-wide state in the
+//! engine: two runs given two `Resources` share nothing, and the engine reads no file — the
+//! covers' [`CoverStore`] is the caller's.
+
+use crate::controllers::resolver::forest::{Forest, ModelError};
+use crate::planning::cache::{self, CoverStore, Source};
+use crate::planning::sng::{Ball, Plan, SngError};
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// The work runs share (module docs).
+#[derive(Default)]
+pub struct Resources {
+    store: Option<Box<dyn CoverStore>>,
+    plans: Mutex<BTreeMap<String, Arc<Plan>>>,
+    clearances: Mutex<BTreeMap<String, f64>>,
+    forests: Mutex<BTreeMap<String, Arc<Forest>>>,
+}
+
+impl std::fmt::Debug for Resources {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Resources")
+            .field("store", &self.store.is_some())
+            .field("plans", &lock(&self.plans).len())
+            .field("clearances", &lock(&self.clearances).len())
+            .field("forests", &lock(&self.forests).len())
+            .finish()
+    }
+}
+
+/// A table's lock. A thread that panicked while holding it left it consistent (every insert
+/// is one call), so a poisoned table is used as it is.
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+impl Resources {
+    /// Resources that keep their work in memory only.
+    pub fn new() -> Resources {
+        Resources::default()
+    }
+
+    /// Resources whose covers are also kept in `store`, for other processes.
+    pub fn with_store(store: Box<dyn CoverStore>) -> Resources {
+        Resources {
+            store: Some(store),
+            ..Resources::default()
+        }
+    }
+
+    /// The plan known as `plan_key`, else built by `build` from the cover of `cover_key`
+    /// (from the store, else `build_cover`); and where the cover came from.
+    pub(crate) fn plan<E>(
+        &self,
+        plan_key: &str,
+        cover_key: &str,
+        build_cover: impl FnOnce() -> Result<Vec<Ball>, SngError>,
+        build: impl FnOnce(Vec<Ball>) -> Result<Plan, E>,
+        cover_error: impl FnOnce(SngError) -> E,
+    ) -> Result<(Arc<Plan>, Source), E> {
+        if let Some(p) = lock(&self.plans).get(plan_key) {
+            return Ok((p.clone(), Source::Cache));
+        }
+        // Built outside the lock: two threads may build the same plan, and get the same one.
+        let (balls, source) = cache::cover(self.store.as_deref(), cover_key, build_cover).map_err(cover_error)?;
+        let plan = Arc::new(build(balls)?);
+        lock(&self.plans).insert(plan_key.to_string(), plan.clone());
+        Ok((plan, source))
+    }
+
+    /// The number known as `key`, else `compute`d and kept (a plan's own path clearance).
+    pub(crate) fn clearance(&self, key: &str, compute: impl FnOnce() -> f64) -> f64 {
+        if let Some(c) = lock(&self.clearances).get(key) {
+            return *c;
+        }
+        let c = compute();
+        lock(&self.clearances).insert(key.to_string(), c);
+        c
+    }
+
+    /// The classifier a model file's `bytes` hold, read and checked once.
+    pub(crate) fn forest(&self, bytes: &[u8]) -> Result<Arc<Forest>, ModelError> {
+        let sha: String = Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect();
+        if let Some(f) = lock(&self.forests).get(&sha) {
+            return Ok(f.clone());
+        }
+        let f = Arc::new(Forest::from_bytes(bytes)?);
+        lock(&self.forests).insert(sha, f.clone());
+        Ok(f)
+    }
+}
