@@ -1,49 +1,83 @@
-//! Controller kinds and their typed parameters, with the seed papers' defaults.
+//! Controller kinds and their parameters, each declared once (`crate::params`): key, doc,
+//! unit, default with its source in the seed papers (docs/algorithms.md), range.
 //!
-//! One variant per method of ALGORITHMS.md. Defaults and their sources are in the field
-//! tables of [`crate::validate`] (`APF_GAIN` …), so `dyad explain` can show every default
-//! that applied. Whether the engine of this build can run a kind is the engine's business:
-//! the scenario language knows them all, so scenario files stay valid as methods land.
+//! One variant per method of docs/algorithms.md. Whether the engine of this build can run a
+//! kind is the engine's business: the scenario language knows them all, so scenario files
+//! stay valid as methods land.
 
-use crate::model::{Name, Num};
+use crate::model::{Name, Num, Vec3};
+use crate::params::Field;
+use crate::params::kinds::Word;
+use crate::units::Dim;
+use crate::{block, block_enum, word_param};
+use std::f64::consts::PI;
 
-/// Hybrid APF (S3 eq. 2, ALGORITHMS.md §8.1).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ApfParams {
-    /// Fixed target (C2) — absent for the conflict resolver, which estimates it.
-    pub target: Option<Name>,
-    /// ξ (N/m), default 125 (S3).
-    pub gain: Num,
-    /// d_t (m), default 0.08 (S3).
-    pub catchment: Num,
-    /// d_s (m), default 0.04 (S3).
-    pub start_ramp: Num,
+/// ξ, the gain of S3's hybrid potential field (eq. 2), for the APF and the conflict resolver.
+const APF_GAIN: Field = Field::num("the APF gain ξ", Dim::STIFFNESS)
+    .default(125.0, "S3")
+    .above(0.0)
+    .at_most(1e5);
+/// d_t, the field's catchment radius.
+const APF_CATCHMENT: Field = Field::num("the catchment radius d_t", Dim::LENGTH)
+    .default(0.08, "S3")
+    .above(0.0)
+    .at_most(10.0);
+/// d_s, the field's start ramp radius.
+const APF_START_RAMP: Field = Field::num("the start ramp radius d_s", Dim::LENGTH)
+    .default(0.04, "S3")
+    .above(0.0)
+    .at_most(10.0);
+
+block! {
+    /// S3 C1: a pure follower (no parameters).
+    pub struct PassiveParams / RawPassive {}
 }
 
-/// The S3 conflict resolver (ALGORITHMS.md §8.1–8.4, §5).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ResolverParams {
-    /// The potential field it pulls with.
-    pub apf: ApfParams,
-    /// n, force-angle FIFO length, default 30 (S3).
-    pub window: Num,
-    /// θ_THR (rad), default 0.08 (S3).
-    pub settle_threshold: Num,
-    /// F_min (N), default 1 ([DECISION] §8.2).
-    pub force_gate: Num,
-    /// R_ws (m), default 0.5 ([DECISION] §8.2).
-    pub workspace_radius: Num,
-    /// The workspace circle's centre (m, world); `None`: the robot's base (S3).
-    pub workspace_centre: Option<crate::model::Vec3>,
-    /// T_fade (s), default 0.5 ([DECISION] §8.1).
-    pub fade: Num,
-    /// Voting window (predictions), default 20 (S3 §3.2.1).
-    pub vote_window: Num,
-    /// Voting hop (predictions), default 10 (S3 §3.2.1).
-    pub vote_hop: Num,
-    /// The classifier model file the scenario names (default: the shipped model), read when
-    /// the scenario was loaded.
-    pub model: Option<ModelFile>,
+block! {
+    /// Hybrid APF toward a fixed target (S3 eq. 2, docs/algorithms.md §8.1).
+    pub struct ApfParams / RawApf {
+        /// The fixed target, a name from `environment.targets`.
+        target: Name = Field::name("APF target").required(),
+        /// ξ, the field's gain.
+        gain: Num = APF_GAIN,
+        /// d_t, the catchment radius.
+        catchment: Num = APF_CATCHMENT,
+        /// d_s, the start ramp radius.
+        start_ramp: Num = APF_START_RAMP,
+    }
+}
+
+block! {
+    /// S3 C3, the conflict resolver: target estimation, the potential field, the interaction
+    /// classifier and role switching (docs/algorithms.md §8.1–8.4, §5).
+    pub struct ResolverParams / RawResolver {
+        /// ξ, the potential field's gain.
+        gain: Num = APF_GAIN,
+        /// d_t, the catchment radius.
+        catchment: Num = APF_CATCHMENT,
+        /// d_s, the start ramp radius.
+        start_ramp: Num = APF_START_RAMP,
+        /// n, the force-angle samples the settling test looks at.
+        window: Num = Field::count("the settling window n").default(30.0, "S3").at_least(2.0).at_most(10_000.0),
+        /// θ_THR, the spread below which the force direction has settled.
+        settle_threshold: Num = Field::num("the settling threshold θ_THR", Dim::ANGLE).default(0.08, "S3").above(0.0).at_most(PI),
+        /// F_min, the force below which a sample says nothing about the direction.
+        force_gate: Num = Field::num("the force gate", Dim::FORCE).default(1.0, "[DECISION] docs/algorithms.md §8.2").at_least(0.0).at_most(1000.0),
+        /// R_ws, the radius of the virtual workspace circle the target estimate lies on.
+        workspace_radius: Num = Field::num("the workspace radius R_ws", Dim::LENGTH).default(0.5, "[DECISION] docs/algorithms.md §8.2").above(0.0).at_most(10.0),
+        /// The centre of the workspace circle (m, world): an arm mounted behind the task
+        /// keeps the task's circle with it.
+        workspace_centre: Option<Vec3> = Field::num("the workspace circle's centre", Dim::LENGTH).at_least(-1000.0).at_most(1000.0).source("the robot's base (S3)"),
+        /// T_fade, how long the field takes to fade out or in at a role switch.
+        fade: Num = Field::num("the fade time", Dim::TIME).default(0.5, "[DECISION] docs/algorithms.md §8.1").at_least(0.0).at_most(10.0),
+        /// The voting window (predictions).
+        vote_window: Num = Field::count("the voting window").default(20.0, "S3 §3.2.1").at_least(1.0).at_most(1000.0),
+        /// The voting hop (predictions).
+        vote_hop: Num = Field::count("the voting hop").default(10.0, "S3 §3.2.1").at_least(1.0).at_most(1000.0),
+        /// The classifier model file (`dyad train conflict-classifier` writes one), relative to
+        /// the scenario; an instance pins it to its SHA-256.
+        model: Option<ModelFile> = Field::name("the classifier model").source("the shipped model"),
+    }
 }
 
 /// A file a scenario names, as the language read it: its bytes travel with the instance
@@ -69,105 +103,99 @@ pub enum SngSpace {
     Pose,
 }
 
-impl SngSpace {
-    /// As written in `space:`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            SngSpace::Plane => "plane",
-            SngSpace::Pose => "pose",
-        }
+impl Word for SngSpace {
+    const WORDS: &'static [(&'static str, SngSpace)] = &[("plane", SngSpace::Plane), ("pose", SngSpace::Pose)];
+    const WHAT: &'static str = "SNG space";
+    const DEFAULT: Option<SngSpace> = Some(SngSpace::Plane);
+    fn expected() -> String {
+        "plane (the object's point in the horizontal plane) or pose (its full 6-D pose)".into()
     }
 }
 
-/// SNG feedback planner (S0 §II-B, ALGORITHMS.md §1).
-#[derive(Clone, Debug, PartialEq)]
-pub struct SngParams {
-    /// Goal target.
-    pub goal: Name,
-    /// What the cover covers, default the plane.
-    pub space: SngSpace,
-    /// Coverage α, default 0.99 (S0).
-    pub alpha: Num,
-    /// Confidence Pc, default 0.99 (S0).
-    pub confidence: Num,
-    /// ẋ_d (m/s), default 0.025 (S0 Table I).
-    pub speed: Num,
-    /// K_v (N·s/m), default 400 ([DECISION] §1.4).
-    pub gain: Num,
-    /// u_max (N), default 20 ([DECISION] §1.4).
-    pub max_force: Num,
-    /// r_min (m; in the space's weighted metric), default 0 ([DECISION] §1.1).
-    pub min_radius: Num,
+word_param!(SngSpace);
+
+impl SngSpace {
+    /// As written in `space:`.
+    pub fn as_str(self) -> &'static str {
+        self.word()
+    }
 }
 
-/// tHMM learner (S0 §II-C, ALGORITHMS.md §2).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ThmmParams {
-    /// N states, default 10 ([DECISION]).
-    pub states: Num,
-    /// Δ (s), default 0.1 ([DECISION]).
-    pub lookahead: Num,
-    /// K_p (N/m), default 300 (S0 Table I).
-    pub stiffness: Num,
-    /// K_d (N·s/m), default 60 (S0 Table I).
-    pub damping: Num,
+block! {
+    /// S0 a), the SNG feedback planner (S0 §II-B, docs/algorithms.md §1).
+    pub struct SngParams / RawSng {
+        /// The goal, a name from `environment.targets`.
+        goal: Name = Field::name("goal").required(),
+        /// What the cover covers: `plane`, the object's reference point in the horizontal
+        /// plane, or `pose`, its full 6-D pose, so the plan may tilt it (S0 §V).
+        space: SngSpace = Field::name("the SNG space").unless_default().source("plane"),
+        /// α, the coverage the cover must reach.
+        alpha: Num = Field::num("the coverage α", Dim::NONE).default(0.99, "S0").above(0.0).at_most(0.999_999),
+        /// Pc, the confidence that it did.
+        confidence: Num = Field::num("the confidence Pc", Dim::NONE).default(0.99, "S0").above(0.0).at_most(0.999_999),
+        /// ẋ_d, the desired speed along the plan.
+        speed: Num = Field::num("the desired speed", Dim::VELOCITY).default(0.025, "S0 Table I").above(0.0).at_most(10.0),
+        /// K_v, the gain of S0 eq. 2.
+        gain: Num = Field::num("the gain K_v", Dim::DAMPING).default(400.0, "[DECISION] docs/algorithms.md §1.4").above(0.0).at_most(1e5),
+        /// u_max, the force limit of S0 eq. 2.
+        max_force: Num = Field::num("the force limit u_max", Dim::FORCE).default(20.0, "[DECISION] docs/algorithms.md §1.4").above(0.0).at_most(1e4),
+        /// r_min: a sample whose ball would be smaller is discarded, so gaps narrower than
+        /// this count as obstacle in the coverage estimate (in the space's weighted metric).
+        min_radius: Num = Field::num("the smallest ball r_min", Dim::LENGTH).default(0.0, "[DECISION] docs/algorithms.md §1.1").at_least(0.0).at_most(1e3).unless_default(),
+    }
 }
 
-/// A planner and a learner combined (S0 §III).
-#[derive(Clone, Debug, PartialEq)]
-pub struct FusionParams {
-    /// Planner.
-    pub sng: SngParams,
-    /// Learner.
-    pub thmm: ThmmParams,
+block! {
+    /// S0 b), the time-based HMM learner (S0 §II-C, docs/algorithms.md §2).
+    pub struct ThmmParams / RawThmm {
+        /// N, the number of states.
+        states: Num = Field::count("the number of states").default(10.0, "[DECISION] docs/algorithms.md §2").at_least(2.0).at_most(100.0),
+        /// Δ, how far ahead of the current time the reference is read.
+        lookahead: Num = Field::num("the look-ahead Δ", Dim::TIME).default(0.1, "[DECISION] docs/algorithms.md §2").at_least(0.0).at_most(10.0),
+        /// K_p, the learner's stiffness.
+        stiffness: Num = Field::num("the stiffness K_p", Dim::STIFFNESS).default(300.0, "S0 Table I").at_least(0.0).at_most(1e5),
+        /// K_d, the learner's damping.
+        damping: Num = Field::num("the damping K_d", Dim::DAMPING).default(60.0, "S0 Table I").at_least(0.0).at_most(1e5),
+    }
 }
 
-/// The controller under test.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Controller {
-    /// S3 C1: pure follower.
-    Passive,
-    /// S3 C2: APF toward a fixed target.
-    Apf(ApfParams),
-    /// S3 C3: conflict detection and role switching.
-    ConflictResolver(ResolverParams),
-    /// S0 a).
-    Sng(SngParams),
-    /// S0 b).
-    Thmm(ThmmParams),
-    /// S0 c).
-    PlanInit(FusionParams),
-    /// S0 d).
-    Homotopy(FusionParams),
-    /// S0 e).
-    Mcdm(FusionParams),
+block! {
+    /// A planner and a learner combined (S0 §III): plan-initialised learning, homotopy, MCDM.
+    pub struct FusionParams / RawFusion {
+        /// The planner.
+        sng: SngParams = Field::name("the planner `sng`").required(),
+        /// The learner.
+        thmm: ThmmParams = Field::name("the learner `thmm`").source("the learner's defaults"),
+    }
 }
 
-/// Every controller kind, as written in `kind:`.
-pub const KINDS: &[&str] = &[
-    "apf",
-    "conflict-resolver",
-    "homotopy",
-    "mcdm",
-    "passive",
-    "plan-init",
-    "sng",
-    "thmm",
-];
+block_enum! {
+    /// The controller under test, selected by `kind:`; parameters default to the seed
+    /// papers' values.
+    pub enum Controller / RawController, tag = "kind" {
+        /// S3 C1: a pure follower.
+        Passive(PassiveParams) = "passive",
+        /// S3 C2: hybrid APF toward a fixed target.
+        Apf(ApfParams) = "apf",
+        /// S3 C3: target estimation, APF, classifier, role switching.
+        ConflictResolver(ResolverParams) = "conflict-resolver",
+        /// S0 a): SNG feedback planning.
+        Sng(SngParams) = "sng",
+        /// S0 b): tHMM learning from demonstration.
+        Thmm(ThmmParams) = "thmm",
+        /// S0 c): learner initialised with a simulated plan.
+        PlanInit(FusionParams) = "plan-init",
+        /// S0 d): γ-blend of plan and learner.
+        Homotopy(FusionParams) = "homotopy",
+        /// S0 e): MCDM fusion on the efficient frontier.
+        Mcdm(FusionParams) = "mcdm",
+    }
+}
 
 impl Controller {
     /// The kind as written in a scenario.
     pub fn kind(&self) -> &'static str {
-        match self {
-            Controller::Passive => "passive",
-            Controller::Apf(_) => "apf",
-            Controller::ConflictResolver(_) => "conflict-resolver",
-            Controller::Sng(_) => "sng",
-            Controller::Thmm(_) => "thmm",
-            Controller::PlanInit(_) => "plan-init",
-            Controller::Homotopy(_) => "homotopy",
-            Controller::Mcdm(_) => "mcdm",
-        }
+        self.word()
     }
 
     /// Whether the kind is an S0 method (they default to the virtual-admittance plant).

@@ -7,8 +7,9 @@
 //! [`Instance::to_yaml`] writes the instance as a scenario file (every default resolved, SI
 //! units); loading that file and taking its nominal instance gives the same instance.
 
-use crate::controllers::{ApfParams, Controller, SngParams, ThmmParams};
 use crate::model::*;
+pub use crate::params::Slot;
+use crate::params::{Block as _, Param as _};
 use crate::raw::{self, Scalar};
 use crate::units::Dim;
 use rand::{Rng, SeedableRng};
@@ -28,14 +29,6 @@ impl Deref for Instance {
     fn deref(&self) -> &Scenario {
         &self.scenario
     }
-}
-
-/// A parameter slot the visitor hands out.
-pub enum Slot<'a> {
-    /// A scalar.
-    Num(&'a mut Num),
-    /// A target name.
-    Name(&'a mut Name),
 }
 
 /// A family parameter: its path and its distribution.
@@ -115,132 +108,54 @@ pub fn sample(d: &Dist, rng: &mut impl Rng) -> f64 {
 }
 
 impl Scenario {
-    /// Visits every parameter with its YAML path.
+    /// Visits every parameter with its YAML path: first every number, then every target
+    /// name (the order of the family's sites, and so of the explorer's coordinates).
     pub fn visit_params(&mut self, f: &mut dyn FnMut(&str, Slot<'_>)) {
-        let mut n = |p: &str, x: &mut Num| f(p, Slot::Num(x));
-        n("duration", &mut self.duration);
-        n("rate", &mut self.rate);
-        vec3(&mut n, "environment.gravity", &mut self.environment.gravity);
+        self.walk(&mut |p, slot| {
+            if let Slot::Num(_) = slot {
+                f(p, slot)
+            }
+        });
+        self.walk(&mut |p, slot| {
+            if let Slot::Name(_) = slot {
+                f(p, slot)
+            }
+        });
+    }
+
+    /// Every parameter in file order.
+    fn walk(&mut self, f: &mut dyn FnMut(&str, Slot<'_>)) {
+        f("duration", Slot::Num(&mut self.duration));
+        f("rate", Slot::Num(&mut self.rate));
+        self.environment.gravity.visit("environment.gravity", f);
         for (i, o) in self.environment.obstacles.iter_mut().enumerate() {
             let p = format!("environment.obstacles[{i}]");
-            shape(&mut n, &p, &mut o.shape);
-            vec3(&mut n, &format!("{p}.at"), &mut o.at);
-            vec3(&mut n, &format!("{p}.rotation"), &mut o.rotation);
+            shape(f, &p, &mut o.shape);
+            o.at.visit(&format!("{p}.at"), f);
+            o.rotation.visit(&format!("{p}.rotation"), f);
         }
         for t in &mut self.environment.targets {
-            vec3(&mut n, &format!("environment.targets.{}", t.name), &mut t.at);
+            t.at.visit(&format!("environment.targets.{}", t.name), f);
         }
         let o = &mut self.object;
-        shape(&mut n, "object", &mut o.shape);
-        n("object.mass", &mut o.mass);
-        vec3(&mut n, "object.at", &mut o.at);
-        vec3(&mut n, "object.rotation", &mut o.rotation);
+        shape(f, "object", &mut o.shape);
+        f("object.mass", Slot::Num(&mut o.mass));
+        o.at.visit("object.at", f);
+        o.rotation.visit("object.rotation", f);
         for (k, g) in &mut o.grasps {
-            vec3(&mut n, &format!("object.grasps.{k}"), g);
+            g.visit(&format!("object.grasps.{k}"), f);
         }
-        let h = &mut self.human;
-        if h.grasp.name.is_none() {
-            vec3(&mut n, "partners.human.grasp", &mut h.grasp.point);
-        }
-        n("partners.human.stiffness", &mut h.stiffness);
-        n("partners.human.damping", &mut h.damping);
-        n("partners.human.reaction_delay", &mut h.reaction_delay);
-        n("partners.human.max_force", &mut h.max_force);
-        n("partners.human.speed", &mut h.speed);
-        n("partners.human.noise.force", &mut h.noise_force);
-        n("partners.human.noise.time_constant", &mut h.noise_time);
-        let mut names: Vec<(String, &mut Name)> = Vec::new();
-        for (i, e) in h.intent.iter_mut().enumerate() {
-            let p = format!("partners.human.intent[{i}]");
-            match &mut e.trigger {
-                Trigger::At(x) => n(&format!("{p}.at"), x),
-                Trigger::After(x) => n(&format!("{p}.after"), x),
-                Trigger::When { .. } => {}
-            }
-            match &mut e.action {
-                Action::Goal(x) => names.push((format!("{p}.goal"), x)),
-                Action::Park(x) => names.push((format!("{p}.park"), x)),
-                _ => {}
-            }
-        }
+        self.human.visit("partners.human", f);
         let r = &mut self.robot;
         let rp = "partners.robot";
-        if r.grasp.name.is_none() {
-            vec3(&mut n, &format!("{rp}.grasp"), &mut r.grasp.point);
-        }
-        vec3(&mut n, &format!("{rp}.base"), &mut r.base);
-        match &mut r.plant {
-            Plant::Admittance { gain, time_constant } => {
-                n(&format!("{rp}.plant.gain"), gain);
-                n(&format!("{rp}.plant.time_constant"), time_constant);
-            }
-            Plant::Virtual { mass, damping } => {
-                n(&format!("{rp}.plant.mass"), mass);
-                n(&format!("{rp}.plant.damping"), damping);
-            }
-        }
-        n(&format!("{rp}.limits.velocity"), &mut r.limits.velocity);
-        n(&format!("{rp}.limits.acceleration"), &mut r.limits.acceleration);
-        n(&format!("{rp}.limits.workspace"), &mut r.limits.workspace);
-        n(&format!("{rp}.limits.force"), &mut r.limits.force);
-        n(&format!("{rp}.sensor_rate"), &mut r.sensor_rate);
-        let cp = format!("{rp}.controller");
-        let apf = |n: &mut dyn FnMut(&str, &mut Num), a: &mut ApfParams| {
-            n(&format!("{cp}.gain"), &mut a.gain);
-            n(&format!("{cp}.catchment"), &mut a.catchment);
-            n(&format!("{cp}.start_ramp"), &mut a.start_ramp);
-        };
-        let sng = |n: &mut dyn FnMut(&str, &mut Num), p: &str, s: &mut SngParams| {
-            n(&format!("{p}.alpha"), &mut s.alpha);
-            n(&format!("{p}.confidence"), &mut s.confidence);
-            n(&format!("{p}.speed"), &mut s.speed);
-            n(&format!("{p}.gain"), &mut s.gain);
-            n(&format!("{p}.max_force"), &mut s.max_force);
-            n(&format!("{p}.min_radius"), &mut s.min_radius);
-        };
-        let thmm = |n: &mut dyn FnMut(&str, &mut Num), p: &str, t: &mut ThmmParams| {
-            n(&format!("{p}.states"), &mut t.states);
-            n(&format!("{p}.lookahead"), &mut t.lookahead);
-            n(&format!("{p}.stiffness"), &mut t.stiffness);
-            n(&format!("{p}.damping"), &mut t.damping);
-        };
-        match &mut r.controller {
-            Controller::Passive => {}
-            Controller::Apf(a) => {
-                apf(&mut n, a);
-                if let Some(t) = &mut a.target {
-                    names.push((format!("{cp}.target"), t));
-                }
-            }
-            Controller::ConflictResolver(c) => {
-                apf(&mut n, &mut c.apf);
-                n(&format!("{cp}.window"), &mut c.window);
-                n(&format!("{cp}.settle_threshold"), &mut c.settle_threshold);
-                n(&format!("{cp}.force_gate"), &mut c.force_gate);
-                n(&format!("{cp}.workspace_radius"), &mut c.workspace_radius);
-                if let Some(w) = &mut c.workspace_centre {
-                    vec3(&mut n, &format!("{cp}.workspace_centre"), w);
-                }
-                n(&format!("{cp}.fade"), &mut c.fade);
-                n(&format!("{cp}.vote_window"), &mut c.vote_window);
-                n(&format!("{cp}.vote_hop"), &mut c.vote_hop);
-            }
-            Controller::Sng(s) => {
-                sng(&mut n, &cp, s);
-                names.push((format!("{cp}.goal"), &mut s.goal));
-            }
-            Controller::Thmm(t) => thmm(&mut n, &cp, t),
-            Controller::PlanInit(fu) | Controller::Homotopy(fu) | Controller::Mcdm(fu) => {
-                sng(&mut n, &format!("{cp}.sng"), &mut fu.sng);
-                thmm(&mut n, &format!("{cp}.thmm"), &mut fu.thmm);
-                names.push((format!("{cp}.sng.goal"), &mut fu.sng.goal));
-            }
-        }
+        r.grasp.visit(&format!("{rp}.grasp"), f);
+        r.base.visit(&format!("{rp}.base"), f);
+        r.plant.visit(&format!("{rp}.plant"), f);
+        r.limits.visit(&format!("{rp}.limits"), f);
+        f(&format!("{rp}.sensor_rate"), Slot::Num(&mut r.sensor_rate));
+        r.controller.visit(&format!("{rp}.controller"), f);
         for (i, e) in r.roles.iter_mut().enumerate() {
-            n(&format!("{rp}.roles[{i}].at"), &mut e.at);
-        }
-        for (p, x) in names {
-            f(&p, Slot::Name(x));
+            f(&format!("{rp}.roles[{i}].at"), Slot::Num(&mut e.at));
         }
     }
 
@@ -339,23 +254,17 @@ impl Scenario {
     }
 }
 
-fn vec3(n: &mut dyn FnMut(&str, &mut Num), p: &str, v: &mut Vec3) {
-    for (i, x) in v.iter_mut().enumerate() {
-        n(&format!("{p}[{i}]"), x);
-    }
-}
-
-fn shape(n: &mut dyn FnMut(&str, &mut Num), p: &str, s: &mut Shape) {
+fn shape(f: &mut dyn FnMut(&str, Slot<'_>), p: &str, s: &mut Shape) {
     match s {
-        Shape::Box(v) => vec3(n, &format!("{p}.box"), v),
-        Shape::Sphere(r) => n(&format!("{p}.sphere"), r),
+        Shape::Box(v) => v.visit(&format!("{p}.box"), f),
+        Shape::Sphere(r) => f(&format!("{p}.sphere"), Slot::Num(r)),
         Shape::Cylinder { radius, height } => {
-            n(&format!("{p}.cylinder.radius"), radius);
-            n(&format!("{p}.cylinder.height"), height);
+            f(&format!("{p}.cylinder.radius"), Slot::Num(radius));
+            f(&format!("{p}.cylinder.height"), Slot::Num(height));
         }
         Shape::Capsule { radius, height } => {
-            n(&format!("{p}.capsule.radius"), radius);
-            n(&format!("{p}.capsule.height"), height);
+            f(&format!("{p}.capsule.radius"), Slot::Num(radius));
+            f(&format!("{p}.capsule.height"), Slot::Num(height));
         }
     }
 }
@@ -363,15 +272,10 @@ fn shape(n: &mut dyn FnMut(&str, &mut Num), p: &str, s: &mut Shape) {
 // ---- writing an instance back as YAML ----
 
 fn sc(n: &Num) -> Scalar {
-    let v = n.value();
-    if n.dim == Dim::NONE {
-        Scalar::Number(v)
-    } else {
-        Scalar::Text(format!("{v} {}", n.dim.si_unit()))
-    }
+    crate::params::kinds::scalar(n)
 }
 fn sv(v: &Vec3) -> raw::Vec3 {
-    [sc(&v[0]), sc(&v[1]), sc(&v[2])]
+    crate::params::kinds::vector(v)
 }
 fn round(radius: &Num, height: &Num) -> raw::RawRound {
     raw::RawRound {
@@ -393,33 +297,30 @@ fn raw_shape(s: &Shape) -> RawShape {
         Shape::Capsule { radius, height } => (None, None, None, Some(round(radius, height))),
     }
 }
-fn raw_grasp(g: &Grasp) -> raw::RawGrasp {
-    match &g.name {
-        Some(n) => raw::RawGrasp::Named(n.clone()),
-        None => raw::RawGrasp::Point(sv(&g.point)),
+
+/// An intent entry as the file writes it.
+pub(crate) fn raw_intent(e: &IntentEntry) -> raw::RawIntent {
+    let mut r = raw::RawIntent {
+        at: None,
+        when: None,
+        after: None,
+        goal: None,
+        park: None,
+        release: None,
+        hold: None,
+    };
+    match &e.trigger {
+        Trigger::At(x) => r.at = Some(sc(x)),
+        Trigger::After(x) => r.after = Some(sc(x)),
+        Trigger::When { source, .. } => r.when = Some(source.clone()),
     }
-}
-fn raw_sng(s: &SngParams) -> raw::RawSng {
-    raw::RawSng {
-        goal: s.goal.value().to_string(),
-        // Written only when not the default, so instances of older files keep their bytes.
-        space: (s.space != crate::controllers::SngSpace::Plane).then(|| s.space.as_str().to_string()),
-        alpha: Some(sc(&s.alpha)),
-        confidence: Some(sc(&s.confidence)),
-        speed: Some(sc(&s.speed)),
-        gain: Some(sc(&s.gain)),
-        max_force: Some(sc(&s.max_force)),
-        // Written only when set, so instances of older files keep their bytes.
-        min_radius: (s.min_radius.param != crate::model::Param::Fixed(0.0)).then(|| sc(&s.min_radius)),
+    match &e.action {
+        Action::Goal(n) => r.goal = Some(n.value().to_string()),
+        Action::Park(n) => r.park = Some(n.value().to_string()),
+        Action::Release => r.release = Some(true),
+        Action::Hold => r.hold = Some(true),
     }
-}
-fn raw_thmm(t: &ThmmParams) -> raw::RawThmm {
-    raw::RawThmm {
-        states: Some(sc(&t.states)),
-        lookahead: Some(sc(&t.lookahead)),
-        stiffness: Some(sc(&t.stiffness)),
-        damping: Some(sc(&t.damping)),
-    }
+    r
 }
 
 impl Instance {
@@ -477,102 +378,9 @@ impl Instance {
             rotation: Some(sv(&s.object.rotation)),
             grasps: s.object.grasps.iter().map(|(k, v)| (k.clone(), sv(v))).collect(),
         };
-        let h = &s.human;
-        let intent = h
-            .intent
-            .iter()
-            .map(|e| {
-                let mut r = raw::RawIntent {
-                    at: None,
-                    when: None,
-                    after: None,
-                    goal: None,
-                    park: None,
-                    release: None,
-                    hold: None,
-                };
-                match &e.trigger {
-                    Trigger::At(x) => r.at = Some(sc(x)),
-                    Trigger::After(x) => r.after = Some(sc(x)),
-                    Trigger::When { source, .. } => r.when = Some(source.clone()),
-                }
-                match &e.action {
-                    Action::Goal(n) => r.goal = Some(n.value().to_string()),
-                    Action::Park(n) => r.park = Some(n.value().to_string()),
-                    Action::Release => r.release = Some(true),
-                    Action::Hold => r.hold = Some(true),
-                }
-                r
-            })
-            .collect();
-        let human = raw::RawHuman {
-            model: "intent-driven".into(),
-            grasp: raw_grasp(&h.grasp),
-            stiffness: Some(sc(&h.stiffness)),
-            damping: Some(sc(&h.damping)),
-            reaction_delay: Some(sc(&h.reaction_delay)),
-            max_force: Some(sc(&h.max_force)),
-            speed: Some(sc(&h.speed)),
-            noise: Some(raw::RawNoise {
-                force: Some(sc(&h.noise_force)),
-                time_constant: Some(sc(&h.noise_time)),
-            }),
-            intent,
-        };
+        let human = s.human.write_block();
         let r = &s.robot;
-        let plant = match &r.plant {
-            Plant::Admittance { gain, time_constant } => raw::RawPlant {
-                mode: "admittance".into(),
-                gain: Some(sc(gain)),
-                time_constant: Some(sc(time_constant)),
-                mass: None,
-                damping: None,
-            },
-            Plant::Virtual { mass, damping } => raw::RawPlant {
-                mode: "virtual".into(),
-                gain: None,
-                time_constant: None,
-                mass: Some(sc(mass)),
-                damping: Some(sc(damping)),
-            },
-        };
-        let controller = match &r.controller {
-            Controller::Passive => raw::RawController::Passive(raw::RawPassive {}),
-            Controller::Apf(a) => raw::RawController::Apf(raw::RawApf {
-                target: a.target.as_ref().map(|t| t.value().to_string()).unwrap_or_default(),
-                gain: Some(sc(&a.gain)),
-                catchment: Some(sc(&a.catchment)),
-                start_ramp: Some(sc(&a.start_ramp)),
-            }),
-            Controller::ConflictResolver(c) => raw::RawController::ConflictResolver(raw::RawResolver {
-                gain: Some(sc(&c.apf.gain)),
-                catchment: Some(sc(&c.apf.catchment)),
-                start_ramp: Some(sc(&c.apf.start_ramp)),
-                window: Some(sc(&c.window)),
-                settle_threshold: Some(sc(&c.settle_threshold)),
-                force_gate: Some(sc(&c.force_gate)),
-                workspace_radius: Some(sc(&c.workspace_radius)),
-                workspace_centre: c.workspace_centre.as_ref().map(sv),
-                fade: Some(sc(&c.fade)),
-                vote_window: Some(sc(&c.vote_window)),
-                vote_hop: Some(sc(&c.vote_hop)),
-                model: c.model.as_ref().map(|m| m.path.clone()),
-                model_sha256: c.model.as_ref().map(|m| m.sha256.clone()),
-            }),
-            Controller::Sng(x) => raw::RawController::Sng(raw_sng(x)),
-            Controller::Thmm(t) => raw::RawController::Thmm(raw_thmm(t)),
-            Controller::PlanInit(f) | Controller::Homotopy(f) | Controller::Mcdm(f) => {
-                let fu = raw::RawFusion {
-                    sng: raw_sng(&f.sng),
-                    thmm: Some(raw_thmm(&f.thmm)),
-                };
-                match &r.controller {
-                    Controller::PlanInit(_) => raw::RawController::PlanInit(fu),
-                    Controller::Homotopy(_) => raw::RawController::Homotopy(fu),
-                    _ => raw::RawController::Mcdm(fu),
-                }
-            }
-        };
+        use crate::validate::{BASE, LIMITS, ROBOT_GRASP, SENSOR_RATE};
         let robot = raw::RawRobot {
             model: match &r.model {
                 RobotModel::Urdf(u) => raw::RawRobotModel::Urdf(raw::RawUrdf {
@@ -584,17 +392,15 @@ impl Instance {
                 }),
                 m => raw::RawRobotModel::Named(m.name().into()),
             },
-            grasp: raw_grasp(&r.grasp),
-            base: Some(sv(&r.base)),
-            plant: Some(plant),
-            limits: Some(raw::RawLimits {
-                velocity: Some(sc(&r.limits.velocity)),
-                acceleration: Some(sc(&r.limits.acceleration)),
-                workspace: Some(sc(&r.limits.workspace)),
-                force: Some(sc(&r.limits.force)),
-            }),
-            sensor_rate: Some(sc(&r.sensor_rate)),
-            controller,
+            grasp: r
+                .grasp
+                .write(&ROBOT_GRASP)
+                .unwrap_or(raw::RawGrasp::Named(String::new())),
+            base: r.base.write(&BASE),
+            plant: Some(r.plant.write()),
+            limits: r.limits.write(&LIMITS),
+            sensor_rate: r.sensor_rate.write(&SENSOR_RATE),
+            controller: r.controller.write(),
             roles: r
                 .roles
                 .iter()

@@ -32,6 +32,7 @@ pub mod instance;
 pub mod load;
 pub mod mesh;
 pub mod model;
+pub mod params;
 pub mod parse;
 pub mod raw;
 pub mod schema;

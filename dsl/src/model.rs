@@ -6,8 +6,11 @@
 //! value: the midpoint, or the first choice).
 
 use crate::formula::Formula;
+use crate::params::Field;
+use crate::params::kinds::Word;
 use crate::source::Span;
 use crate::units::Dim;
+use crate::{block, block_enum, word_param};
 
 /// A distribution over one scalar (SI units).
 #[derive(Clone, Debug, PartialEq)]
@@ -308,7 +311,7 @@ pub struct IntentEntry {
     pub span: Span,
 }
 
-/// Human partner models.
+/// Human partner models, as `partners.human.model` names them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum HumanModel {
     /// Executes the intent timeline with a minimum-jerk reference, grip impedance, dead time,
@@ -316,29 +319,48 @@ pub enum HumanModel {
     IntentDriven,
 }
 
-/// The human partner.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Human {
-    /// Model.
-    pub model: HumanModel,
-    /// Grasp.
-    pub grasp: Grasp,
-    /// Grip stiffness (N/m).
-    pub stiffness: Num,
-    /// Grip damping (N·s/m).
-    pub damping: Num,
-    /// Reaction dead time (s).
-    pub reaction_delay: Num,
-    /// Force saturation (N).
-    pub max_force: Num,
-    /// Mean speed of the reference (m/s).
-    pub speed: Num,
-    /// Noise standard deviation (N).
-    pub noise_force: Num,
-    /// Noise correlation time (s).
-    pub noise_time: Num,
-    /// Intent timeline, in file order.
-    pub intent: Vec<IntentEntry>,
+impl Word for HumanModel {
+    const WORDS: &'static [(&'static str, HumanModel)] = &[("intent-driven", HumanModel::IntentDriven)];
+    const WHAT: &'static str = "human model";
+    const DEFAULT: Option<HumanModel> = None;
+    const HELP: Option<&'static str> = Some("this build has one human model: intent-driven");
+}
+
+word_param!(HumanModel);
+
+block! {
+    /// Seeded force noise of the human: an Ornstein–Uhlenbeck process per axis.
+    pub struct Noise / RawNoise {
+        /// The stationary standard deviation per axis.
+        force: Num = Field::num("the noise level", Dim::FORCE).default(0.3, "[DECISION]").at_least(0.0).at_most(100.0),
+        /// The correlation time.
+        time_constant: Num = Field::num("the noise time constant", Dim::TIME).default(0.2, "[DECISION]").above(0.0).at_most(10.0),
+    }
+}
+
+block! {
+    /// The human partner: the model, where it holds the object, its grip and its reaction,
+    /// and the intent timeline it executes.
+    pub struct Human / RawHuman {
+        /// The human model (`intent-driven`).
+        model: HumanModel = Field::name("the human model").required(),
+        /// Where the human holds the object: a point in the object frame or a grasp name.
+        grasp: Grasp = Field::name("human grasp").required(),
+        /// Grip stiffness toward the minimum-jerk reference.
+        stiffness: Num = Field::num("the human's grip stiffness", Dim::STIFFNESS).default(200.0, "[DECISION] a firm grip, ~6 N per 3 cm lag").at_least(0.0).at_most(1e5),
+        /// Grip damping.
+        damping: Num = Field::num("the human's grip damping", Dim::DAMPING).default(20.0, "[DECISION]").at_least(0.0).at_most(1e4),
+        /// Dead time between an intent entry firing and the force responding.
+        reaction_delay: Num = Field::num("the reaction delay", Dim::TIME).default(0.15, "simple visual reaction time").at_least(0.0).at_most(2.0),
+        /// Saturation of the human force.
+        max_force: Num = Field::num("the human's force limit", Dim::FORCE).default(50.0, "[DECISION]").above(0.0).at_most(1000.0),
+        /// Mean speed of the minimum-jerk reference.
+        speed: Num = Field::num("the human's speed", Dim::VELOCITY).default(0.1, "[DECISION] S3's tasks take seconds").above(0.0).at_most(5.0),
+        /// Force noise.
+        noise: Noise = Field::name("the force noise").source("the noise's own defaults"),
+        /// The intent timeline.
+        intent: Vec<IntentEntry> = Field::name("the human's intent timeline").required(),
+    }
 }
 
 /// Robot models.
@@ -454,36 +476,49 @@ pub fn arm_joints(name: &str) -> &'static [JointMotion] {
     ARM_JOINTS.iter().find(|(n, _)| *n == name).map_or(&[], |(_, j)| j)
 }
 
-/// How the object and robot move.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Plant {
-    /// S3: the end effector tracks V_REF = Y(s) F_T, Y(s) = K_A/(τ_A s + 1).
-    Admittance {
-        /// K_A ((m/s)/N).
-        gain: Num,
-        /// τ_A (s).
-        time_constant: Num,
-    },
-    /// S0: the object follows M ẍ + D ẋ = u_h + u_r; the robot renders it.
-    Virtual {
-        /// M (kg).
-        mass: Num,
-        /// D (N·s/m).
-        damping: Num,
-    },
+block! {
+    /// S3's admittance plant: the end effector tracks V_REF = Y(s) F_T, Y(s) = K_A/(τ_A s + 1).
+    pub struct AdmittanceParams / RawAdmittance {
+        /// K_A, the admittance gain.
+        gain: Num = Field::num("the admittance gain K_A", Dim::ADMITTANCE).default(0.0167, "S3").above(0.0).at_most(10.0),
+        /// τ_A, the admittance time constant.
+        time_constant: Num = Field::num("the admittance time constant τ_A", Dim::TIME).default(0.054, "S3").above(0.0).at_most(10.0),
+    }
 }
 
-/// End-effector limits.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Limits {
-    /// m/s.
-    pub velocity: Num,
-    /// m/s².
-    pub acceleration: Num,
-    /// m, around the base.
-    pub workspace: Num,
-    /// N, at the gripper.
-    pub force: Num,
+block! {
+    /// S0's virtual plant: the object follows M ẍ + D ẋ = u_h + u_r; the robot renders it.
+    pub struct VirtualParams / RawVirtual {
+        /// M, the virtual mass.
+        mass: Num = Field::num("the virtual mass M", Dim::MASS).default(100.0, "S0 Table I").above(0.0).at_most(1e4),
+        /// D, the virtual damping.
+        damping: Num = Field::num("the virtual damping D", Dim::DAMPING).default(400.0, "S0 Table I").at_least(0.0).at_most(1e5),
+    }
+}
+
+block_enum! {
+    /// How the object and the robot move, selected by `mode:` (default from the controller:
+    /// S0's methods move the virtual plant, the others the admittance).
+    pub enum Plant / RawPlant, tag = "mode" {
+        /// S3: the end effector tracks Y(s) = K_A/(τ_A s + 1) of the force on it.
+        Admittance(AdmittanceParams) = "admittance",
+        /// S0: the object follows M ẍ + D ẋ = u_h + u_r.
+        Virtual(VirtualParams) = "virtual",
+    }
+}
+
+block! {
+    /// Limits of the robot's end effector.
+    pub struct Limits / RawLimits {
+        /// The largest end-effector speed.
+        velocity: Num = Field::num("the velocity limit", Dim::VELOCITY).default(1.0, "UR5 TCP, conservative").above(0.0).at_most(10.0),
+        /// The largest end-effector acceleration.
+        acceleration: Num = Field::num("the acceleration limit", Dim::ACCELERATION).default(5.0, "[DECISION]").above(0.0).at_most(100.0),
+        /// The radius of the reachable sphere around the base.
+        workspace: Num = Field::num("the workspace radius", Dim::LENGTH).default(0.85, "UR5 reach").above(0.0).at_most(10.0),
+        /// The largest force the robot can apply at the gripper.
+        force: Num = Field::num("the force limit", Dim::FORCE).default(150.0, "ISO/TS 15066's default transient limit for collaborative operation, within a UR5's capacity").above(0.0).at_most(10_000.0),
+    }
 }
 
 /// Robot roles.

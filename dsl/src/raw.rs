@@ -4,7 +4,13 @@
 //! JSON Schema (`dyad schema`). They hold scalars as written — a number, or text such as
 //! `40 N` or `uniform(100 ms, 300 ms)` — and [`crate::validate`] turns them into the typed
 //! [`crate::model::Scenario`]. [`crate::instance`] writes an instance back through them, so
-//! the schema, the reader and the writer cannot drift apart.
+//! the schema, the reader and the writer cannot drift apart. The parameter blocks (the human,
+//! the plant, the limits, the controllers) are declared with their typed form
+//! (`crate::params`) and re-exported here, so this module is still the whole format.
+
+pub use crate::controllers::{RawApf, RawController, RawFusion, RawPassive, RawResolver, RawSng, RawThmm};
+pub use crate::model::{RawAdmittance, RawHuman, RawLimits, RawNoise, RawPlant, RawVirtual};
+pub use crate::params::kinds::RawFile;
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -164,48 +170,6 @@ pub struct RawPartners {
     pub robot: RawRobot,
 }
 
-/// Seeded force noise of the human (Ornstein–Uhlenbeck).
-#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawNoise {
-    /// Stationary standard deviation per axis (default 0.3 N).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub force: Option<Scalar>,
-    /// Correlation time (default 200 ms).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub time_constant: Option<Scalar>,
-}
-
-/// The human partner.
-#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawHuman {
-    /// Human model (`intent-driven`).
-    pub model: String,
-    /// Where the human holds the object.
-    pub grasp: RawGrasp,
-    /// Grip stiffness toward the minimum-jerk reference.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub stiffness: Option<Scalar>,
-    /// Grip damping.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub damping: Option<Scalar>,
-    /// Dead time between an intent entry firing and the force responding.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub reaction_delay: Option<Scalar>,
-    /// Saturation of the human force.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_force: Option<Scalar>,
-    /// Mean speed of the minimum-jerk reference.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub speed: Option<Scalar>,
-    /// Force noise.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub noise: Option<RawNoise>,
-    /// The intent timeline.
-    pub intent: Vec<RawIntent>,
-}
-
 /// One entry of the intent timeline: one trigger, one action.
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -261,45 +225,6 @@ pub struct RawUrdf {
     /// Dyad carry it for a URDF with meshes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh_sha256: Option<std::collections::BTreeMap<String, String>>,
-}
-
-/// How the object and the robot move.
-#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawPlant {
-    /// `admittance` (S3: the end effector tracks Y(s) = K_A/(τ_A s + 1)) or `virtual`
-    /// (S0: the object follows M ẍ + D ẋ = u_h + u_r).
-    pub mode: String,
-    /// Admittance gain K_A.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain: Option<Scalar>,
-    /// Admittance time constant τ_A.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub time_constant: Option<Scalar>,
-    /// Virtual mass M.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass: Option<Scalar>,
-    /// Virtual damping D.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub damping: Option<Scalar>,
-}
-
-/// Limits of the robot's end effector.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawLimits {
-    /// Largest end-effector speed.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub velocity: Option<Scalar>,
-    /// Largest end-effector acceleration.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub acceleration: Option<Scalar>,
-    /// Radius of the reachable sphere around the base.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub workspace: Option<Scalar>,
-    /// Largest force the robot can apply at the gripper.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub force: Option<Scalar>,
 }
 
 /// The robot partner.
@@ -378,155 +303,4 @@ pub struct RawProperty {
     /// min_distance: the two bodies or targets.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub between: Option<[String; 2]>,
-}
-
-/// The controller under test, by kind; parameters default to the seed papers' values.
-#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
-pub enum RawController {
-    /// S3 C1: a pure follower.
-    Passive(RawPassive),
-    /// S3 C2: hybrid APF toward a fixed target.
-    Apf(RawApf),
-    /// S3 C3: target estimation, APF, classifier, role switching.
-    ConflictResolver(RawResolver),
-    /// S0 a): SNG feedback planning.
-    Sng(RawSng),
-    /// S0 b): tHMM learning from demonstration.
-    Thmm(RawThmm),
-    /// S0 c): learner initialised with a simulated plan.
-    PlanInit(RawFusion),
-    /// S0 d): γ-blend of plan and learner.
-    Homotopy(RawFusion),
-    /// S0 e): MCDM fusion on the efficient frontier.
-    Mcdm(RawFusion),
-}
-
-/// No parameters.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawPassive {}
-
-/// Hybrid APF parameters (S3 eq. 2).
-#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawApf {
-    /// The fixed target (a name from `environment.targets`).
-    pub target: String,
-    /// ξ (default 125 N/m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain: Option<Scalar>,
-    /// d_t, catchment radius (default 8 cm).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub catchment: Option<Scalar>,
-    /// d_s, start ramp radius (default 4 cm).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub start_ramp: Option<Scalar>,
-}
-
-/// Conflict-resolver parameters (S3; ALGORITHMS.md §8.1–8.4).
-#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawResolver {
-    /// ξ (default 125 N/m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain: Option<Scalar>,
-    /// d_t (default 8 cm).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub catchment: Option<Scalar>,
-    /// d_s (default 4 cm).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub start_ramp: Option<Scalar>,
-    /// n, force-angle samples (default 30).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub window: Option<Scalar>,
-    /// θ_THR (default 0.08 rad).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub settle_threshold: Option<Scalar>,
-    /// Force gate F_min (default 1 N).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub force_gate: Option<Scalar>,
-    /// R_ws, virtual workspace radius (default 0.5 m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub workspace_radius: Option<Scalar>,
-    /// Centre of the workspace circle (m, world; default the robot's base, as S3). An arm
-    /// mounted behind the task keeps the task's circle with it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub workspace_centre: Option<Vec3>,
-    /// T_fade (default 0.5 s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fade: Option<Scalar>,
-    /// Voting window (default 20 predictions).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub vote_window: Option<Scalar>,
-    /// Voting hop (default 10 predictions).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub vote_hop: Option<Scalar>,
-    /// Classifier model file, relative to the scenario (default: the shipped model).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub model: Option<String>,
-    /// SHA-256 of the model file (lowercase hex): when given, a file whose bytes differ is
-    /// refused. Instances written back by Dyad carry it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub model_sha256: Option<String>,
-}
-
-/// SNG planner parameters (S0; ALGORITHMS.md §1).
-#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawSng {
-    /// The goal (a target name).
-    pub goal: String,
-    /// `plane` (default): the object's reference point in the horizontal plane; `pose`: its
-    /// full 6-D pose, so the plan may tilt it (S0 §V).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub space: Option<String>,
-    /// Coverage α (default 0.99).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub alpha: Option<Scalar>,
-    /// Confidence Pc (default 0.99).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub confidence: Option<Scalar>,
-    /// ẋ_d (default 0.025 m/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub speed: Option<Scalar>,
-    /// K_v (default 400 N*s/m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain: Option<Scalar>,
-    /// u_max (default 20 N).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_force: Option<Scalar>,
-    /// r_min (default 0 m): a sample whose ball would be smaller is discarded, so gaps
-    /// narrower than this count as obstacle in the coverage estimate.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub min_radius: Option<Scalar>,
-}
-
-/// tHMM learner parameters (S0; ALGORITHMS.md §2).
-#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawThmm {
-    /// Number of states N (default 10).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub states: Option<Scalar>,
-    /// Look-ahead Δ (default 0.1 s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub lookahead: Option<Scalar>,
-    /// K_p (default 300 N/m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub stiffness: Option<Scalar>,
-    /// K_d (default 60 N*s/m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub damping: Option<Scalar>,
-}
-
-/// Parameters of the plan + learner combinations.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawFusion {
-    /// The planner.
-    pub sng: RawSng,
-    /// The learner.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub thmm: Option<RawThmm>,
 }

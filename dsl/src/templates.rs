@@ -15,9 +15,10 @@
 use crate::diag::{Diagnostic, ErrorKind};
 use crate::formula::{Formula, ScenarioVocabulary};
 use crate::model::Param;
+use crate::params::Field;
 use crate::raw::RawProperty;
 use crate::units::Dim;
-use crate::validate::{Cx, Field};
+use crate::validate::Cx;
 
 /// Template names.
 pub const TEMPLATES: &[&str] = &[
@@ -28,38 +29,16 @@ pub const TEMPLATES: &[&str] = &[
     "response_latency",
 ];
 
-const LIMIT: Field = Field {
-    dim: Dim::FORCE,
-    default: None,
-    lo: 0.0,
-    lo_open: true,
-    hi: 1e6,
-    integer: false,
-};
-const WITHIN: Field = Field {
-    dim: Dim::TIME,
-    default: None,
-    lo: 0.0,
-    lo_open: false,
-    hi: 3600.0,
-    integer: false,
-};
-const MIN: Field = Field {
-    dim: Dim::LENGTH,
-    default: Some(0.0),
-    lo: -1000.0,
-    lo_open: false,
-    hi: 1000.0,
-    integer: false,
-};
-const TOLERANCE: Field = Field {
-    dim: Dim::LENGTH,
-    default: Some(0.03),
-    lo: 0.0,
-    lo_open: true,
-    hi: 1000.0,
-    integer: false,
-};
+const LIMIT: Field = Field::num("the force bound", Dim::FORCE).above(0.0).at_most(1e6);
+const WITHIN: Field = Field::num("the deadline", Dim::TIME).at_least(0.0).at_most(3600.0);
+const MIN: Field = Field::num("the smallest distance", Dim::LENGTH)
+    .default(0.0, "")
+    .at_least(-1000.0)
+    .at_most(1000.0);
+const TOLERANCE: Field = Field::num("the tolerance", Dim::LENGTH)
+    .default(0.03, "3 cm")
+    .above(0.0)
+    .at_most(1000.0);
 
 /// The expansion of a property entry: formula text, typed formula, latency parts.
 pub(crate) type Expanded = (String, Formula, Option<(Formula, Formula)>);

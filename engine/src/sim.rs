@@ -25,7 +25,7 @@ use crate::robots::{Arm, Cartesian, DiffDrive, DualArm, Robot};
 use crate::sensors::SampleHold;
 use crate::world::World;
 use dyad_dsl::Instance;
-use dyad_dsl::model::{Plant, RobotModel, Role, values};
+use dyad_dsl::model::{AdmittanceParams, Plant, RobotModel, Role, VirtualParams, values};
 use dyad_dsl::signals::{Body, Derived, Point as DPoint};
 use dyad_dsl::source::Span;
 use dyad_trace::{Layout, Trace};
@@ -344,10 +344,10 @@ impl Sim {
             }
         };
         let plant = match &inst.robot.plant {
-            Plant::Admittance { gain, time_constant } => {
+            Plant::Admittance(AdmittanceParams { gain, time_constant }) => {
                 PlantState::Admittance(Admittance::new(gain.value(), time_constant.value(), dt))
             }
-            Plant::Virtual { mass, damping } if crate::controllers::s0::plans_pose(inst) => {
+            Plant::Virtual(VirtualParams { mass, damping }) if crate::controllers::s0::plans_pose(inst) => {
                 PlantState::Pose(PoseAdmittance::new(
                     mass.value(),
                     damping.value(),
@@ -357,7 +357,7 @@ impl Sim {
                     values(&inst.object.rotation),
                 ))
             }
-            Plant::Virtual { mass, damping } => PlantState::Virtual(VirtualAdmittance::new(
+            Plant::Virtual(VirtualParams { mass, damping }) => PlantState::Virtual(VirtualAdmittance::new(
                 mass.value(),
                 damping.value(),
                 dt,

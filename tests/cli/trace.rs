@@ -302,7 +302,13 @@ fn a_classifier_model_travels_with_its_trace() {
         "{v}"
     );
     let explained = dyad(&["explain", file.to_str().unwrap()]);
-    assert!(explained.stdout.contains("model_sha256"), "{}", explained.stdout);
+    // The instance pins the file to its hash.
+    let sha = super::util::sha256_hex(&std::fs::read(d.join("m.rf")).unwrap());
+    assert!(
+        explained.stdout.contains(&format!("sha256: {sha}")),
+        "{}",
+        explained.stdout
+    );
     std::fs::remove_file(d.join("m.rf")).unwrap();
     let p = dyad(&["replay", out.to_str().unwrap(), "--json"]);
     assert_eq!(p.code, 0, "{}{}", p.stdout, p.stderr);

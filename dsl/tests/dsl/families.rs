@@ -96,14 +96,15 @@ fn defaults_come_from_the_seed_papers() {
         panic!()
     };
     // S3: K_A = 0.0167, tau_A = 0.054, n = 30, d_t = 8 cm, d_s = 4 cm, xi = 125, theta = 0.08.
-    assert_eq!(c.apf.gain.value(), 125.0);
-    assert_eq!(c.apf.catchment.value(), 0.08);
-    assert_eq!(c.apf.start_ramp.value(), 0.04);
+    assert_eq!(c.gain.value(), 125.0);
+    assert_eq!(c.catchment.value(), 0.08);
+    assert_eq!(c.start_ramp.value(), 0.04);
     assert_eq!(c.window.value(), 30.0);
     assert_eq!(c.settle_threshold.value(), 0.08);
     assert_eq!(c.vote_window.value(), 20.0);
     assert_eq!(c.vote_hop.value(), 10.0);
-    let dyad_dsl::model::Plant::Admittance { gain, time_constant } = &s.robot.plant else {
+    let dyad_dsl::model::Plant::Admittance(dyad_dsl::model::AdmittanceParams { gain, time_constant }) = &s.robot.plant
+    else {
         panic!()
     };
     assert_eq!((gain.value(), time_constant.value()), (0.0167, 0.054));
@@ -111,7 +112,7 @@ fn defaults_come_from_the_seed_papers() {
     // S0: M = 100 kg, D = 400 N s/m for the planners and learners.
     let text = base().replace("{ kind: passive }", "{ kind: sng, goal: B }");
     let s = load_str("x.yaml", &text).unwrap().scenario;
-    let dyad_dsl::model::Plant::Virtual { mass, damping } = &s.robot.plant else {
+    let dyad_dsl::model::Plant::Virtual(dyad_dsl::model::VirtualParams { mass, damping }) = &s.robot.plant else {
         panic!()
     };
     assert_eq!((mass.value(), damping.value()), (100.0, 400.0));

@@ -91,7 +91,7 @@ pub struct Apf {
 impl Apf {
     /// The controller of an instance.
     pub fn new(inst: &Instance, p: &ApfParams, layout: &Layout) -> Result<Apf, ControllerError> {
-        let name = p.target.as_ref().map(|t| t.value()).unwrap_or("");
+        let name = p.target.value();
         let t = inst
             .environment
             .target(name)

@@ -173,7 +173,7 @@ fn build_own(
     resources: &Resources,
 ) -> Result<Box<dyn Controller>, ControllerError> {
     match &inst.robot.controller {
-        Spec::Passive => Ok(Box::new(passive::Passive)),
+        Spec::Passive(_) => Ok(Box::new(passive::Passive)),
         Spec::Apf(p) => Ok(Box::new(apf::Apf::new(inst, p, layout)?)),
         Spec::ConflictResolver(p) => {
             let forest = resolver::model::forest(p, resources).map_err(ControllerError::Classifier)?;

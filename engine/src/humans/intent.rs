@@ -130,7 +130,7 @@ impl IntentDriven {
             delay: h.reaction_delay.value(),
             max_force: h.max_force.value(),
             speed: h.speed.value(),
-            noise: OrnsteinUhlenbeck::new(h.noise_force.value(), h.noise_time.value(), dt),
+            noise: OrnsteinUhlenbeck::new(h.noise.force.value(), h.noise.time_constant.value(), dt),
             grasp: v3(values(&h.grasp.point)),
             hold: crate::math::quat_from_rpy(values(&inst.object.rotation)),
         })

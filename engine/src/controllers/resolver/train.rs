@@ -206,7 +206,7 @@ pub fn samples(inst: &Instance, resources: &Resources) -> Result<(Vec<[f64; N_FE
     let Spec::Apf(apf) = &inst.robot.controller else {
         return Err(TrainError::NotApf(inst.id.clone()));
     };
-    let target_name = apf.target.as_ref().map(|t| t.value().to_string()).unwrap_or_default();
+    let target_name = apf.target.value().to_string();
     let robot_target = v3(values(
         &inst
             .environment

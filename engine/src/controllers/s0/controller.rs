@@ -16,7 +16,7 @@ use crate::math::V3;
 use crate::planning::sng::{self, Plan};
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::{Controller as Spec, SngParams, ThmmParams};
-use dyad_dsl::model::{Plant, Role, values};
+use dyad_dsl::model::{Plant, Role, VirtualParams, values};
 use dyad_trace::Layout;
 use std::sync::Arc;
 
@@ -186,7 +186,7 @@ impl S0 {
                     && memory.demos.is_empty()
                     && let Some(pl) = &planner
                 {
-                    let Plant::Virtual { mass, damping } = &inst.robot.plant else {
+                    let Plant::Virtual(VirtualParams { mass, damping }) = &inst.robot.plant else {
                         return Err(ControllerError::NeedsVirtualPlant {
                             method: "plan-init",
                             verb: "simulates",
@@ -210,7 +210,7 @@ impl S0 {
         // plant (exploration builds this controller thousands of times). It depends on the
         // plan (its cover's key and goal), the start, the plant and the law's gains.
         let path_clearance = match (&planner, &inst.robot.plant) {
-            (Some(pl), Plant::Virtual { mass, damping }) => {
+            (Some(pl), Plant::Virtual(VirtualParams { mass, damping })) => {
                 let at = values(&inst.object.at);
                 let key = format!(
                     "planar path\n{}start {:?}\nplant {} {} {dt}\nlaw {} {} {}",

@@ -23,7 +23,7 @@ use crate::planning::sng::{self, Plan};
 use crate::plant::PoseAdmittance;
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::SngParams;
-use dyad_dsl::model::{Plant, Role, values};
+use dyad_dsl::model::{Plant, Role, VirtualParams, values};
 use dyad_trace::Layout;
 use std::sync::Arc;
 
@@ -52,7 +52,7 @@ impl PosePlanner {
         layout: &Layout,
         resources: &Resources,
     ) -> Result<PosePlanner, ControllerError> {
-        let Plant::Virtual { mass, damping } = &inst.robot.plant else {
+        let Plant::Virtual(VirtualParams { mass, damping }) = &inst.robot.plant else {
             return Err(ControllerError::NeedsVirtualPlant {
                 method: "a 6-D pose plan (`space: pose`)",
                 verb: "moves",

@@ -1,0 +1,343 @@
+//! How each kind of value in a block reads, writes back and is visited: numbers, vectors,
+//! target names, enumerated words, files, grasps and the intent timeline.
+
+use super::{Env, Field, Param, Slot, WriteBack, missing};
+use crate::controllers::ModelFile;
+use crate::model::{Grasp, IntentEntry, Name, NameParam, Num, Param as P, Vec3};
+use crate::raw::{RawGrasp, RawIntent, Scalar};
+use crate::units::Dim;
+use crate::validate::Cx;
+
+/// A number as an instance writes it: plain when dimensionless, else `VALUE UNIT` in SI.
+pub fn scalar(n: &Num) -> Scalar {
+    let v = n.value();
+    if n.dim == Dim::NONE {
+        Scalar::Number(v)
+    } else {
+        Scalar::Text(format!("{v} {}", n.dim.si_unit()))
+    }
+}
+
+/// A vector as an instance writes it.
+pub fn vector(v: &Vec3) -> crate::raw::Vec3 {
+    [scalar(&v[0]), scalar(&v[1]), scalar(&v[2])]
+}
+
+fn describe_num(spec: &Field) -> String {
+    if spec.integer {
+        "whole number".into()
+    } else if spec.dim == Dim::NONE {
+        "number".into()
+    } else {
+        format!("{} ({})", spec.dim.describe(), spec.dim.si_unit())
+    }
+}
+
+impl Param for Num {
+    type Raw = Scalar;
+
+    fn read(cx: &mut Cx, path: &str, raw: Option<&Scalar>, spec: &Field, _env: &Env) -> Num {
+        cx.num(path, raw, spec, spec.label)
+    }
+
+    fn write(&self, spec: &Field) -> Option<Scalar> {
+        match (spec.write, spec.default) {
+            (WriteBack::UnlessDefault, Some(d)) if self.param == P::Fixed(d) => None,
+            _ => Some(scalar(self)),
+        }
+    }
+
+    fn visit(&mut self, path: &str, f: &mut dyn FnMut(&str, Slot<'_>)) {
+        f(path, Slot::Num(self));
+    }
+
+    fn kind(spec: &Field) -> String {
+        describe_num(spec)
+    }
+}
+
+/// A point or direction: three numbers, each with the field's spec; absent, each is the
+/// field's default (0 when it has none).
+impl Param for Vec3 {
+    type Raw = crate::raw::Vec3;
+
+    fn read(cx: &mut Cx, path: &str, raw: Option<&crate::raw::Vec3>, spec: &Field, _env: &Env) -> Vec3 {
+        cx.vec3(path, raw, spec, spec.label, [spec.default.unwrap_or(0.0); 3])
+    }
+
+    fn write(&self, _spec: &Field) -> Option<crate::raw::Vec3> {
+        Some(vector(self))
+    }
+
+    fn visit(&mut self, path: &str, f: &mut dyn FnMut(&str, Slot<'_>)) {
+        for (i, x) in self.iter_mut().enumerate() {
+            f(&format!("{path}[{i}]"), Slot::Num(x));
+        }
+    }
+
+    fn kind(spec: &Field) -> String {
+        format!("[x, y, z], {}", describe_num(spec))
+    }
+}
+
+/// A vector that may be absent (`None`), written back only when given.
+impl Param for Option<Vec3> {
+    type Raw = crate::raw::Vec3;
+
+    fn read(cx: &mut Cx, path: &str, raw: Option<&crate::raw::Vec3>, spec: &Field, env: &Env) -> Option<Vec3> {
+        raw.map(|r| Vec3::read(cx, path, Some(r), spec, env))
+    }
+
+    fn write(&self, spec: &Field) -> Option<crate::raw::Vec3> {
+        self.as_ref().and_then(|v| v.write(spec))
+    }
+
+    fn visit(&mut self, path: &str, f: &mut dyn FnMut(&str, Slot<'_>)) {
+        if let Some(v) = self {
+            v.visit(path, f);
+        }
+    }
+
+    fn kind(spec: &Field) -> String {
+        format!("[x, y, z], {}, optional", describe_num(spec))
+    }
+}
+
+/// A target of `environment.targets`, by name or as `choice(A, B)`; always required.
+impl Param for Name {
+    type Raw = String;
+
+    fn read(cx: &mut Cx, path: &str, raw: Option<&String>, spec: &Field, env: &Env) -> Name {
+        match raw {
+            Some(text) => cx.name(path, text, env.targets, spec.label),
+            None => {
+                missing(cx, path, spec, "a target name from environment.targets");
+                Name {
+                    param: NameParam::Fixed(String::new()),
+                    span: cx.span(path),
+                }
+            }
+        }
+    }
+
+    fn write(&self, _spec: &Field) -> Option<String> {
+        Some(self.value().to_string())
+    }
+
+    fn visit(&mut self, path: &str, f: &mut dyn FnMut(&str, Slot<'_>)) {
+        f(path, Slot::Name(self));
+    }
+
+    fn kind(_spec: &Field) -> String {
+        "target name".into()
+    }
+}
+
+/// A value from a fixed set of words.
+pub trait Word: Copy + PartialEq + Sized + 'static {
+    /// The words and their values, the default first when there is one.
+    const WORDS: &'static [(&'static str, Self)];
+    /// What messages call the set (`SNG space`).
+    const WHAT: &'static str;
+    /// The value when the key is absent (`None`: the key is required).
+    const DEFAULT: Option<Self>;
+    /// A hint for an unknown word that resembles none of them.
+    const HELP: Option<&'static str> = None;
+    /// What each word means, for messages.
+    fn expected() -> String {
+        let w: Vec<&str> = Self::WORDS.iter().map(|(w, _)| *w).collect();
+        w.join(" or ")
+    }
+    /// The word of a value.
+    fn word(self) -> &'static str {
+        Self::WORDS.iter().find(|(_, v)| *v == self).map_or("", |(w, _)| w)
+    }
+}
+
+/// Implements [`Param`] for a [`Word`] type.
+#[macro_export]
+macro_rules! word_param {
+    ($t:ty) => {
+        impl $crate::params::Param for $t {
+            type Raw = String;
+
+            fn read(
+                cx: &mut $crate::validate::Cx,
+                path: &str,
+                raw: Option<&String>,
+                spec: &$crate::params::Field,
+                env: &$crate::params::Env,
+            ) -> Self {
+                $crate::params::kinds::read_word(cx, path, raw, spec, env)
+            }
+
+            fn write(&self, spec: &$crate::params::Field) -> Option<String> {
+                $crate::params::kinds::write_word(*self, spec)
+            }
+
+            fn kind(_spec: &$crate::params::Field) -> String {
+                <$t as $crate::params::kinds::Word>::expected()
+            }
+        }
+    };
+}
+
+/// Reads a word (for [`word_param!`]).
+pub fn read_word<W: Word>(cx: &mut Cx, path: &str, raw: Option<&String>, spec: &Field, _env: &Env) -> W {
+    use crate::diag::{Diagnostic, ErrorKind};
+    let first = W::WORDS[0].1;
+    let Some(text) = raw else {
+        return match W::DEFAULT {
+            Some(d) => d,
+            None => {
+                missing(cx, path, spec, &W::expected());
+                first
+            }
+        };
+    };
+    if let Some((_, v)) = W::WORDS.iter().find(|(w, _)| w == text) {
+        return *v;
+    }
+    let words: Vec<&str> = W::WORDS.iter().map(|(w, _)| *w).collect();
+    let d = Diagnostic::new(
+        ErrorKind::UnknownVariant,
+        cx.span(path),
+        format!("unknown {} `{text}`", W::WHAT),
+    )
+    .expected(W::expected())
+    .suggest(text, words.iter().copied());
+    cx.push(match (d.help.is_none(), W::HELP) {
+        (true, Some(h)) => d.help(h),
+        _ => d,
+    });
+    first
+}
+
+/// Writes a word (for [`word_param!`]): left out when it is the default and the field says so.
+pub fn write_word<W: Word>(w: W, spec: &Field) -> Option<String> {
+    match (spec.write, W::DEFAULT) {
+        (WriteBack::UnlessDefault, Some(d)) if d == w => None,
+        _ => Some(w.word().to_string()),
+    }
+}
+
+/// A file the scenario names, read when it is loaded: `PATH`, or `{ file: PATH, sha256: HEX }`
+/// pinned to its hash (as an instance writes it).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[serde(untagged)]
+pub enum RawFile {
+    /// A path, relative to the scenario file (or absolute).
+    Path(String),
+    /// A path and the SHA-256 its bytes must have (lowercase hex).
+    Pinned {
+        /// The path.
+        file: String,
+        /// SHA-256 of its bytes.
+        sha256: String,
+    },
+}
+
+/// The conflict resolver's classifier model file, when one is named.
+impl Param for Option<ModelFile> {
+    type Raw = RawFile;
+
+    fn read(cx: &mut Cx, path: &str, raw: Option<&RawFile>, _spec: &Field, env: &Env) -> Option<ModelFile> {
+        match raw? {
+            RawFile::Path(p) => crate::urdf::classifier(cx, path, p, None, env.files),
+            RawFile::Pinned { file, sha256 } => crate::urdf::classifier(cx, path, file, Some(sha256), env.files),
+        }
+    }
+
+    fn write(&self, _spec: &Field) -> Option<RawFile> {
+        self.as_ref().map(|m| RawFile::Pinned {
+            file: m.path.clone(),
+            sha256: m.sha256.clone(),
+        })
+    }
+
+    fn kind(_spec: &Field) -> String {
+        "file path, optional".into()
+    }
+}
+
+/// Where a partner holds the object: a point in the object frame or a name from
+/// `object.grasps`; required.
+impl Param for Grasp {
+    type Raw = RawGrasp;
+
+    fn read(cx: &mut Cx, path: &str, raw: Option<&RawGrasp>, spec: &Field, env: &Env) -> Grasp {
+        match (raw, env.object) {
+            (Some(g), Some(object)) => crate::validate::grasp(cx, path, g, object, spec.label),
+            _ => {
+                if raw.is_none() {
+                    missing(
+                        cx,
+                        path,
+                        spec,
+                        "a point [x, y, z] in the object frame or a name from object.grasps",
+                    );
+                }
+                Grasp {
+                    name: None,
+                    point: [0.0; 3].map(|v| Num::fixed(v, Dim::LENGTH, cx.span(path))),
+                }
+            }
+        }
+    }
+
+    fn write(&self, _spec: &Field) -> Option<RawGrasp> {
+        Some(match &self.name {
+            Some(n) => RawGrasp::Named(n.clone()),
+            None => RawGrasp::Point(vector(&self.point)),
+        })
+    }
+
+    fn visit(&mut self, path: &str, f: &mut dyn FnMut(&str, Slot<'_>)) {
+        // A named grasp is the object's: its point is visited there.
+        if self.name.is_none() {
+            self.point.visit(path, f);
+        }
+    }
+
+    fn kind(_spec: &Field) -> String {
+        "[x, y, z] (m, object frame) or a grasp name".into()
+    }
+}
+
+/// The human's intent timeline (rule 8 of `crate::validate`); required and not empty.
+impl Param for Vec<IntentEntry> {
+    type Raw = Vec<RawIntent>;
+
+    fn read(cx: &mut Cx, path: &str, raw: Option<&Vec<RawIntent>>, spec: &Field, env: &Env) -> Vec<IntentEntry> {
+        let Some(list) = raw else {
+            missing(cx, path, spec, "a list of entries such as `- { at: 0 s, goal: B }`");
+            return Vec::new();
+        };
+        crate::validate::intent(cx, path, list, env)
+    }
+
+    fn write(&self, _spec: &Field) -> Option<Vec<RawIntent>> {
+        Some(self.iter().map(crate::instance::raw_intent).collect())
+    }
+
+    fn visit(&mut self, path: &str, f: &mut dyn FnMut(&str, Slot<'_>)) {
+        use crate::model::{Action, Trigger};
+        for (i, e) in self.iter_mut().enumerate() {
+            let p = format!("{path}[{i}]");
+            match &mut e.trigger {
+                Trigger::At(x) => f(&format!("{p}.at"), Slot::Num(x)),
+                Trigger::After(x) => f(&format!("{p}.after"), Slot::Num(x)),
+                Trigger::When { .. } => {}
+            }
+            match &mut e.action {
+                Action::Goal(x) => f(&format!("{p}.goal"), Slot::Name(x)),
+                Action::Park(x) => f(&format!("{p}.park"), Slot::Name(x)),
+                _ => {}
+            }
+        }
+    }
+
+    fn kind(_spec: &Field) -> String {
+        "list of intent entries".into()
+    }
+}

@@ -1,0 +1,683 @@
+//! From the raw file to a typed [`Scenario`]: the validation pass.
+//!
+//! Rules (each failure is a diagnostic naming the file, line and column; every rule is checked
+//! and every problem reported, not just the first):
+//!
+//! 1. The id is 1–64 characters of `a-z 0-9 - _`, starting with a letter or digit.
+//! 2. Every scalar parses as a quantity or distribution, is finite, and has the field's
+//!    dimension (bare numbers are SI in the field's unit).
+//! 3. Every value lies in its field's range, written as containment so NaN fails; for a
+//!    distribution the whole support must lie in the range (a normal is truncated at ±3σ).
+//! 4. Distributions are well formed: `uniform(lo, hi)` with lo ≤ hi, `normal(mu, sigma)` with
+//!    σ > 0, `choice(…)` with 1–1000 values, `grid(lo, hi, n)` with lo ≤ hi and 2 ≤ n ≤ 10000;
+//!    integer fields take only `choice` or `grid` with integer points.
+//! 5. Resource limits: duration ≤ 3600 s, 1 Hz ≤ rate ≤ 10 kHz, duration × rate ≤ 4·10⁶
+//!    ticks (for a family: at the largest values), ≤ 1000 obstacles, targets, intent entries,
+//!    roles and properties.
+//! 6. Names (obstacles, targets, grasps, properties) are identifiers and unique; every
+//!    reference (goals, grasps, APF targets) names something defined.
+//! 7. A shape has exactly one of `box`, `sphere`, `cylinder`, `capsule`, with positive sizes;
+//!    masses are positive.
+//! 8. The human's intent timeline is not empty; each entry has exactly one trigger (`at`,
+//!    `when`, `after`) and exactly one action (`goal`, `park`, `release`, `hold`); `when`
+//!    conditions are state formulas (no temporal operators).
+//! 9. Formulas parse, every signal exists for this robot and controller, units agree.
+//! 10. Models, plant modes, controller kinds and roles are known words.
+//!
+//! The scenario's structure (the environment, the object, the partners' containers, the
+//! properties) is read here; the parameter blocks inside it — the human, the robot's plant,
+//! limits and controller — are read through their declarations (`crate::params`), which apply
+//! rules 2–4 and 6 to every field.
+mod cx;
+
+pub use cx::Cx;
+pub use cx::{fmt_num, fmt_quantity};
+
+use crate::controllers::{Controller, SngSpace};
+use crate::diag::{Diagnostic, ErrorKind};
+use crate::formula::ScenarioVocabulary;
+use crate::model::*;
+use crate::params::{Env, Field, Param as _};
+use crate::raw::{self, RawScenario, Scalar};
+use crate::spans::SpanIndex;
+use crate::units::Dim;
+use std::collections::BTreeSet;
+use std::f64::consts::PI;
+
+/// Largest simulated duration.
+pub const MAX_DURATION_S: f64 = 3600.0;
+/// Largest number of ticks in one run (duration × rate).
+pub const MAX_TICKS: f64 = 4.0e6;
+/// Most trials (training included) one scenario may repeat.
+pub const MAX_TRIALS: u32 = 50;
+/// Largest length of any list in a scenario.
+pub const MAX_LIST: usize = 1000;
+
+/// Simulated duration.
+pub const DURATION: Field = Field::num("duration", Dim::TIME).above(0.0).at_most(MAX_DURATION_S);
+/// Control rate; default 1 kHz (S0, S3).
+pub const RATE: Field = Field::num("rate", Dim::FREQUENCY)
+    .default(1000.0, "S0, S3")
+    .at_least(1.0)
+    .at_most(10_000.0);
+/// A gravity component.
+pub const GRAVITY: Field = Field::num("gravity", Dim::ACCELERATION).at_least(-100.0).at_most(100.0);
+/// A position coordinate.
+pub const POSITION: Field = Field::num("a position", Dim::LENGTH).at_least(-1000.0).at_most(1000.0);
+/// A size.
+pub const SIZE: Field = Field::num("a size", Dim::LENGTH).above(0.0).at_most(100.0);
+/// An orientation angle.
+pub const ANGLE: Field = Field::num("an angle", Dim::ANGLE)
+    .default(0.0, "")
+    .at_least(-2.0 * PI)
+    .at_most(2.0 * PI);
+/// A mass.
+pub const MASS: Field = Field::num("a mass", Dim::MASS).above(0.0).at_most(1000.0);
+/// A time on the timeline.
+pub const TIME_POINT: Field = Field::num("a time", Dim::TIME).at_least(0.0).at_most(MAX_DURATION_S);
+/// The robot's base (m, world); default the origin.
+pub const BASE: Field = Field::num("robot base", Dim::LENGTH)
+    .default(0.0, "the origin")
+    .at_least(-1000.0)
+    .at_most(1000.0);
+/// F/T sensor rate; default 125 Hz (S3).
+pub const SENSOR_RATE: Field = Field::num("the sensor rate", Dim::FREQUENCY)
+    .default(125.0, "S3")
+    .at_least(1.0)
+    .at_most(10_000.0);
+/// The robot's grasp.
+pub const ROBOT_GRASP: Field = Field::name("robot grasp").required();
+/// The robot's limits (a block).
+pub const LIMITS: Field = Field::name("the limits").source("the limits' own defaults");
+/// The human (a block).
+pub const HUMAN: Field = Field::name("the human").required();
+
+fn shape(
+    cx: &mut Cx,
+    path: &str,
+    box_: &Option<raw::Vec3>,
+    sphere: &Option<Scalar>,
+    cyl: &Option<raw::RawRound>,
+    cap: &Option<raw::RawRound>,
+    what: &str,
+) -> Shape {
+    let count = box_.is_some() as usize + sphere.is_some() as usize + cyl.is_some() as usize + cap.is_some() as usize;
+    if count != 1 {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::WrongType,
+                cx.span(path),
+                if count == 0 {
+                    format!("{what} has no shape")
+                } else {
+                    format!("{what} has {count} shapes")
+                },
+            )
+            .expected(
+                "exactly one of box: [x, y, z], sphere: r, cylinder: {radius, height}, capsule: {radius, height}",
+            ),
+        );
+    }
+    if let Some(b) = box_ {
+        return Shape::Box(cx.vec3(
+            &format!("{path}.box"),
+            Some(b),
+            &SIZE,
+            &format!("{what}'s box size"),
+            [0.0; 3],
+        ));
+    }
+    if let Some(r) = sphere {
+        return Shape::Sphere(cx.num(
+            &format!("{path}.sphere"),
+            Some(r),
+            &SIZE,
+            &format!("{what}'s sphere radius"),
+        ));
+    }
+    let round = |cx: &mut Cx, key: &str, r: &raw::RawRound| {
+        (
+            cx.num(
+                &format!("{path}.{key}.radius"),
+                Some(&r.radius),
+                &SIZE,
+                &format!("{what}'s {key} radius"),
+            ),
+            cx.num(
+                &format!("{path}.{key}.height"),
+                Some(&r.height),
+                &SIZE,
+                &format!("{what}'s {key} height"),
+            ),
+        )
+    };
+    if let Some(c) = cyl {
+        let (radius, height) = round(cx, "cylinder", c);
+        return Shape::Cylinder { radius, height };
+    }
+    if let Some(c) = cap {
+        let (radius, height) = round(cx, "capsule", c);
+        return Shape::Capsule { radius, height };
+    }
+    Shape::Sphere(Num::fixed(0.1, Dim::LENGTH, cx.span(path)))
+}
+
+pub(crate) fn grasp(cx: &mut Cx, path: &str, g: &raw::RawGrasp, object: &Object, what: &str) -> Grasp {
+    match g {
+        raw::RawGrasp::Point(p) => Grasp {
+            name: None,
+            point: cx.vec3(path, Some(p), &POSITION, what, [0.0; 3]),
+        },
+        raw::RawGrasp::Named(n) => match object.grasps.iter().find(|(k, _)| k == n) {
+            Some((_, p)) => Grasp {
+                name: Some(n.clone()),
+                point: p.clone(),
+            },
+            None => {
+                let names: Vec<&str> = object.grasps.iter().map(|(k, _)| k.as_str()).collect();
+                let d = Diagnostic::new(
+                    ErrorKind::UndefinedName,
+                    cx.span(path),
+                    format!("grasp `{n}` is not defined"),
+                )
+                .expected("a point [x, y, z] in the object frame or a name from object.grasps")
+                .suggest(n, names);
+                cx.push(d);
+                Grasp {
+                    name: Some(n.clone()),
+                    point: [0.0; 3].map(|v| Num::fixed(v, Dim::LENGTH, cx.span(path))),
+                }
+            }
+        },
+    }
+}
+
+/// Validates a raw scenario (rules 1–10 of this module).
+pub(crate) fn validate(
+    raw: &RawScenario,
+    spans: &SpanIndex,
+    sources: &crate::source::SourceMap,
+    files: &crate::urdf::Files,
+) -> Result<Scenario, Vec<Diagnostic>> {
+    let mut cx = Cx {
+        spans,
+        sources,
+        diags: Vec::new(),
+    };
+
+    // 1. id
+    let id = raw.scenario.clone();
+    let id_ok = !id.is_empty()
+        && id.len() <= 64
+        && id
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_lowercase() || c.is_ascii_digit())
+        && id
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-' || c == '_');
+    if !id_ok {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::Syntax,
+                cx.span("scenario"),
+                format!("scenario id `{id}` is not valid"),
+            )
+            .expected("1–64 characters of a-z, 0-9, `-` or `_`"),
+        );
+    }
+
+    let duration = cx.num("duration", Some(&raw.duration), &DURATION, "duration");
+    let rate = cx.num("rate", raw.rate.as_ref(), &RATE, "rate");
+    let max = |n: &Num| match &n.param {
+        crate::model::Param::Fixed(v) => *v,
+        crate::model::Param::Dist(d) => d.support().1,
+    };
+    let ticks = max(&duration) * max(&rate);
+    if ticks.is_nan() || ticks > MAX_TICKS {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::Limit,
+                cx.span("duration"),
+                format!("duration × rate is {ticks:.3e} ticks, above the limit of {MAX_TICKS:.0e}"),
+            )
+            .help("shorten the duration or lower the rate"),
+        );
+    }
+
+    let trials = Trials {
+        count: raw.trials.unwrap_or(1),
+        training: raw.training_trials.unwrap_or(0),
+    };
+    if trials.count == 0 {
+        cx.push(
+            Diagnostic::new(ErrorKind::OutOfRange, cx.span("trials"), "`trials: 0` runs nothing")
+                .expected("at least 1 trial")
+                .help("write `trials: 1` or remove the key"),
+        );
+    } else if trials.total() > MAX_TRIALS {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::Limit,
+                cx.span("trials"),
+                format!(
+                    "{} trials ({} training) are more than the limit of {MAX_TRIALS}",
+                    trials.total(),
+                    trials.training
+                ),
+            )
+            .help("repeat fewer trials"),
+        );
+    }
+
+    // Environment.
+    let env = &raw.environment;
+    let gravity = cx.vec3(
+        "environment.gravity",
+        env.gravity.as_ref(),
+        &GRAVITY,
+        "gravity",
+        [0.0, 0.0, -9.81],
+    );
+    cx.list_limit("environment.obstacles", env.obstacles.len(), "obstacles");
+    cx.list_limit("environment.targets", env.targets.len(), "targets");
+    let mut obstacles = Vec::new();
+    let mut names = BTreeSet::new();
+    for (i, o) in env.obstacles.iter().enumerate().take(MAX_LIST) {
+        let p = format!("environment.obstacles[{i}]");
+        cx.ident(&format!("{p}.name"), &o.name, "obstacle name");
+        if !names.insert(o.name.clone()) {
+            cx.push(Diagnostic::new(
+                ErrorKind::Duplicate,
+                cx.span(&format!("{p}.name")),
+                format!("obstacle `{}` is defined twice", o.name),
+            ));
+        }
+        let shape = shape(
+            &mut cx,
+            &p,
+            &o.box_,
+            &o.sphere,
+            &o.cylinder,
+            &o.capsule,
+            &format!("obstacle `{}`", o.name),
+        );
+        let at = cx.vec3(
+            &format!("{p}.at"),
+            Some(&o.at),
+            &POSITION,
+            "obstacle position",
+            [0.0; 3],
+        );
+        let rotation = cx.vec3(
+            &format!("{p}.rotation"),
+            o.rotation.as_ref(),
+            &ANGLE,
+            "obstacle rotation",
+            [0.0; 3],
+        );
+        obstacles.push(Obstacle {
+            name: o.name.clone(),
+            shape,
+            at,
+            rotation,
+            span: cx.span(&p),
+        });
+    }
+    let mut targets = Vec::new();
+    for (name, at) in env.targets.iter().take(MAX_LIST) {
+        let p = format!("environment.targets.{name}");
+        if !(name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            && name.len() <= 64)
+            || crate::signals::BODIES.iter().any(|(b, _)| b == name)
+        {
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::Syntax,
+                    cx.spans.key(&p),
+                    format!("target name `{name}` is not valid"),
+                )
+                .expected("letters, digits and `_`, starting with a letter, and not a body name (object)"),
+            );
+        }
+        if names.contains(name) {
+            cx.push(Diagnostic::new(
+                ErrorKind::Duplicate,
+                cx.spans.key(&p),
+                format!("`{name}` names both an obstacle and a target"),
+            ));
+        }
+        targets.push(Target {
+            name: name.clone(),
+            at: cx.vec3(&p, Some(at), &POSITION, "target position", [0.0; 3]),
+        });
+    }
+    let target_names: Vec<String> = targets.iter().map(|t| t.name.clone()).collect();
+
+    // Object.
+    let o = &raw.object;
+    let oshape = shape(
+        &mut cx,
+        "object",
+        &o.box_,
+        &o.sphere,
+        &o.cylinder,
+        &o.capsule,
+        "the object",
+    );
+    let mass = cx.num("object.mass", Some(&o.mass), &MASS, "the object's mass");
+    let oat = cx.vec3("object.at", Some(&o.at), &POSITION, "object position", [0.0; 3]);
+    let orot = cx.vec3(
+        "object.rotation",
+        o.rotation.as_ref(),
+        &ANGLE,
+        "object rotation",
+        [0.0; 3],
+    );
+    cx.list_limit("object.grasps", o.grasps.len(), "grasps");
+    let mut grasps = Vec::new();
+    for (name, p) in o.grasps.iter().take(MAX_LIST) {
+        let path = format!("object.grasps.{name}");
+        cx.ident(&path, name, "grasp name");
+        grasps.push((
+            name.clone(),
+            cx.vec3(&path, Some(p), &POSITION, "grasp point", [0.0; 3]),
+        ));
+    }
+    let object = Object {
+        shape: oshape,
+        mass,
+        at: oat,
+        rotation: orot,
+        grasps,
+    };
+
+    // The robot's controller and model first: they decide which signals formulas may use.
+    let r = &raw.partners.robot;
+    let rp = "partners.robot";
+    let env = Env {
+        targets: &target_names,
+        object: Some(&object),
+        vocab: None,
+        files,
+    };
+    let controller = Controller::read(&mut cx, &format!("{rp}.controller"), &r.controller, &env);
+    if let Controller::PlanInit(f) | Controller::Homotopy(f) | Controller::Mcdm(f) = &controller
+        && f.sng.space == SngSpace::Pose
+    {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::UnknownVariant,
+                cx.span(&format!("{rp}.controller.sng.space")),
+                "the tHMM learner and its fusions learn planar paths; a 6-D pose plan runs only as `kind: sng`",
+            )
+            .help("use `kind: sng` for `space: pose`, or remove `space` to plan in the plane"),
+        );
+    }
+    let kind = controller.kind();
+    let tn: Vec<&str> = target_names.iter().map(String::as_str).collect();
+    let on: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
+    let user_urdf = match &r.model {
+        raw::RawRobotModel::Urdf(u) => crate::urdf::load(&mut cx, &format!("{rp}.model"), u, files),
+        raw::RawRobotModel::Named(_) => None,
+    };
+    let joints = match (&r.model, &user_urdf) {
+        (raw::RawRobotModel::Named(n), _) => crate::model::arm_joints(n),
+        (raw::RawRobotModel::Urdf(_), Some(u)) => &u.motions[..],
+        (raw::RawRobotModel::Urdf(_), None) => &[],
+    };
+    let mobile = matches!(&r.model, raw::RawRobotModel::Named(n) if n == "telepresence");
+    let vocab = ScenarioVocabulary::for_controller(kind, &tn, &on)
+        .with_joints(joints)
+        .with_body(mobile);
+    let env = Env {
+        vocab: Some(&vocab),
+        ..env
+    };
+
+    // The human, a declared block.
+    let human = Human::read(&mut cx, "partners.human", Some(&raw.partners.human), &HUMAN, &env);
+
+    // The rest of the robot.
+    let model = match &r.model {
+        raw::RawRobotModel::Named(n) if n == "cartesian" => RobotModel::Cartesian,
+        raw::RawRobotModel::Named(n) if n == "telepresence" => RobotModel::Telepresence,
+        raw::RawRobotModel::Named(n) if let Some((m, _)) = crate::model::ARM_JOINTS.iter().find(|(m, _)| m == n) => {
+            RobotModel::Arm(m)
+        }
+        raw::RawRobotModel::Named(n) => {
+            let d = Diagnostic::new(
+                ErrorKind::UnknownVariant,
+                cx.span(&format!("{rp}.model")),
+                format!("unknown robot model `{n}`"),
+            )
+            .expected(format!("one of {}", ROBOT_MODELS.join(", ")))
+            .suggest(n, ROBOT_MODELS.iter().copied());
+            cx.push(d);
+            RobotModel::Cartesian
+        }
+        // Its problems were reported where it was read (above).
+        raw::RawRobotModel::Urdf(_) => user_urdf.map_or(RobotModel::Cartesian, RobotModel::Urdf),
+    };
+    let rgrasp = Grasp::read(&mut cx, &format!("{rp}.grasp"), Some(&r.grasp), &ROBOT_GRASP, &env);
+    let base = Vec3::read(&mut cx, &format!("{rp}.base"), r.base.as_ref(), &BASE, &env);
+    // Without `plant:`, S0's methods move the virtual plant and the others the admittance.
+    let default_plant = if controller.is_s0() {
+        raw::RawPlant::Virtual(Default::default())
+    } else {
+        raw::RawPlant::Admittance(Default::default())
+    };
+    let plant = Plant::read(
+        &mut cx,
+        &format!("{rp}.plant"),
+        r.plant.as_ref().unwrap_or(&default_plant),
+        &env,
+    );
+    let limits = Limits::read(&mut cx, &format!("{rp}.limits"), r.limits.as_ref(), &LIMITS, &env);
+    let sensor_rate = Num::read(
+        &mut cx,
+        &format!("{rp}.sensor_rate"),
+        r.sensor_rate.as_ref(),
+        &SENSOR_RATE,
+        &env,
+    );
+    cx.list_limit(&format!("{rp}.roles"), r.roles.len(), "roles");
+    let mut roles = Vec::new();
+    for (i, e) in r.roles.iter().enumerate().take(MAX_LIST) {
+        let p = format!("{rp}.roles[{i}]");
+        let at = cx.num(&format!("{p}.at"), Some(&e.at), &TIME_POINT, "the role switch time");
+        let role = match e.role.as_str() {
+            "follower" => Role::Follower,
+            "proactive" => Role::Proactive,
+            other => {
+                let d = Diagnostic::new(
+                    ErrorKind::UnknownVariant,
+                    cx.span(&format!("{p}.role")),
+                    format!("unknown role `{other}`"),
+                )
+                .expected("follower or proactive")
+                .suggest(other, crate::signals::ROLES.iter().copied());
+                cx.push(d);
+                Role::Follower
+            }
+        };
+        roles.push(RoleEntry { at, role });
+    }
+    let robot = Robot {
+        model,
+        grasp: rgrasp,
+        base,
+        plant,
+        limits,
+        sensor_rate,
+        controller,
+        controller_span: cx.span(&format!("{rp}.controller")),
+        roles,
+    };
+
+    // Properties and assumptions.
+    let props = |cx: &mut Cx, key: &str, list: &[raw::RawProperty], seen: &mut BTreeSet<String>| {
+        cx.list_limit(key, list.len(), key);
+        let mut out = Vec::new();
+        for (i, p) in list.iter().enumerate().take(MAX_LIST) {
+            let path = format!("{key}[{i}]");
+            cx.ident(&format!("{path}.name"), &p.name, "property name");
+            if !seen.insert(p.name.clone()) {
+                cx.push(Diagnostic::new(
+                    ErrorKind::Duplicate,
+                    cx.span(&format!("{path}.name")),
+                    format!("`{}` is defined twice", p.name),
+                ));
+            }
+            if let Some((source, formula, latency)) = crate::templates::expand(cx, &path, p, &vocab) {
+                out.push(Property {
+                    name: p.name.clone(),
+                    formula,
+                    source,
+                    latency,
+                    raw: p.clone(),
+                    span: cx.span(&path),
+                });
+            }
+        }
+        out
+    };
+    let mut seen = BTreeSet::new();
+    let assume = props(&mut cx, "assume", &raw.assume, &mut seen);
+    let properties = props(&mut cx, "properties", &raw.properties, &mut seen);
+
+    if !cx.diags.is_empty() {
+        let mut d = cx.diags;
+        d.sort_by_key(|d| d.span.map(|s| (s.file.0, s.start)).unwrap_or((0, 0)));
+        return Err(d);
+    }
+    Ok(Scenario {
+        id,
+        description: raw.description.clone(),
+        duration,
+        rate,
+        seed: raw.seed.unwrap_or(0),
+        trials,
+        environment: Environment {
+            gravity,
+            obstacles,
+            targets,
+        },
+        object,
+        human,
+        robot,
+        assume,
+        properties,
+    })
+}
+
+/// The human's intent timeline at `path` (rule 8): not empty, within the list limit, each
+/// entry with one trigger and one action.
+pub(crate) fn intent(cx: &mut Cx, path: &str, list: &[raw::RawIntent], env: &Env) -> Vec<IntentEntry> {
+    if list.is_empty() {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::EmptyTimeline,
+                cx.span(path),
+                "the human's intent timeline is empty",
+            )
+            .help("add an entry such as `- { at: 0 s, goal: B }`"),
+        );
+    }
+    cx.list_limit(path, list.len(), "intent entries");
+    let fallback = ScenarioVocabulary::for_controller("passive", &[], &[]);
+    let vocab = env.vocab.unwrap_or(&fallback);
+    let mut out = Vec::new();
+    for (i, e) in list.iter().enumerate().take(MAX_LIST) {
+        if let Some(entry) = intent_entry(cx, &format!("{path}[{i}]"), e, env.targets, vocab) {
+            out.push(entry);
+        }
+    }
+    out
+}
+
+fn intent_entry(
+    cx: &mut Cx,
+    p: &str,
+    e: &raw::RawIntent,
+    targets: &[String],
+    vocab: &ScenarioVocabulary,
+) -> Option<IntentEntry> {
+    let span = cx.span(p);
+    let triggers = e.at.is_some() as usize + e.when.is_some() as usize + e.after.is_some() as usize;
+    let actions = e.goal.is_some() as usize
+        + e.park.is_some() as usize
+        + e.release.is_some() as usize
+        + e.hold.is_some() as usize;
+    if triggers != 1 {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::WrongType,
+                span,
+                format!("an intent entry needs exactly one trigger, found {triggers}"),
+            )
+            .expected("one of at: TIME, when: \"CONDITION\", after: DELAY"),
+        );
+    }
+    if actions != 1 {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::WrongType,
+                span,
+                format!("an intent entry needs exactly one action, found {actions}"),
+            )
+            .expected("one of goal: TARGET, park: TARGET, release: true, hold: true"),
+        );
+    }
+    if triggers != 1 || actions != 1 {
+        return None;
+    }
+    let trigger = if let Some(at) = &e.at {
+        Trigger::At(cx.num(&format!("{p}.at"), Some(at), &TIME_POINT, "the intent time"))
+    } else if let Some(after) = &e.after {
+        Trigger::After(cx.num(&format!("{p}.after"), Some(after), &TIME_POINT, "the intent delay"))
+    } else {
+        let text = e.when.clone().unwrap_or_default();
+        let f = cx.formula(&format!("{p}.when"), &text, vocab)?;
+        if f.is_temporal() {
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::WrongType,
+                    cx.span(&format!("{p}.when")),
+                    "a `when` condition is checked tick by tick and cannot use temporal operators",
+                )
+                .help("write a state condition such as `dist(object, B) < 15 cm`"),
+            );
+            return None;
+        }
+        Trigger::When {
+            formula: f,
+            source: text,
+        }
+    };
+    let flag = |cx: &mut Cx, key: &str, v: bool| {
+        if !v {
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::WrongType,
+                    cx.span(&format!("{p}.{key}")),
+                    format!("`{key}: false` does nothing"),
+                )
+                .help(format!("write `{key}: true` or remove the entry")),
+            );
+        }
+    };
+    let action = if let Some(g) = &e.goal {
+        Action::Goal(cx.name(&format!("{p}.goal"), g, targets, "goal"))
+    } else if let Some(g) = &e.park {
+        Action::Park(cx.name(&format!("{p}.park"), g, targets, "parking place"))
+    } else if let Some(v) = e.release {
+        flag(cx, "release", v);
+        Action::Release
+    } else {
+        flag(cx, "hold", e.hold.unwrap_or(true));
+        Action::Hold
+    };
+    Some(IntentEntry { trigger, action, span })
+}
