@@ -35,6 +35,7 @@ pub mod model;
 pub mod params;
 pub mod parse;
 pub mod raw;
+pub mod reference;
 pub mod schema;
 pub mod signals;
 pub mod source;

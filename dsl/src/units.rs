@@ -116,7 +116,16 @@ impl Dim {
         }
     }
 
-    /// A human name for the dimension ("force", "length", …), or its SI unit.
+    /// The quantity's name (`stiffness`, `time`), or its SI unit when it has none.
+    pub fn quantity(self) -> String {
+        match DESCRIBED.iter().find(|(d, _, _)| *d == self) {
+            Some((_, name, _)) => name.to_string(),
+            None if self == Dim::NONE => "number".into(),
+            None => format!("quantity in {}", self.si_unit()),
+        }
+    }
+
+    /// A human name for the dimension with an example ("a force (e.g. 40 N)"), for messages.
     pub fn describe(self) -> String {
         for (d, name, unit) in DESCRIBED {
             if *d == self {

@@ -124,3 +124,26 @@ fn the_crate_graph_is_the_pipeline() {
     // The engine is the one crate with the physics.
     assert!(dependency_tree("dyad-engine").iter().any(|p| p == "rapier3d-f64"));
 }
+
+#[test]
+fn the_parameter_reference_is_generated_from_the_declarations() {
+    // docs/scenario-reference.md is `dyad schema --reference`: regenerate it with
+    // `cargo run --release -- schema --reference > docs/scenario-reference.md`.
+    let want = dyad_dsl::reference::markdown();
+    let have = std::fs::read_to_string(repo().join("docs/scenario-reference.md")).unwrap();
+    assert!(
+        have == want,
+        "docs/scenario-reference.md is stale: run `cargo run --release -- schema --reference > docs/scenario-reference.md`"
+    );
+    let out = super::util::dyad(&["schema", "--reference"]);
+    assert_eq!(out.code, 0);
+    assert_eq!(out.stdout, want);
+    // Every block of every controller kind is in it, with a parameter and its source.
+    for kind in dyad_dsl::controllers::Controller::WORDS {
+        assert!(want.contains(&format!("(kind: {kind})")), "{kind}");
+    }
+    assert!(
+        want.contains("| `vote_hop` | whole number | 10 (S3 §3.2.1) | [1, 1000] |"),
+        "{want}"
+    );
+}

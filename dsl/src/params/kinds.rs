@@ -29,7 +29,7 @@ fn describe_num(spec: &Field) -> String {
     } else if spec.dim == Dim::NONE {
         "number".into()
     } else {
-        format!("{} ({})", spec.dim.describe(), spec.dim.si_unit())
+        format!("{} ({})", spec.dim.quantity(), spec.dim.si_unit())
     }
 }
 

@@ -5,6 +5,7 @@ mod families;
 mod formulas;
 mod fuzz;
 mod includes;
+mod params;
 mod quantities;
 mod roundtrip;
 mod schema;
