@@ -10,12 +10,14 @@ use dyad_dsl::params::{Block, FieldDoc};
 use dyad_dsl::units::Dim;
 use dyad_dsl::{ErrorKind, Site, load_str};
 
-/// Where a block's keys are written, the text that puts it there with `key: value` inside,
-/// and its numeric fields.
+/// The scenario text with `key: value` inside a block.
+type Writer = Box<dyn Fn(&str, &str) -> String>;
+
+/// Where a block's keys are written, the text that puts it there, and its fields.
 struct Case {
     path: String,
     fields: Vec<FieldDoc>,
-    write: Box<dyn Fn(&str, &str) -> String>,
+    write: Writer,
 }
 
 fn controller_block(kind: &str) -> String {
