@@ -5,10 +5,10 @@
 //! kind is the engine's business: the scenario language knows them all, so scenario files
 //! stay valid as methods land.
 
-use crate::model::{Name, Num, Vec3};
 use crate::params::Field;
 use crate::params::kinds::Word;
 use crate::units::Dim;
+use crate::values::{Name, Num, Vec3};
 use crate::{block, block_enum, word_param};
 use std::f64::consts::PI;
 
@@ -80,17 +80,7 @@ block! {
     }
 }
 
-/// A file a scenario names, as the language read it: its bytes travel with the instance
-/// (and its traces), so a run and its replay do not depend on the file staying as it was.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ModelFile {
-    /// The path, absolute when the scenario has a folder (as written otherwise).
-    pub path: String,
-    /// The file's bytes.
-    pub bytes: std::sync::Arc<[u8]>,
-    /// SHA-256 of the bytes, lowercase hex.
-    pub sha256: String,
-}
+pub use crate::files::ModelFile;
 
 /// The configuration space an SNG planner covers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

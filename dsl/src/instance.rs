@@ -298,31 +298,6 @@ fn raw_shape(s: &Shape) -> RawShape {
     }
 }
 
-/// An intent entry as the file writes it.
-pub(crate) fn raw_intent(e: &IntentEntry) -> raw::RawIntent {
-    let mut r = raw::RawIntent {
-        at: None,
-        when: None,
-        after: None,
-        goal: None,
-        park: None,
-        release: None,
-        hold: None,
-    };
-    match &e.trigger {
-        Trigger::At(x) => r.at = Some(sc(x)),
-        Trigger::After(x) => r.after = Some(sc(x)),
-        Trigger::When { source, .. } => r.when = Some(source.clone()),
-    }
-    match &e.action {
-        Action::Goal(n) => r.goal = Some(n.value().to_string()),
-        Action::Park(n) => r.park = Some(n.value().to_string()),
-        Action::Release => r.release = Some(true),
-        Action::Hold => r.hold = Some(true),
-    }
-    r
-}
-
 impl Instance {
     /// The same instance without the human's `i`-th intent event (the explorer's schedule
     /// shrinking); `None` for the first event, which every schedule needs, or an `i` past
@@ -380,7 +355,7 @@ impl Instance {
         };
         let human = s.human.write_block();
         let r = &s.robot;
-        use crate::validate::{BASE, LIMITS, ROBOT_GRASP, SENSOR_RATE};
+        use crate::model::{BASE, LIMITS, ROBOT_GRASP, SENSOR_RATE};
         let robot = raw::RawRobot {
             model: match &r.model {
                 RobotModel::Urdf(u) => raw::RawRobotModel::Urdf(raw::RawUrdf {

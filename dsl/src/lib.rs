@@ -27,7 +27,9 @@
 
 pub mod controllers;
 pub mod diag;
+pub mod files;
 pub mod formula;
+pub mod grasp;
 pub mod instance;
 pub mod load;
 pub mod mesh;
@@ -41,9 +43,11 @@ pub mod signals;
 pub mod source;
 pub mod spans;
 pub mod templates;
+pub mod timeline;
 pub mod units;
 pub mod urdf;
 pub mod validate;
+pub mod values;
 
 pub use diag::{Diagnostic, Error, ErrorKind};
 pub use instance::{Instance, Site, Value};

@@ -129,15 +129,6 @@ fn too_large(n: u64) -> Diagnostic {
     .help("a scenario file is a few kilobytes; split generated content into a family with distributions")
 }
 
-/// A file's bytes, at most one past `limit`: a device file (`/dev/zero`) reports size 0 and
-/// never ends, so the size the metadata gives is not enough.
-pub(crate) fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
-    use std::io::Read;
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
-    Ok(bytes)
-}
-
 fn read_text(path: &Path) -> Result<String, Diagnostic> {
     let io = |e: std::io::Error| {
         Diagnostic::whole_file(ErrorKind::Io, format!("cannot read {}: {e}", path.display())).help("check the path")
@@ -153,7 +144,7 @@ fn read_text(path: &Path) -> Result<String, Diagnostic> {
     if meta.len() > MAX_FILE_BYTES {
         return Err(too_large(meta.len()));
     }
-    let bytes = read_bounded(path, MAX_FILE_BYTES).map_err(io)?;
+    let bytes = crate::files::read_bounded(path, MAX_FILE_BYTES).map_err(io)?;
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(too_large(bytes.len() as u64));
     }
@@ -188,7 +179,7 @@ fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>, carried: &
             return Err(Error::single(sources, d));
         }
     };
-    let files = crate::urdf::Files {
+    let files = crate::files::Files {
         dir: dir.as_deref(),
         urdf: carried.urdf,
         meshes: carried.meshes,

@@ -187,7 +187,7 @@ pub fn read(uri: &str, path: &Path) -> Result<UrdfMesh, String> {
     if std::fs::metadata(path).map_err(io)?.is_dir() {
         return Err(format!("{} is a folder, not a mesh file", path.display()));
     }
-    let bytes = crate::load::read_bounded(path, MAX_MESH_BYTES).map_err(io)?;
+    let bytes = crate::files::read_bounded(path, MAX_MESH_BYTES).map_err(io)?;
     if bytes.len() as u64 > MAX_MESH_BYTES {
         return Err(format!(
             "{} is larger than the {MAX_MESH_BYTES} bytes a mesh may be",
@@ -203,7 +203,7 @@ pub fn from_bytes(uri: &str, path: String, bytes: Vec<u8>) -> Result<UrdfMesh, S
     Ok(UrdfMesh {
         uri: uri.to_string(),
         path,
-        sha256: crate::urdf::sha256_hex(&bytes),
+        sha256: crate::files::sha256_hex(&bytes),
         bytes: Arc::from(bytes),
         points: Arc::from(points),
     })

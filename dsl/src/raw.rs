@@ -9,25 +9,17 @@
 //! (`crate::params`) and re-exported here, so this module is still the whole format.
 
 pub use crate::controllers::{RawApf, RawController, RawFusion, RawPassive, RawResolver, RawSng, RawThmm};
+pub use crate::grasp::RawGrasp;
 pub use crate::model::{RawAdmittance, RawHuman, RawLimits, RawNoise, RawPlant, RawVirtual};
 pub use crate::params::kinds::RawFile;
+pub use crate::templates::RawProperty;
+pub use crate::timeline::RawIntent;
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// A number (SI) or text: a quantity with a unit, or a distribution.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(untagged)]
-pub enum Scalar {
-    /// A bare number, in the field's SI unit.
-    Number(f64),
-    /// `40 N`, `150 ms`, `uniform(100 ms, 300 ms)`, `choice(10, 20)`.
-    Text(String),
-}
-
-/// Three scalars (x, y, z) or (roll, pitch, yaw).
-pub type Vec3 = [Scalar; 3];
+pub use crate::params::kinds::{RawVec3 as Vec3, Scalar};
 
 /// The whole file.
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
@@ -150,16 +142,6 @@ pub struct RawObject {
     pub grasps: BTreeMap<String, Vec3>,
 }
 
-/// Where a partner holds the object: a point in the object frame or a grasp name.
-#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
-#[serde(untagged)]
-pub enum RawGrasp {
-    /// A point (m, object frame).
-    Point(Vec3),
-    /// A name from `object.grasps`.
-    Named(String),
-}
-
 /// The partners.
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -168,33 +150,6 @@ pub struct RawPartners {
     pub human: RawHuman,
     /// The robot.
     pub robot: RawRobot,
-}
-
-/// One entry of the intent timeline: one trigger, one action.
-#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawIntent {
-    /// Fire at this simulation time.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub at: Option<Scalar>,
-    /// Fire on the first tick this condition holds (a formula without temporal operators).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub when: Option<String>,
-    /// Fire this long after the previous entry fired.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub after: Option<Scalar>,
-    /// Head for this target (a new intention).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub goal: Option<String>,
-    /// Stop the object at this target (parking short of or past the robot's target).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub park: Option<String>,
-    /// Let go of the object.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub release: Option<bool>,
-    /// Hold the object where it is.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hold: Option<bool>,
 }
 
 /// A robot model: a built-in name or a URDF.
@@ -262,45 +217,4 @@ pub struct RawRole {
     pub at: Scalar,
     /// `follower` or `proactive`.
     pub role: String,
-}
-
-/// A property or assumption: a formula, or a template that expands to one.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct RawProperty {
-    /// Unique name.
-    pub name: String,
-    /// The formula (or use `template`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub formula: Option<String>,
-    /// `max_force`, `response_latency`, `clearance`, `reach_within` or `min_distance`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub template: Option<String>,
-    /// max_force: the force bound.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub limit: Option<Scalar>,
-    /// max_force: the vector signal (default `robot.wrench.force`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub signal: Option<String>,
-    /// response_latency: the formula that triggers a response.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub trigger: Option<String>,
-    /// response_latency: the formula that answers it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub response: Option<String>,
-    /// response_latency, reach_within: the deadline.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub within: Option<Scalar>,
-    /// clearance, min_distance: the smallest allowed distance (default 0 m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub min: Option<Scalar>,
-    /// reach_within: the target.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub target: Option<String>,
-    /// reach_within: how close counts as reached (default 3 cm).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tolerance: Option<Scalar>,
-    /// min_distance: the two bodies or targets.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub between: Option<[String; 2]>,
 }

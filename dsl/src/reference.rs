@@ -39,7 +39,7 @@ fn table(out: &mut String, prefix: &str, fields: &[FieldDoc], nested: &mut Vec<(
         let spec = &f.spec;
         let default = match spec.default {
             Some(d) => {
-                let mut s = crate::validate::fmt_quantity(d, spec.dim);
+                let mut s = crate::units::fmt_quantity(d, spec.dim);
                 if !spec.source.is_empty() {
                     s.push_str(&format!(" ({})", spec.source));
                 }
@@ -54,12 +54,12 @@ fn table(out: &mut String, prefix: &str, fields: &[FieldDoc], nested: &mut Vec<(
                 "{}{}, {}]",
                 if spec.lo_open { "(" } else { "[" },
                 if spec.lo.is_finite() {
-                    crate::validate::fmt_num(spec.lo)
+                    crate::units::fmt_num(spec.lo)
                 } else {
                     "−∞".into()
                 },
                 if spec.hi.is_finite() {
-                    crate::validate::fmt_num(spec.hi)
+                    crate::units::fmt_num(spec.hi)
                 } else {
                     "∞".into()
                 }

@@ -7,6 +7,16 @@
 
 use crate::units::Dim;
 
+/// How a joint moves: about its axis or along it. It decides the units of the joint's
+/// signals (rad, rad/s, N·m or m, m/s, N).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointMotion {
+    /// About its axis.
+    Revolute,
+    /// Along its axis.
+    Prismatic,
+}
+
 /// What a signal holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SignalKind {
@@ -264,15 +274,15 @@ pub fn joint_column(base: &str, i: usize) -> String {
 
 /// The per-joint signal and its dimension that `name` is, for a robot whose movable joints
 /// move as `joints` says.
-pub fn joint_signal(name: &str, joints: &[crate::model::JointMotion]) -> Option<Dim> {
+pub fn joint_signal(name: &str, joints: &[JointMotion]) -> Option<Dim> {
     let (base, j) = name.rsplit_once(".j")?;
     let i: usize = j.parse().ok()?;
     let spec = JOINT_SIGNALS.iter().find(|(b, _, _, _)| *b == base)?;
     // Only the column's own spelling (`j3`, not `j03` or `j+3`): the name is the column.
     let motion = joints.get(i.checked_sub(1)?)?;
     (joint_column(base, i) == name).then_some(match motion {
-        crate::model::JointMotion::Revolute => spec.1,
-        crate::model::JointMotion::Prismatic => spec.2,
+        JointMotion::Revolute => spec.1,
+        JointMotion::Prismatic => spec.2,
     })
 }
 

@@ -14,11 +14,12 @@
 
 use crate::diag::{Diagnostic, ErrorKind};
 use crate::formula::{Formula, ScenarioVocabulary};
-use crate::model::Param;
+use crate::params::Cx;
 use crate::params::Field;
-use crate::raw::RawProperty;
 use crate::units::Dim;
-use crate::validate::Cx;
+use crate::values::Param;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// Template names.
 pub const TEMPLATES: &[&str] = &[
@@ -43,7 +44,13 @@ const TOLERANCE: Field = Field::num("the tolerance", Dim::LENGTH)
 /// The expansion of a property entry: formula text, typed formula, latency parts.
 pub(crate) type Expanded = (String, Formula, Option<(Formula, Formula)>);
 
-fn fixed(cx: &mut Cx, path: &str, raw: Option<&crate::raw::Scalar>, field: &Field, what: &str) -> Option<f64> {
+fn fixed(
+    cx: &mut Cx,
+    path: &str,
+    raw: Option<&crate::params::kinds::Scalar>,
+    field: &Field,
+    what: &str,
+) -> Option<f64> {
     let n = cx.num(path, raw, field, what);
     match n.param {
         Param::Fixed(v) => Some(v),
@@ -175,4 +182,45 @@ pub(crate) fn expand(cx: &mut Cx, path: &str, p: &RawProperty, vocab: &ScenarioV
             None
         }
     }
+}
+
+/// A property or assumption: a formula, or a template that expands to one.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawProperty {
+    /// Unique name.
+    pub name: String,
+    /// The formula (or use `template`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formula: Option<String>,
+    /// `max_force`, `response_latency`, `clearance`, `reach_within` or `min_distance`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub template: Option<String>,
+    /// max_force: the force bound.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit: Option<crate::params::kinds::Scalar>,
+    /// max_force: the vector signal (default `robot.wrench.force`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signal: Option<String>,
+    /// response_latency: the formula that triggers a response.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trigger: Option<String>,
+    /// response_latency: the formula that answers it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub response: Option<String>,
+    /// response_latency, reach_within: the deadline.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub within: Option<crate::params::kinds::Scalar>,
+    /// clearance, min_distance: the smallest allowed distance (default 0 m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<crate::params::kinds::Scalar>,
+    /// reach_within: the target.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    /// reach_within: how close counts as reached (default 3 cm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<crate::params::kinds::Scalar>,
+    /// min_distance: the two bodies or targets.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub between: Option<[String; 2]>,
 }

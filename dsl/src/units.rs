@@ -240,3 +240,21 @@ impl UnitValue {
         dim: Dim::NONE,
     };
 }
+
+/// A number for a message: plain for ordinary magnitudes, scientific for huge or tiny ones.
+pub fn fmt_num(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-4) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// A quantity for a message, in the SI unit of its dimension.
+pub fn fmt_quantity(v: f64, d: Dim) -> String {
+    if d == Dim::NONE {
+        fmt_num(v)
+    } else {
+        format!("{} {}", fmt_num(v), d.si_unit())
+    }
+}

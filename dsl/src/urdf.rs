@@ -8,121 +8,16 @@
 //! OBJ), and carried the same way: bytes, hash and vertices.
 
 use crate::diag::{Diagnostic, ErrorKind};
+use crate::files::{Files, sha256_hex};
 use crate::mesh::UrdfMesh;
 use crate::model::{JointMotion, UrdfModel};
+use crate::params::Cx;
 use crate::raw::RawUrdf;
-use crate::validate::Cx;
-use sha2::{Digest, Sha256};
-use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
 /// Largest URDF read (a primitive-geometry arm is ~10 kB).
 pub const MAX_URDF_BYTES: u64 = 4 << 20;
-
-/// Where a scenario's files come from.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Files<'a> {
-    /// The scenario's folder; relative paths resolve from here.
-    pub dir: Option<&'a Path>,
-    /// The robot's URDF text when it does not come from disk (a trace's `robot.urdf`
-    /// attachment, for replay).
-    pub urdf: Option<&'a str>,
-    /// With `urdf`, its collision meshes' bytes by the `filename` the URDF writes (the
-    /// trace's `robot.mesh:…` attachments); no mesh is then read from disk.
-    pub meshes: Option<&'a BTreeMap<String, Vec<u8>>>,
-    /// The conflict resolver's classifier model when it does not come from disk (a trace's
-    /// `controller.model` attachment).
-    pub classifier: Option<&'a [u8]>,
-}
-
-/// Largest classifier model read (the shipped one is 2.7 MB).
-pub const MAX_MODEL_BYTES: u64 = 64 << 20;
-
-/// Reads the classifier model a resolver names (`controller.model`, at `at`), checks it
-/// against `sha256` when given; `None` after reporting a problem. Its contents are the
-/// engine's to check.
-pub(crate) fn classifier(
-    cx: &mut Cx,
-    at: &str,
-    written: &str,
-    sha256: Option<&str>,
-    files: &Files,
-) -> Option<crate::controllers::ModelFile> {
-    let span = cx.span(&format!("{at}.model"));
-    let p = Path::new(written);
-    let path = match files.dir {
-        Some(dir) if p.is_relative() => {
-            let joined = dir.join(p);
-            std::path::absolute(&joined).unwrap_or(joined)
-        }
-        _ => p.to_path_buf(),
-    };
-    let shown = path.display().to_string();
-    let bytes: Vec<u8> = match files.classifier {
-        Some(b) => b.to_vec(),
-        None => {
-            let read = std::fs::metadata(&path).and_then(|m| {
-                if m.is_dir() {
-                    Err(std::io::Error::other("it is a folder"))
-                } else {
-                    crate::load::read_bounded(&path, MAX_MODEL_BYTES)
-                }
-            });
-            match read {
-                Ok(b) if b.len() as u64 <= MAX_MODEL_BYTES => b,
-                Ok(_) => {
-                    cx.push(
-                        Diagnostic::new(
-                            ErrorKind::Limit,
-                            span,
-                            format!("the classifier model {shown} is larger than {MAX_MODEL_BYTES} bytes"),
-                        )
-                        .help("train a smaller forest with `dyad train conflict-classifier --trees N`"),
-                    );
-                    return None;
-                }
-                Err(e) => {
-                    cx.push(
-                        Diagnostic::new(
-                            ErrorKind::Io,
-                            span,
-                            format!("cannot read the classifier model {shown}: {e}"),
-                        )
-                        .help(format!(
-                            "the path is relative to the scenario file's folder; train one with `dyad train conflict-classifier --out {shown}`"
-                        )),
-                    );
-                    return None;
-                }
-            }
-        }
-    };
-    let sha = sha256_hex(&bytes);
-    if let Some(want) = sha256
-        && !want.eq_ignore_ascii_case(&sha)
-    {
-        cx.push(
-            Diagnostic::new(
-                ErrorKind::BadUrdf,
-                cx.span(&format!("{at}.model_sha256")),
-                format!("{shown} has SHA-256 {sha}, not the {want} this scenario was written with"),
-            )
-            .help("the model changed since the instance was saved: restore it, or delete `model_sha256:` to accept the new file"),
-        );
-        return None;
-    }
-    Some(crate::controllers::ModelFile {
-        path: shown,
-        bytes: bytes.into(),
-        sha256: sha,
-    })
-}
-
-/// Lowercase hex SHA-256.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
-}
 
 /// Reads and checks the URDF a scenario names; `None` after reporting a problem.
 pub(crate) fn load(cx: &mut Cx, at: &str, raw: &RawUrdf, files: &Files) -> Option<Arc<UrdfModel>> {
@@ -335,7 +230,7 @@ fn read(path: &Path) -> Result<String, String> {
             meta.len()
         ));
     }
-    let bytes = crate::load::read_bounded(path, MAX_URDF_BYTES).map_err(io)?;
+    let bytes = crate::files::read_bounded(path, MAX_URDF_BYTES).map_err(io)?;
     if bytes.len() as u64 > MAX_URDF_BYTES {
         return Err(format!(
             "{} is larger than the {MAX_URDF_BYTES} bytes a URDF may be",

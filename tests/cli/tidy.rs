@@ -147,3 +147,92 @@ fn the_parameter_reference_is_generated_from_the_declarations() {
         "{want}"
     );
 }
+
+/// The modules of a crate's `src/` (`a::b` for `src/a/b.rs` or `src/a/b/mod.rs`, `` for the
+/// crate root) and their files.
+fn crate_modules(src: &Path) -> std::collections::BTreeMap<String, PathBuf> {
+    let mut files = Vec::new();
+    rust_files(src, &mut files);
+    files
+        .into_iter()
+        .map(|f| {
+            let rel = f.strip_prefix(src).unwrap().with_extension("");
+            let mut parts: Vec<String> = rel.iter().map(|p| p.to_string_lossy().into_owned()).collect();
+            if matches!(parts.last().map(String::as_str), Some("mod" | "lib" | "main")) {
+                parts.pop();
+            }
+            (parts.join("::"), f)
+        })
+        .collect()
+}
+
+/// The longest module named by a path `a::b::c` (after `crate::` or resolved `super::`).
+fn module_of(path: &[&str], modules: &std::collections::BTreeMap<String, PathBuf>) -> Option<String> {
+    (1..=path.len())
+        .rev()
+        .map(|k| path[..k].join("::"))
+        .find(|m| modules.contains_key(m))
+}
+
+#[test]
+fn no_module_imports_a_module_that_imports_it_back() {
+    // File-level import loops (a uses b, b uses a, directly or through others) make a crate
+    // one tangle: each crate's modules must form layers.
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    for krate in ["dsl", "trace", "engine", "properties", "explore", "."] {
+        let src = repo().join(krate).join("src");
+        let modules = crate_modules(&src);
+        let mut edges: std::collections::BTreeMap<String, std::collections::BTreeSet<String>> = Default::default();
+        for (m, file) in &modules {
+            let text = std::fs::read_to_string(file).unwrap();
+            // Code only: tests inside the file and comments do not count.
+            let code: String = text
+                .split("#[cfg(test)]")
+                .next()
+                .unwrap()
+                .lines()
+                .map(|l| l.split("//").next().unwrap())
+                .collect::<Vec<_>>()
+                .join("\n");
+            let here: Vec<&str> = if m.is_empty() { vec![] } else { m.split("::").collect() };
+            let parent: Vec<&str> = here[..here.len().saturating_sub(1)].to_vec();
+            for (prefix, base) in [("crate::", Vec::new()), ("super::", parent)] {
+                for (at, _) in code.match_indices(prefix) {
+                    if at > 0 && code[..at].ends_with(|c: char| ident(c) || c == ':') {
+                        continue;
+                    }
+                    let rest = &code[at + prefix.len()..];
+                    let end = rest.find(|c: char| !(ident(c) || c == ':')).unwrap_or(rest.len());
+                    let mut path: Vec<&str> = base.clone();
+                    path.extend(rest[..end].split("::").filter(|s| !s.is_empty()));
+                    if let Some(target) = module_of(&path, &modules)
+                        && target != *m
+                        && !target.starts_with(&format!("{m}::"))
+                        && !m.is_empty()
+                    {
+                        edges.entry(m.clone()).or_default().insert(target);
+                    }
+                }
+            }
+        }
+        // A cycle exists if some module reaches itself.
+        for start in modules.keys() {
+            let mut seen = std::collections::BTreeSet::new();
+            let mut stack: Vec<(String, Vec<String>)> = vec![(start.clone(), vec![start.clone()])];
+            while let Some((at, trail)) = stack.pop() {
+                for next in edges.get(&at).into_iter().flatten() {
+                    assert!(
+                        next != start,
+                        "{krate}: modules import each other in a loop: {} -> {start}",
+                        trail.join(" -> ")
+                    );
+                    if seen.insert(next.clone()) {
+                        let mut t = trail.clone();
+                        t.push(next.clone());
+                        stack.push((next.clone(), t));
+                    }
+                }
+            }
+        }
+    }
+}

@@ -37,7 +37,7 @@ pub struct ScenarioVocabulary {
     controller: String,
     targets: Vec<String>,
     obstacles: Vec<String>,
-    joints: Vec<crate::model::JointMotion>,
+    joints: Vec<crate::signals::JointMotion>,
     /// Whether the robot has a body (`BODY_SIGNALS`).
     body: bool,
 }
@@ -57,7 +57,7 @@ impl ScenarioVocabulary {
 
     /// The same vocabulary for a robot whose movable joints move as `joints` says (its
     /// per-joint signals `robot.joints.q.j1` …, in rad or m).
-    pub fn with_joints(mut self, joints: &[crate::model::JointMotion]) -> ScenarioVocabulary {
+    pub fn with_joints(mut self, joints: &[crate::signals::JointMotion]) -> ScenarioVocabulary {
         self.joints = joints.to_vec();
         self.body |= !joints.is_empty();
         self

@@ -1,12 +1,26 @@
 //! How each kind of value in a block reads, writes back and is visited: numbers, vectors,
 //! target names, enumerated words, files, grasps and the intent timeline.
 
+use super::Cx;
 use super::{Env, Field, Param, Slot, WriteBack, missing};
-use crate::controllers::ModelFile;
-use crate::model::{Grasp, IntentEntry, Name, NameParam, Num, Param as P, Vec3};
-use crate::raw::{RawGrasp, RawIntent, Scalar};
+use crate::diag::{Diagnostic, ErrorKind};
+use crate::files::ModelFile;
 use crate::units::Dim;
-use crate::validate::Cx;
+use crate::values::{Name, NameParam, Num, Param as P, Vec3};
+use std::path::Path;
+
+/// A number (SI) or text: a quantity with a unit, or a distribution.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[serde(untagged)]
+pub enum Scalar {
+    /// A bare number, in the field's SI unit.
+    Number(f64),
+    /// `40 N`, `150 ms`, `uniform(100 ms, 300 ms)`, `choice(10, 20)`.
+    Text(String),
+}
+
+/// Three scalars (x, y, z) or (roll, pitch, yaw), as the file holds them.
+pub type RawVec3 = [Scalar; 3];
 
 /// A number as an instance writes it: plain when dimensionless, else `VALUE UNIT` in SI.
 pub fn scalar(n: &Num) -> Scalar {
@@ -19,7 +33,7 @@ pub fn scalar(n: &Num) -> Scalar {
 }
 
 /// A vector as an instance writes it.
-pub fn vector(v: &Vec3) -> crate::raw::Vec3 {
+pub fn vector(v: &Vec3) -> RawVec3 {
     [scalar(&v[0]), scalar(&v[1]), scalar(&v[2])]
 }
 
@@ -59,13 +73,13 @@ impl Param for Num {
 /// A point or direction: three numbers, each with the field's spec; absent, each is the
 /// field's default (0 when it has none).
 impl Param for Vec3 {
-    type Raw = crate::raw::Vec3;
+    type Raw = RawVec3;
 
-    fn read(cx: &mut Cx, path: &str, raw: Option<&crate::raw::Vec3>, spec: &Field, _env: &Env) -> Vec3 {
+    fn read(cx: &mut Cx, path: &str, raw: Option<&RawVec3>, spec: &Field, _env: &Env) -> Vec3 {
         cx.vec3(path, raw, spec, spec.label, [spec.default.unwrap_or(0.0); 3])
     }
 
-    fn write(&self, _spec: &Field) -> Option<crate::raw::Vec3> {
+    fn write(&self, _spec: &Field) -> Option<RawVec3> {
         Some(vector(self))
     }
 
@@ -82,13 +96,13 @@ impl Param for Vec3 {
 
 /// A vector that may be absent (`None`), written back only when given.
 impl Param for Option<Vec3> {
-    type Raw = crate::raw::Vec3;
+    type Raw = RawVec3;
 
-    fn read(cx: &mut Cx, path: &str, raw: Option<&crate::raw::Vec3>, spec: &Field, env: &Env) -> Option<Vec3> {
+    fn read(cx: &mut Cx, path: &str, raw: Option<&RawVec3>, spec: &Field, env: &Env) -> Option<Vec3> {
         raw.map(|r| Vec3::read(cx, path, Some(r), spec, env))
     }
 
-    fn write(&self, spec: &Field) -> Option<crate::raw::Vec3> {
+    fn write(&self, spec: &Field) -> Option<RawVec3> {
         self.as_ref().and_then(|v| v.write(spec))
     }
 
@@ -162,7 +176,7 @@ macro_rules! word_param {
             type Raw = String;
 
             fn read(
-                cx: &mut $crate::validate::Cx,
+                cx: &mut $crate::params::Cx,
                 path: &str,
                 raw: Option<&String>,
                 spec: &$crate::params::Field,
@@ -184,7 +198,6 @@ macro_rules! word_param {
 
 /// Reads a word (for [`word_param!`]).
 pub fn read_word<W: Word>(cx: &mut Cx, path: &str, raw: Option<&String>, spec: &Field, _env: &Env) -> W {
-    use crate::diag::{Diagnostic, ErrorKind};
     let first = W::WORDS[0].1;
     let Some(text) = raw else {
         return match W::DEFAULT {
@@ -243,8 +256,8 @@ impl Param for Option<ModelFile> {
 
     fn read(cx: &mut Cx, path: &str, raw: Option<&RawFile>, _spec: &Field, env: &Env) -> Option<ModelFile> {
         match raw? {
-            RawFile::Path(p) => crate::urdf::classifier(cx, path, p, None, env.files),
-            RawFile::Pinned { file, sha256 } => crate::urdf::classifier(cx, path, file, Some(sha256), env.files),
+            RawFile::Path(p) => classifier(cx, path, p, None, env.files),
+            RawFile::Pinned { file, sha256 } => classifier(cx, path, file, Some(sha256), env.files),
         }
     }
 
@@ -260,84 +273,85 @@ impl Param for Option<ModelFile> {
     }
 }
 
-/// Where a partner holds the object: a point in the object frame or a name from
-/// `object.grasps`; required.
-impl Param for Grasp {
-    type Raw = RawGrasp;
-
-    fn read(cx: &mut Cx, path: &str, raw: Option<&RawGrasp>, spec: &Field, env: &Env) -> Grasp {
-        match (raw, env.object) {
-            (Some(g), Some(object)) => crate::validate::grasp(cx, path, g, object, spec.label),
-            _ => {
-                if raw.is_none() {
-                    missing(
-                        cx,
-                        path,
-                        spec,
-                        "a point [x, y, z] in the object frame or a name from object.grasps",
+/// Reads the classifier model a resolver names (`controller.model`, at `at`), checks it
+/// against `sha256` when given; `None` after reporting a problem. Its contents are the
+/// engine's to check.
+fn classifier(
+    cx: &mut Cx,
+    at: &str,
+    written: &str,
+    sha256: Option<&str>,
+    files: &crate::files::Files,
+) -> Option<ModelFile> {
+    let span = cx.span(at);
+    let p = Path::new(written);
+    let path = match files.dir {
+        Some(dir) if p.is_relative() => {
+            let joined = dir.join(p);
+            std::path::absolute(&joined).unwrap_or(joined)
+        }
+        _ => p.to_path_buf(),
+    };
+    let shown = path.display().to_string();
+    let bytes: Vec<u8> = match files.classifier {
+        Some(b) => b.to_vec(),
+        None => {
+            let read = std::fs::metadata(&path).and_then(|m| {
+                if m.is_dir() {
+                    Err(std::io::Error::other("it is a folder"))
+                } else {
+                    crate::files::read_bounded(&path, crate::files::MAX_MODEL_BYTES)
+                }
+            });
+            match read {
+                Ok(b) if b.len() as u64 <= crate::files::MAX_MODEL_BYTES => b,
+                Ok(_) => {
+                    cx.push(
+                        Diagnostic::new(
+                            ErrorKind::Limit,
+                            span,
+                            format!(
+                                "the classifier model {shown} is larger than {} bytes",
+                                crate::files::MAX_MODEL_BYTES
+                            ),
+                        )
+                        .help("train a smaller forest with `dyad train conflict-classifier --trees N`"),
                     );
+                    return None;
                 }
-                Grasp {
-                    name: None,
-                    point: [0.0; 3].map(|v| Num::fixed(v, Dim::LENGTH, cx.span(path))),
+                Err(e) => {
+                    cx.push(
+                        Diagnostic::new(
+                            ErrorKind::Io,
+                            span,
+                            format!("cannot read the classifier model {shown}: {e}"),
+                        )
+                        .help(format!(
+                            "the path is relative to the scenario file's folder; train one with `dyad train conflict-classifier --out {shown}`"
+                        )),
+                    );
+                    return None;
                 }
             }
         }
+    };
+    let sha = crate::files::sha256_hex(&bytes);
+    if let Some(want) = sha256
+        && !want.eq_ignore_ascii_case(&sha)
+    {
+        cx.push(
+            Diagnostic::new(
+                ErrorKind::BadUrdf,
+                cx.span(&format!("{at}.sha256")),
+                format!("{shown} has SHA-256 {sha}, not the {want} this scenario was written with"),
+            )
+            .help("the model changed since the instance was saved: restore it, or write the path alone to accept the new file"),
+        );
+        return None;
     }
-
-    fn write(&self, _spec: &Field) -> Option<RawGrasp> {
-        Some(match &self.name {
-            Some(n) => RawGrasp::Named(n.clone()),
-            None => RawGrasp::Point(vector(&self.point)),
-        })
-    }
-
-    fn visit(&mut self, path: &str, f: &mut dyn FnMut(&str, Slot<'_>)) {
-        // A named grasp is the object's: its point is visited there.
-        if self.name.is_none() {
-            self.point.visit(path, f);
-        }
-    }
-
-    fn kind(_spec: &Field) -> String {
-        "[x, y, z] (m, object frame) or a grasp name".into()
-    }
-}
-
-/// The human's intent timeline (rule 8 of `crate::validate`); required and not empty.
-impl Param for Vec<IntentEntry> {
-    type Raw = Vec<RawIntent>;
-
-    fn read(cx: &mut Cx, path: &str, raw: Option<&Vec<RawIntent>>, spec: &Field, env: &Env) -> Vec<IntentEntry> {
-        let Some(list) = raw else {
-            missing(cx, path, spec, "a list of entries such as `- { at: 0 s, goal: B }`");
-            return Vec::new();
-        };
-        crate::validate::intent(cx, path, list, env)
-    }
-
-    fn write(&self, _spec: &Field) -> Option<Vec<RawIntent>> {
-        Some(self.iter().map(crate::instance::raw_intent).collect())
-    }
-
-    fn visit(&mut self, path: &str, f: &mut dyn FnMut(&str, Slot<'_>)) {
-        use crate::model::{Action, Trigger};
-        for (i, e) in self.iter_mut().enumerate() {
-            let p = format!("{path}[{i}]");
-            match &mut e.trigger {
-                Trigger::At(x) => f(&format!("{p}.at"), Slot::Num(x)),
-                Trigger::After(x) => f(&format!("{p}.after"), Slot::Num(x)),
-                Trigger::When { .. } => {}
-            }
-            match &mut e.action {
-                Action::Goal(x) => f(&format!("{p}.goal"), Slot::Name(x)),
-                Action::Park(x) => f(&format!("{p}.park"), Slot::Name(x)),
-                _ => {}
-            }
-        }
-    }
-
-    fn kind(_spec: &Field) -> String {
-        "list of intent entries".into()
-    }
+    Some(ModelFile {
+        path: shown,
+        bytes: bytes.into(),
+        sha256: sha,
+    })
 }

@@ -38,13 +38,14 @@
 //! (another compile step, syn and quote in the build, one more place to look), and a spec is a
 //! `const` expression, so a malformed one does not compile.
 
+pub(crate) mod cx;
 pub mod kinds;
+
+pub use cx::Cx;
 
 use crate::diag::{Diagnostic, ErrorKind};
 use crate::formula::ScenarioVocabulary;
-use crate::model::Object;
 use crate::units::Dim;
-use crate::validate::Cx;
 
 /// What a parameter is: its dimension, default, range, name in messages, the source of its
 /// default, and how an instance writes it back. Built with `const` builder calls.
@@ -171,20 +172,20 @@ impl Field {
 pub struct Env<'a> {
     /// The scenario's target names, in order.
     pub targets: &'a [String],
-    /// The object (its named grasps).
-    pub object: Option<&'a Object>,
+    /// The object's named grasps (object frame, m).
+    pub grasps: &'a [(String, crate::values::Vec3)],
     /// The formula vocabulary (`when:` conditions), once the robot is known.
     pub vocab: Option<&'a ScenarioVocabulary>,
     /// Where files the scenario names are read from.
-    pub files: &'a crate::urdf::Files<'a>,
+    pub files: &'a crate::files::Files<'a>,
 }
 
 /// A parameter slot the instance's visitor hands out.
 pub enum Slot<'a> {
     /// A scalar.
-    Num(&'a mut crate::model::Num),
+    Num(&'a mut crate::values::Num),
     /// A target name.
-    Name(&'a mut crate::model::Name),
+    Name(&'a mut crate::values::Name),
 }
 
 /// A value of a block: how it reads from the file, writes back, and is visited.
@@ -257,7 +258,7 @@ impl FieldDoc {
             parts.push(f.dim.si_unit());
         }
         if let Some(d) = f.default {
-            let mut p = format!("default {}", crate::validate::fmt_quantity(d, f.dim));
+            let mut p = format!("default {}", crate::units::fmt_quantity(d, f.dim));
             if !f.source.is_empty() {
                 p.push_str(&format!(" ({})", f.source));
             }
@@ -272,12 +273,12 @@ impl FieldDoc {
                 "range {}{}, {}]",
                 if f.lo_open { "(" } else { "[" },
                 if f.lo.is_finite() {
-                    crate::validate::fmt_num(f.lo)
+                    crate::units::fmt_num(f.lo)
                 } else {
                     "-inf".into()
                 },
                 if f.hi.is_finite() {
-                    crate::validate::fmt_num(f.hi)
+                    crate::units::fmt_num(f.hi)
                 } else {
                     "inf".into()
                 }
@@ -290,6 +291,33 @@ impl FieldDoc {
     }
 }
 
+// Specs shared by the scenario's structure and its blocks.
+
+/// Largest simulated duration.
+pub const MAX_DURATION_S: f64 = 3600.0;
+
+/// Simulated duration.
+pub const DURATION: Field = Field::num("duration", Dim::TIME).above(0.0).at_most(MAX_DURATION_S);
+/// Control rate; default 1 kHz (S0, S3).
+pub const RATE: Field = Field::num("rate", Dim::FREQUENCY)
+    .default(1000.0, "S0, S3")
+    .at_least(1.0)
+    .at_most(10_000.0);
+/// A gravity component.
+pub const GRAVITY: Field = Field::num("gravity", Dim::ACCELERATION).at_least(-100.0).at_most(100.0);
+/// A position coordinate.
+pub const POSITION: Field = Field::num("a position", Dim::LENGTH).at_least(-1000.0).at_most(1000.0);
+/// A size.
+pub const SIZE: Field = Field::num("a size", Dim::LENGTH).above(0.0).at_most(100.0);
+/// An orientation angle.
+pub const ANGLE: Field = Field::num("an angle", Dim::ANGLE)
+    .default(0.0, "")
+    .at_least(-2.0 * std::f64::consts::PI)
+    .at_most(2.0 * std::f64::consts::PI);
+/// A mass.
+pub const MASS: Field = Field::num("a mass", Dim::MASS).above(0.0).at_most(1000.0);
+/// A time on the timeline.
+pub const TIME_POINT: Field = Field::num("a time", Dim::TIME).at_least(0.0).at_most(MAX_DURATION_S);
 /// `path.key`, or `key` at the top.
 pub fn join(path: &str, key: &str) -> String {
     if path.is_empty() {
@@ -366,7 +394,7 @@ macro_rules! block {
 
             #[allow(unused_variables)]
             fn read_block(
-                cx: &mut $crate::validate::Cx,
+                cx: &mut $crate::params::Cx,
                 path: &str,
                 raw: &$raw,
                 env: &$crate::params::Env,
@@ -422,7 +450,7 @@ macro_rules! block {
             type Raw = $raw;
 
             fn read(
-                cx: &mut $crate::validate::Cx,
+                cx: &mut $crate::params::Cx,
                 path: &str,
                 raw: Option<&$raw>,
                 spec: &$crate::params::Field,
@@ -513,7 +541,7 @@ macro_rules! block_enum {
             }
 
             /// Reads the block at `path`.
-            pub fn read(cx: &mut $crate::validate::Cx, path: &str, raw: &$raw, env: &$crate::params::Env) -> Self {
+            pub fn read(cx: &mut $crate::params::Cx, path: &str, raw: &$raw, env: &$crate::params::Env) -> Self {
                 match raw {
                     $( $raw::$variant(r) => $name::$variant(<$block as $crate::params::Block>::read_block(cx, path, r, env)), )*
                 }

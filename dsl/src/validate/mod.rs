@@ -28,69 +28,28 @@
 //! properties) is read here; the parameter blocks inside it — the human, the robot's plant,
 //! limits and controller — are read through their declarations (`crate::params`), which apply
 //! rules 2–4 and 6 to every field.
-mod cx;
-
-pub use cx::Cx;
-pub use cx::{fmt_num, fmt_quantity};
+pub use crate::params::Cx;
+pub use crate::units::{fmt_num, fmt_quantity};
 
 use crate::controllers::{Controller, SngSpace};
 use crate::diag::{Diagnostic, ErrorKind};
 use crate::formula::ScenarioVocabulary;
 use crate::model::*;
-use crate::params::{Env, Field, Param as _};
+use crate::params::{Env, Param as _};
 use crate::raw::{self, RawScenario, Scalar};
 use crate::spans::SpanIndex;
 use crate::units::Dim;
 use std::collections::BTreeSet;
-use std::f64::consts::PI;
 
-/// Largest simulated duration.
-pub const MAX_DURATION_S: f64 = 3600.0;
+pub use crate::params::MAX_DURATION_S;
 /// Largest number of ticks in one run (duration × rate).
 pub const MAX_TICKS: f64 = 4.0e6;
 /// Most trials (training included) one scenario may repeat.
 pub const MAX_TRIALS: u32 = 50;
-/// Largest length of any list in a scenario.
-pub const MAX_LIST: usize = 1000;
+pub use crate::params::cx::MAX_LIST;
 
-/// Simulated duration.
-pub const DURATION: Field = Field::num("duration", Dim::TIME).above(0.0).at_most(MAX_DURATION_S);
-/// Control rate; default 1 kHz (S0, S3).
-pub const RATE: Field = Field::num("rate", Dim::FREQUENCY)
-    .default(1000.0, "S0, S3")
-    .at_least(1.0)
-    .at_most(10_000.0);
-/// A gravity component.
-pub const GRAVITY: Field = Field::num("gravity", Dim::ACCELERATION).at_least(-100.0).at_most(100.0);
-/// A position coordinate.
-pub const POSITION: Field = Field::num("a position", Dim::LENGTH).at_least(-1000.0).at_most(1000.0);
-/// A size.
-pub const SIZE: Field = Field::num("a size", Dim::LENGTH).above(0.0).at_most(100.0);
-/// An orientation angle.
-pub const ANGLE: Field = Field::num("an angle", Dim::ANGLE)
-    .default(0.0, "")
-    .at_least(-2.0 * PI)
-    .at_most(2.0 * PI);
-/// A mass.
-pub const MASS: Field = Field::num("a mass", Dim::MASS).above(0.0).at_most(1000.0);
-/// A time on the timeline.
-pub const TIME_POINT: Field = Field::num("a time", Dim::TIME).at_least(0.0).at_most(MAX_DURATION_S);
-/// The robot's base (m, world); default the origin.
-pub const BASE: Field = Field::num("robot base", Dim::LENGTH)
-    .default(0.0, "the origin")
-    .at_least(-1000.0)
-    .at_most(1000.0);
-/// F/T sensor rate; default 125 Hz (S3).
-pub const SENSOR_RATE: Field = Field::num("the sensor rate", Dim::FREQUENCY)
-    .default(125.0, "S3")
-    .at_least(1.0)
-    .at_most(10_000.0);
-/// The robot's grasp.
-pub const ROBOT_GRASP: Field = Field::name("robot grasp").required();
-/// The robot's limits (a block).
-pub const LIMITS: Field = Field::name("the limits").source("the limits' own defaults");
-/// The human (a block).
-pub const HUMAN: Field = Field::name("the human").required();
+pub use crate::model::{BASE, HUMAN, LIMITS, ROBOT_GRASP, SENSOR_RATE};
+pub use crate::params::{ANGLE, DURATION, GRAVITY, MASS, POSITION, RATE, SIZE, TIME_POINT};
 
 fn shape(
     cx: &mut Cx,
@@ -162,42 +121,12 @@ fn shape(
     Shape::Sphere(Num::fixed(0.1, Dim::LENGTH, cx.span(path)))
 }
 
-pub(crate) fn grasp(cx: &mut Cx, path: &str, g: &raw::RawGrasp, object: &Object, what: &str) -> Grasp {
-    match g {
-        raw::RawGrasp::Point(p) => Grasp {
-            name: None,
-            point: cx.vec3(path, Some(p), &POSITION, what, [0.0; 3]),
-        },
-        raw::RawGrasp::Named(n) => match object.grasps.iter().find(|(k, _)| k == n) {
-            Some((_, p)) => Grasp {
-                name: Some(n.clone()),
-                point: p.clone(),
-            },
-            None => {
-                let names: Vec<&str> = object.grasps.iter().map(|(k, _)| k.as_str()).collect();
-                let d = Diagnostic::new(
-                    ErrorKind::UndefinedName,
-                    cx.span(path),
-                    format!("grasp `{n}` is not defined"),
-                )
-                .expected("a point [x, y, z] in the object frame or a name from object.grasps")
-                .suggest(n, names);
-                cx.push(d);
-                Grasp {
-                    name: Some(n.clone()),
-                    point: [0.0; 3].map(|v| Num::fixed(v, Dim::LENGTH, cx.span(path))),
-                }
-            }
-        },
-    }
-}
-
 /// Validates a raw scenario (rules 1–10 of this module).
 pub(crate) fn validate(
     raw: &RawScenario,
     spans: &SpanIndex,
     sources: &crate::source::SourceMap,
-    files: &crate::urdf::Files,
+    files: &crate::files::Files,
 ) -> Result<Scenario, Vec<Diagnostic>> {
     let mut cx = Cx {
         spans,
@@ -398,7 +327,7 @@ pub(crate) fn validate(
     let rp = "partners.robot";
     let env = Env {
         targets: &target_names,
-        object: Some(&object),
+        grasps: &object.grasps,
         vocab: None,
         files,
     };
@@ -570,114 +499,4 @@ pub(crate) fn validate(
         assume,
         properties,
     })
-}
-
-/// The human's intent timeline at `path` (rule 8): not empty, within the list limit, each
-/// entry with one trigger and one action.
-pub(crate) fn intent(cx: &mut Cx, path: &str, list: &[raw::RawIntent], env: &Env) -> Vec<IntentEntry> {
-    if list.is_empty() {
-        cx.push(
-            Diagnostic::new(
-                ErrorKind::EmptyTimeline,
-                cx.span(path),
-                "the human's intent timeline is empty",
-            )
-            .help("add an entry such as `- { at: 0 s, goal: B }`"),
-        );
-    }
-    cx.list_limit(path, list.len(), "intent entries");
-    let fallback = ScenarioVocabulary::for_controller("passive", &[], &[]);
-    let vocab = env.vocab.unwrap_or(&fallback);
-    let mut out = Vec::new();
-    for (i, e) in list.iter().enumerate().take(MAX_LIST) {
-        if let Some(entry) = intent_entry(cx, &format!("{path}[{i}]"), e, env.targets, vocab) {
-            out.push(entry);
-        }
-    }
-    out
-}
-
-fn intent_entry(
-    cx: &mut Cx,
-    p: &str,
-    e: &raw::RawIntent,
-    targets: &[String],
-    vocab: &ScenarioVocabulary,
-) -> Option<IntentEntry> {
-    let span = cx.span(p);
-    let triggers = e.at.is_some() as usize + e.when.is_some() as usize + e.after.is_some() as usize;
-    let actions = e.goal.is_some() as usize
-        + e.park.is_some() as usize
-        + e.release.is_some() as usize
-        + e.hold.is_some() as usize;
-    if triggers != 1 {
-        cx.push(
-            Diagnostic::new(
-                ErrorKind::WrongType,
-                span,
-                format!("an intent entry needs exactly one trigger, found {triggers}"),
-            )
-            .expected("one of at: TIME, when: \"CONDITION\", after: DELAY"),
-        );
-    }
-    if actions != 1 {
-        cx.push(
-            Diagnostic::new(
-                ErrorKind::WrongType,
-                span,
-                format!("an intent entry needs exactly one action, found {actions}"),
-            )
-            .expected("one of goal: TARGET, park: TARGET, release: true, hold: true"),
-        );
-    }
-    if triggers != 1 || actions != 1 {
-        return None;
-    }
-    let trigger = if let Some(at) = &e.at {
-        Trigger::At(cx.num(&format!("{p}.at"), Some(at), &TIME_POINT, "the intent time"))
-    } else if let Some(after) = &e.after {
-        Trigger::After(cx.num(&format!("{p}.after"), Some(after), &TIME_POINT, "the intent delay"))
-    } else {
-        let text = e.when.clone().unwrap_or_default();
-        let f = cx.formula(&format!("{p}.when"), &text, vocab)?;
-        if f.is_temporal() {
-            cx.push(
-                Diagnostic::new(
-                    ErrorKind::WrongType,
-                    cx.span(&format!("{p}.when")),
-                    "a `when` condition is checked tick by tick and cannot use temporal operators",
-                )
-                .help("write a state condition such as `dist(object, B) < 15 cm`"),
-            );
-            return None;
-        }
-        Trigger::When {
-            formula: f,
-            source: text,
-        }
-    };
-    let flag = |cx: &mut Cx, key: &str, v: bool| {
-        if !v {
-            cx.push(
-                Diagnostic::new(
-                    ErrorKind::WrongType,
-                    cx.span(&format!("{p}.{key}")),
-                    format!("`{key}: false` does nothing"),
-                )
-                .help(format!("write `{key}: true` or remove the entry")),
-            );
-        }
-    };
-    let action = if let Some(g) = &e.goal {
-        Action::Goal(cx.name(&format!("{p}.goal"), g, targets, "goal"))
-    } else if let Some(g) = &e.park {
-        Action::Park(cx.name(&format!("{p}.park"), g, targets, "parking place"))
-    } else if let Some(v) = e.release {
-        flag(cx, "release", v);
-        Action::Release
-    } else {
-        flag(cx, "hold", e.hold.unwrap_or(true));
-        Action::Hold
-    };
-    Some(IntentEntry { trigger, action, span })
 }

@@ -1,17 +1,18 @@
 //! The validation context: where every value was written, the problems found so far, and
 //! the readers of scalars (rules 2–4), names, formulas and identifiers that report them.
 
+use super::kinds::{RawVec3, Scalar};
 use crate::diag::{Diagnostic, ErrorKind};
 use crate::formula::{Formula, ScenarioVocabulary, parse_formula};
-use crate::model::*;
 use crate::params::Field;
 use crate::parse::{NameSyntax, ScalarSyntax, TextError, parse_name, parse_scalar};
-use crate::raw::{self, Scalar};
 use crate::source::Span;
 use crate::spans::SpanIndex;
 use crate::units::Dim;
+use crate::values::*;
 
-use super::MAX_LIST;
+/// Largest length of any list in a scenario.
+pub const MAX_LIST: usize = 1000;
 
 /// Validation state: the span index and the problems found so far.
 pub struct Cx<'a> {
@@ -284,7 +285,7 @@ impl Cx<'_> {
     pub(crate) fn vec3(
         &mut self,
         path: &str,
-        raw: Option<&raw::Vec3>,
+        raw: Option<&RawVec3>,
         field: &Field,
         what: &str,
         default: [f64; 3],
@@ -391,23 +392,7 @@ impl Cx<'_> {
     }
 }
 
-/// A number for a message: plain for ordinary magnitudes, scientific for huge or tiny ones.
-pub fn fmt_num(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-4) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
-
-/// A quantity for a message, in the SI unit of its dimension.
-pub fn fmt_quantity(v: f64, d: Dim) -> String {
-    if d == Dim::NONE {
-        fmt_num(v)
-    } else {
-        format!("{} {}", fmt_num(v), d.si_unit())
-    }
-}
+use crate::units::{fmt_num, fmt_quantity};
 
 /// The SI unit written for a dimension, or "a plain number".
 fn display_unit(d: Dim) -> String {
