@@ -6,17 +6,24 @@
 //! its doc line, and its [`Field`] spec: dimension, default and the source of that default,
 //! allowed range, what a message calls it, and how an instance writes it back:
 //!
-//! ```ignore
-//! block! {
+//! ```
+//! use dyad_dsl::params::{Block, Field};
+//! use dyad_dsl::units::Dim;
+//! use dyad_dsl::values::{Name, Num};
+//!
+//! dyad_dsl::block! {
 //!     /// Hybrid APF toward a fixed target (S3 eq. 2).
-//!     pub struct ApfParams / RawApf {
+//!     pub struct ApfExample / RawApfExample {
 //!         /// The fixed target, a name from `environment.targets`.
-//!         target: Name = Field::name("APF target"),
+//!         target: Name = Field::name("APF target").required(),
 //!         /// ξ, the field's gain.
-//!         gain: Num = Field::num("the APF gain ξ", Dim::STIFFNESS).default(125.0, "S3 §3.2")
-//!             .above(0.0).at_most(1e5),
+//!         gain: Num = Field::num("the APF gain ξ", Dim::STIFFNESS).default(125.0, "S3").above(0.0).at_most(1e5),
 //!     }
 //! }
+//!
+//! let fields = ApfExample::fields();
+//! assert_eq!(fields[0].key, "target");
+//! assert_eq!(fields[1].summary(), "N/m; default 125 N/m (S3); range (0, 100000]");
 //! ```
 //!
 //! From that one declaration come: the typed struct the engine reads; the raw struct serde
@@ -328,7 +335,7 @@ pub fn join(path: &str, key: &str) -> String {
 }
 
 /// Reports a required key that is missing.
-pub(crate) fn missing(cx: &mut Cx, path: &str, spec: &Field, expected: &str) {
+pub fn missing(cx: &mut Cx, path: &str, spec: &Field, expected: &str) {
     let span = cx.span(path);
     cx.push(Diagnostic::new(ErrorKind::MissingKey, span, format!("{} is missing", spec.label)).expected(expected));
 }
