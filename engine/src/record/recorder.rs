@@ -1,0 +1,284 @@
+//! The recorder: metadata, attachments, schemas and channels first, then each tick's
+//! messages (`super::topics`, `super::scene`), then the verdicts, the log and `dyad.result`.
+
+use super::json::{self, Json};
+use super::scene::{OBSTACLE_COLOR, body_entity, static_entity, target_entity};
+use super::topics::{Channel, Cols, TOPICS, topic};
+use super::{
+    Build, CLASSIFIER, LAYOUT_VERSION, MESH_PREFIX, RecordError, RunSummary, SCENE_RATE, VerdictRecord, schemas,
+    write_options,
+};
+use crate::math::quat_from_rpy;
+use dyad_dsl::Instance;
+use dyad_dsl::model::{Shape, values};
+use dyad_trace::Layout;
+use mcap::records::MessageHeader;
+use std::collections::BTreeMap;
+use std::io::{Seek, Write};
+
+/// Records one run into an MCAP writer.
+pub struct Recorder<W: Write + Seek> {
+    pub(super) writer: mcap::Writer<W>,
+    pub(super) channels: Vec<Channel>,
+    pub(super) cols: Cols,
+    pub(super) dt_ns: u64,
+    pub(super) scene_every: u64,
+    pub(super) flush_every: u64,
+    pub(super) buf: json::Buffer,
+    pub(super) goal_labels: Vec<String>,
+    pub(super) role_labels: Vec<String>,
+    pub(super) prediction_labels: Vec<String>,
+    /// The scene's entities that never move (obstacles, targets), each as its JSON after
+    /// its stamp (see [`static_entity`]): written once, copied into every `/scene`.
+    pub(super) static_obstacles: Vec<Vec<u8>>,
+    pub(super) static_targets: Vec<Vec<u8>>,
+    pub(super) object: Shape,
+    /// Joint names and the first column of `robot.joints.q`, `.qd`, `.tau`.
+    pub(super) joints: Option<(Vec<String>, [usize; 3])>,
+    /// The previous tick's joint velocities (for the acceleration).
+    pub(super) last_qd: Vec<f64>,
+    pub(super) dt: f64,
+}
+
+impl<W: Write + Seek> Recorder<W> {
+    /// Starts a recording of `inst` whose run has `layout`: writes `dyad.run`, the
+    /// `instance.yaml` attachment, the schemas and the channels.
+    pub fn new(w: W, inst: &Instance, layout: &Layout, build: &Build) -> Result<Recorder<W>, RecordError> {
+        Recorder::for_trial(w, inst, layout, build, 1)
+    }
+
+    /// [`Recorder::new`] for trial `trial` (1-based) of a multi-trial instance: `dyad.run`
+    /// then also says `trial` and `trials` (a single-trial recording does not, so its bytes
+    /// are what they were before multi-trial scenarios existed).
+    pub fn for_trial(
+        w: W,
+        inst: &Instance,
+        layout: &Layout,
+        build: &Build,
+        trial: u32,
+    ) -> Result<Recorder<W>, RecordError> {
+        let mut writer = write_options().create(w)?;
+        let yaml = inst.to_yaml();
+        let dt_ns = inst.dt_ns();
+        let mut meta = BTreeMap::new();
+        meta.insert("layout".to_string(), LAYOUT_VERSION.to_string());
+        meta.insert("scenario_id".to_string(), inst.id.clone());
+        meta.insert("instance_sha256".to_string(), inst.sha256());
+        meta.insert("seed".to_string(), inst.seed.to_string());
+        meta.insert("dyad_version".to_string(), build.version.clone());
+        meta.insert("git_commit".to_string(), build.commit.clone());
+        meta.insert("rate_hz".to_string(), format!("{}", inst.rate.value()));
+        meta.insert("dt_ns".to_string(), dt_ns.to_string());
+        if inst.trials.is_multi() {
+            meta.insert("trial".to_string(), trial.to_string());
+            meta.insert("trials".to_string(), inst.trials.total().to_string());
+        }
+        meta.insert("mcap_crate".to_string(), mcap::VERSION.to_string());
+        meta.insert(
+            "sim_engine".to_string(),
+            "rapier3d-f64 0.36.1 enhanced-determinism".to_string(),
+        );
+        writer.write_metadata(&mcap::records::Metadata {
+            name: "dyad.run".into(),
+            metadata: meta,
+        })?;
+        writer.attach(&mcap::Attachment {
+            log_time: 0,
+            create_time: 0,
+            name: "instance.yaml".into(),
+            media_type: "application/yaml".into(),
+            data: std::borrow::Cow::Borrowed(yaml.as_bytes()),
+        })?;
+        if let dyad_dsl::model::RobotModel::Urdf(u) = &inst.robot.model {
+            // The URDF the run simulated, byte for byte: `dyad replay` runs it again from here.
+            writer.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: "robot.urdf".into(),
+                media_type: "application/xml".into(),
+                data: std::borrow::Cow::Borrowed(u.text.as_bytes()),
+            })?;
+            // Its collision meshes too, each under the filename the URDF writes.
+            for m in &u.meshes {
+                writer.attach(&mcap::Attachment {
+                    log_time: 0,
+                    create_time: 0,
+                    name: format!("{MESH_PREFIX}{}", m.uri),
+                    media_type: "application/octet-stream".into(),
+                    data: std::borrow::Cow::Borrowed(&m.bytes),
+                })?;
+            }
+        }
+        if let dyad_dsl::controllers::Controller::ConflictResolver(dyad_dsl::controllers::ResolverParams {
+            model: Some(m),
+            ..
+        }) = &inst.robot.controller
+        {
+            // The classifier the run used, byte for byte (the instance names its SHA-256).
+            writer.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: CLASSIFIER.into(),
+                media_type: "application/octet-stream".into(),
+                data: std::borrow::Cow::Borrowed(&m.bytes),
+            })?;
+        }
+        let names: Vec<String> = crate::robots::joint_names(&inst.robot.model);
+        let joints = match (
+            layout.get("robot.joints.q.j1"),
+            layout.get("robot.joints.qd.j1"),
+            layout.get("robot.joints.tau.j1"),
+        ) {
+            (Some(q), Some(qd), Some(tau)) if names.len() == inst.robot.model.joints() => Some((names, [q, qd, tau])),
+            _ => None,
+        };
+        let mut channels = Vec::new();
+        for (t, schema) in TOPICS {
+            if *t == "/robot/joint_states" && joints.is_none() {
+                continue;
+            }
+            let sid = writer.add_schema(schema, "jsonschema", schemas::schema(schema).as_bytes())?;
+            let mut cm = BTreeMap::new();
+            cm.insert("source".to_string(), "sim".to_string());
+            if *t == "/signals" {
+                cm.insert("columns".to_string(), layout.names().join(";"));
+            }
+            let id = writer.add_channel(sid, t, "json", &cm)?;
+            channels.push(Channel { id, seq: 0 });
+        }
+        let g = |n: &str| layout.get(n).unwrap_or(0);
+        let cols = Cols {
+            pose: g("object.pose.x"),
+            rpy: g("object.rpy.x"),
+            ee: g("robot.ee.pose.x"),
+            hforce: g("human.force.x"),
+            htorque: g("human.torque.x"),
+            hand: g("human.hand.x"),
+            wforce: g("robot.wrench.force.x"),
+            wtorque: g("robot.wrench.torque.x"),
+            role: g("robot.role"),
+            prediction: g("robot.prediction"),
+            goal: g("human.goal"),
+            changed: g("human.intent_changed"),
+            grasping: g("human.grasping"),
+            command: g("robot.command.x"),
+        };
+        let rate = inst.rate.value();
+        let quat = |rpy: [f64; 3]| {
+            let q = quat_from_rpy(rpy);
+            [q.x, q.y, q.z, q.w]
+        };
+        Ok(Recorder {
+            writer,
+            channels,
+            cols,
+            dt_ns,
+            scene_every: ((rate / SCENE_RATE).round() as u64).max(1),
+            flush_every: (rate.round() as u64).max(1),
+            buf: json::Buffer::default(),
+            goal_labels: layout.labels.get("human.goal").cloned().unwrap_or_default(),
+            role_labels: layout.labels.get("robot.role").cloned().unwrap_or_default(),
+            prediction_labels: layout.labels.get("robot.prediction").cloned().unwrap_or_default(),
+            static_obstacles: inst
+                .environment
+                .obstacles
+                .iter()
+                .map(|o| {
+                    static_entity(|j| {
+                        let (p, q) = (values(&o.at), quat(values(&o.rotation)));
+                        body_entity(j, 0, &format!("obstacle/{}", o.name), &o.shape, p, q, OBSTACLE_COLOR);
+                    })
+                })
+                .collect(),
+            static_targets: inst
+                .environment
+                .targets
+                .iter()
+                .map(|t| static_entity(|j| target_entity(j, 0, &t.name, values(&t.at))))
+                .collect(),
+            object: inst.object.shape.clone(),
+            last_qd: vec![0.0; joints.as_ref().map_or(0, |(n, _)| n.len())],
+            joints,
+            dt: dt_ns as f64 * 1e-9,
+        })
+    }
+
+    pub(super) fn emit(&mut self, topic: usize, ns: u64) -> Result<(), RecordError> {
+        let ch = &mut self.channels[topic];
+        let header = MessageHeader {
+            channel_id: ch.id,
+            sequence: ch.seq,
+            log_time: ns,
+            publish_time: ns,
+        };
+        ch.seq += 1;
+        self.writer.write_to_known_channel(&header, &self.buf.text)?;
+        Ok(())
+    }
+}
+
+impl<W: Write + Seek> Recorder<W> {
+    /// Writes the verdicts, the log and `dyad.result`, then finishes the file.
+    pub fn finish(mut self, summary: &RunSummary, verdicts: &[VerdictRecord], end_ns: u64) -> Result<W, RecordError> {
+        for v in verdicts {
+            let mut j = Json::new(&mut self.buf);
+            j.open()
+                .time("timestamp", end_ns)
+                .str("property", &v.name)
+                .str("kind", &v.kind)
+                .bool("holds", v.holds);
+            if v.robustness.is_finite() {
+                j.num("robustness", v.robustness);
+            } else {
+                j.str("robustness", if v.robustness > 0.0 { "inf" } else { "-inf" });
+            }
+            j.num("at_s", v.at_s).bool("window_cut", v.window_cut).close();
+            self.emit(const { topic("/verdicts") }, end_ns)?;
+        }
+        let mut logs: Vec<(u64, u8, String)> = verdicts
+            .iter()
+            .filter(|v| !v.holds)
+            .map(|v| {
+                let at = (v.at_s * 1e9).round() as u64;
+                (
+                    at.min(end_ns),
+                    4,
+                    format!(
+                        "{} `{}` violated (robustness {}) at t = {} s",
+                        v.kind, v.name, v.robustness, v.at_s
+                    ),
+                )
+            })
+            .collect();
+        if summary.fault {
+            logs.push((end_ns, 5, summary.outcome.clone()));
+        }
+        logs.push((end_ns, 2, format!("run ended: {}", summary.outcome)));
+        for (_, level, msg) in &logs {
+            let mut j = Json::new(&mut self.buf);
+            j.open()
+                .time("timestamp", end_ns)
+                .int("level", *level as u64)
+                .str("message", msg)
+                .str("name", "dyad")
+                .str("file", "")
+                .int("line", 0)
+                .close();
+            self.emit(const { topic("/log") }, end_ns)?;
+        }
+        let mut meta = BTreeMap::new();
+        meta.insert("outcome".to_string(), summary.outcome.clone());
+        meta.insert("ticks".to_string(), summary.ticks.to_string());
+        meta.insert("failed_properties".to_string(), summary.failed.join(","));
+        meta.insert(
+            "first_failure_ns".to_string(),
+            summary.first_failure_ns.map(|n| n.to_string()).unwrap_or_default(),
+        );
+        self.writer.write_metadata(&mcap::records::Metadata {
+            name: "dyad.result".into(),
+            metadata: meta,
+        })?;
+        self.writer.finish()?;
+        Ok(self.writer.into_inner())
+    }
+}

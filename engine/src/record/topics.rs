@@ -1,0 +1,229 @@
+//! The topics a recording writes and each tick's messages on them (`/signals`, poses,
+//! wrenches, role, prediction, intent, command, joint states).
+
+use super::json::Json;
+use super::{RecordError, Recorder};
+use crate::math::quat_from_rpy;
+use std::io::{Seek, Write};
+
+pub(super) struct Channel {
+    pub(super) id: u16,
+    pub(super) seq: u32,
+}
+
+/// Column indices the topics read.
+#[derive(Clone, Copy)]
+pub(super) struct Cols {
+    pub(super) pose: usize,
+    pub(super) rpy: usize,
+    pub(super) ee: usize,
+    pub(super) hforce: usize,
+    pub(super) htorque: usize,
+    pub(super) hand: usize,
+    pub(super) wforce: usize,
+    pub(super) wtorque: usize,
+    pub(super) role: usize,
+    pub(super) prediction: usize,
+    pub(super) goal: usize,
+    pub(super) changed: usize,
+    pub(super) grasping: usize,
+    pub(super) command: usize,
+}
+
+pub(super) const TOPICS: &[(&str, &str)] = &[
+    ("/signals", "dyad.Signals"),
+    ("/object/pose", "foxglove.PoseInFrame"),
+    ("/robot/ee", "foxglove.PoseInFrame"),
+    ("/human/wrench", "dyad.Wrench"),
+    ("/robot/wrench", "dyad.Wrench"),
+    ("/robot/role", "dyad.Role"),
+    ("/robot/prediction", "dyad.Prediction"),
+    ("/human/intent", "dyad.Intent"),
+    ("/robot/command", "dyad.Vector3Stamped"),
+    ("/tf", "foxglove.FrameTransforms"),
+    ("/scene", "foxglove.SceneUpdate"),
+    ("/verdicts", "dyad.Verdict"),
+    ("/log", "foxglove.Log"),
+    // Last, and only for articulated robots, so every other topic keeps its channel id.
+    ("/robot/joint_states", "foxglove.JointStates"),
+];
+
+/// The index of `name` in [`TOPICS`]. Called in `const` blocks, so the tick does no string
+/// search and a misspelt topic does not compile.
+pub(super) const fn topic(name: &str) -> usize {
+    let mut i = 0;
+    while i < TOPICS.len() {
+        if TOPICS[i].0.len() == name.len() {
+            let (a, b) = (TOPICS[i].0.as_bytes(), name.as_bytes());
+            let mut j = 0;
+            while j < a.len() && a[j] == b[j] {
+                j += 1;
+            }
+            if j == a.len() {
+                return i;
+            }
+        }
+        i += 1;
+    }
+    panic!("not a topic in TOPICS")
+}
+
+impl<W: Write + Seek> Recorder<W> {
+    /// Records tick `k` (the row of the run's layout).
+    pub fn tick(&mut self, k: u64, row: &[f64]) -> Result<(), RecordError> {
+        let ns = k * self.dt_ns;
+        let c = &self.cols;
+        let v3 = |i: usize| [row[i], row[i + 1], row[i + 2]];
+        let q = quat_from_rpy(v3(c.rpy));
+        let q = [q.x, q.y, q.z, q.w];
+        let (pose, ee, hand, hf, wf) = (v3(c.pose), v3(c.ee), v3(c.hand), v3(c.hforce), v3(c.wforce));
+        let (role_i, pred_i, goal_i) = (row[c.role], row[c.prediction], row[c.goal]);
+        let label = |labels: &[String], v: f64| labels.get(v as usize).map_or(0, |_| v as usize);
+        let (ri, pi, gi) = (
+            label(&self.role_labels, role_i),
+            label(&self.prediction_labels, pred_i),
+            label(&self.goal_labels, goal_i),
+        );
+        // Moved out and back so the labels can be borrowed while the buffer is written.
+        let (roles, predictions, goals) = (
+            std::mem::take(&mut self.role_labels),
+            std::mem::take(&mut self.prediction_labels),
+            std::mem::take(&mut self.goal_labels),
+        );
+        let r = self.tick_topics(
+            k,
+            ns,
+            row,
+            [pose, ee, hand, hf, wf],
+            q,
+            [
+                roles.get(ri).map_or("", String::as_str),
+                predictions.get(pi).map_or("", String::as_str),
+                goals.get(gi).map_or("", String::as_str),
+            ],
+        );
+        self.role_labels = roles;
+        self.prediction_labels = predictions;
+        self.goal_labels = goals;
+        r
+    }
+
+    #[allow(clippy::too_many_arguments)] // the tick's values, unpacked once
+    fn tick_topics(
+        &mut self,
+        k: u64,
+        ns: u64,
+        row: &[f64],
+        v: [[f64; 3]; 5],
+        q: [f64; 4],
+        labels: [&str; 3],
+    ) -> Result<(), RecordError> {
+        let c = self.cols;
+        let [pose, ee, hand, hf, wf] = v;
+        let [role, prediction, goal] = labels;
+        let (changed, grasping) = (row[c.changed] == 1.0, row[c.grasping] == 1.0);
+        // /signals
+        {
+            // Values only, in the order of the channel's `columns` metadata: a message per tick
+            // must stay small (names would triple it).
+            // Each column is formatted once a tick (`set_row`); the typed topics below copy
+            // the columns they show, so their numbers are the same text as here.
+            self.buf.set_row(row);
+            let mut j = Json::new(&mut self.buf);
+            j.open().time("timestamp", ns).row("values").close();
+        }
+        self.emit(const { topic("/signals") }, ns)?;
+        for (t, p, o) in [
+            (const { topic("/object/pose") }, c.pose, q),
+            (const { topic("/robot/ee") }, c.ee, [0.0, 0.0, 0.0, 1.0]),
+        ] {
+            let mut j = Json::new(&mut self.buf);
+            j.open()
+                .time("timestamp", ns)
+                .str("frame_id", "world")
+                .open_key("pose")
+                .cell_vec3("position", p)
+                .quat("orientation", o)
+                .close()
+                .close();
+            self.emit(t, ns)?;
+        }
+        for (t, f, tq, frame) in [
+            (const { topic("/human/wrench") }, c.hforce, c.htorque, "human_hand"),
+            (const { topic("/robot/wrench") }, c.wforce, c.wtorque, "robot_ee"),
+        ] {
+            let mut j = Json::new(&mut self.buf);
+            j.open()
+                .time("timestamp", ns)
+                .str("frame_id", frame)
+                .cell_vec3("force", f)
+                .cell_vec3("torque", tq)
+                .close();
+            self.emit(t, ns)?;
+        }
+        {
+            let mut j = Json::new(&mut self.buf);
+            j.open()
+                .time("timestamp", ns)
+                .str("role", role)
+                .cell("index", c.role)
+                .close();
+        }
+        self.emit(const { topic("/robot/role") }, ns)?;
+        {
+            let mut j = Json::new(&mut self.buf);
+            j.open()
+                .time("timestamp", ns)
+                .str("label", prediction)
+                .cell("index", c.prediction)
+                .close();
+        }
+        self.emit(const { topic("/robot/prediction") }, ns)?;
+        {
+            let mut j = Json::new(&mut self.buf);
+            j.open()
+                .time("timestamp", ns)
+                .str("goal", goal)
+                .bool("changed", changed)
+                .bool("grasping", grasping)
+                .close();
+        }
+        self.emit(const { topic("/human/intent") }, ns)?;
+        {
+            let mut j = Json::new(&mut self.buf);
+            j.open()
+                .time("timestamp", ns)
+                .str("frame_id", "world")
+                .cell_vec3("vector", c.command)
+                .close();
+        }
+        self.emit(const { topic("/robot/command") }, ns)?;
+        if let Some((names, [q, qd, tau])) = &self.joints {
+            let mut j = Json::new(&mut self.buf);
+            j.open().time("timestamp", ns).open_array("joints");
+            for (i, name) in names.iter().enumerate() {
+                // The arm starts at rest, so the first tick's acceleration is its velocity's
+                // change from zero.
+                let acc = (row[qd + i] - self.last_qd[i]) / self.dt;
+                self.last_qd[i] = row[qd + i];
+                j.open()
+                    .str("name", name)
+                    .cell("position", q + i)
+                    .cell("velocity", qd + i)
+                    .num("acceleration", acc)
+                    .cell("effort", tau + i)
+                    .close();
+            }
+            j.close_array().close();
+            self.emit(const { topic("/robot/joint_states") }, ns)?;
+        }
+        if k.is_multiple_of(self.scene_every) {
+            self.tf(ns, pose, q, ee, hand)?;
+            self.scene(ns, pose, q, hand, hf, ee, wf, role)?;
+        }
+        if k > 0 && k.is_multiple_of(self.flush_every) {
+            self.writer.flush()?;
+        }
+        Ok(())
+    }
+}
