@@ -7,9 +7,9 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dyad_engine::controllers::s0::controller::Planner;
-use dyad_engine::controllers::s0::learner::{Learner, Memory};
-use dyad_engine::controllers::s0::plan;
+use dyad_engine::controllers::fusion::controller::Planner;
+use dyad_engine::controllers::fusion::learner::{Learner, Memory};
+use dyad_engine::controllers::fusion::plan;
 use dyad_engine::session::Session;
 
 /// The resources the benchmark's runs share, as `dyad check`'s do.
@@ -27,7 +27,7 @@ fn maze(condition: &str) -> dyad_dsl::Instance {
 }
 
 fn door(c: &mut Criterion) {
-    use dyad_engine::controllers::s0::pose;
+    use dyad_engine::controllers::fusion::pose;
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let inst = dyad_dsl::load_file(&root.join("scenarios/door/board-6d.yaml"))
         .unwrap()

@@ -120,7 +120,7 @@ impl SetupError {
     /// The kind of problem, as the scenario language's diagnostics name it.
     pub fn kind(&self) -> dyad_dsl::ErrorKind {
         use crate::controllers::ControllerError as C;
-        use crate::controllers::s0::plan::PlanError as P;
+        use crate::controllers::fusion::plan::PlanError as P;
         use crate::robots::RobotError as R;
         use dyad_dsl::ErrorKind as K;
         match &self.reason {
@@ -347,7 +347,7 @@ impl Sim {
             Plant::Admittance(AdmittanceParams { gain, time_constant }) => {
                 PlantState::Admittance(Admittance::new(gain.value(), time_constant.value(), dt))
             }
-            Plant::Virtual(VirtualParams { mass, damping }) if crate::controllers::s0::plans_pose(inst) => {
+            Plant::Virtual(VirtualParams { mass, damping }) if crate::controllers::fusion::plans_pose(inst) => {
                 PlantState::Pose(PoseAdmittance::new(
                     mass.value(),
                     damping.value(),
@@ -364,7 +364,7 @@ impl Sim {
                 [ee0.x, ee0.y],
             )),
         };
-        if crate::controllers::s0::plans_pose(inst) && !matches!(plant, PlantState::Pose(_)) {
+        if crate::controllers::fusion::plans_pose(inst) && !matches!(plant, PlantState::Pose(_)) {
             return Err(fail(
                 SetupReason::Controller(crate::controllers::ControllerError::NeedsVirtualPlant {
                     method: "a 6-D pose plan (`space: pose`)",

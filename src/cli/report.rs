@@ -5,7 +5,7 @@
 
 use super::Outcome;
 use dyad_explore::studies::conflict::{self as experiment, TrialResult, mean_sem};
-use dyad_explore::studies::maze as experiment_s0;
+use dyad_explore::studies::maze;
 use std::path::PathBuf;
 
 /// Arguments of `dyad report`.
@@ -57,7 +57,7 @@ const CONDITIONS: [(&str, &str); 5] = [
 
 /// The maze report as Markdown: per condition and assisted trial, the mean of x_RMS, u_D and
 /// completion time over the participants (completion over those who reached the goal).
-pub fn maze_table(trials: &[experiment_s0::StudyTrial], subjects: usize) -> String {
+pub fn maze_table(trials: &[maze::StudyTrial], subjects: usize) -> String {
     let mut s = format!(
         "{subjects} simulated participants, mean ± s.e.m. per assisted trial (after 5 unassisted training trials); completion time over the trials that reached the goal, with their count\n\n"
     );
@@ -78,7 +78,7 @@ pub fn maze_table(trials: &[experiment_s0::StudyTrial], subjects: usize) -> Stri
             }
             s.push_str(&format!("| {label} |"));
             for k in 1..=n {
-                let mine: Vec<&experiment_s0::StudyTrial> =
+                let mine: Vec<&maze::StudyTrial> =
                     trials.iter().filter(|t| t.condition == kind && t.trial == k).collect();
                 let cell = match measure {
                     "x_RMS" => {
@@ -108,7 +108,7 @@ pub fn maze_table(trials: &[experiment_s0::StudyTrial], subjects: usize) -> Stri
     let broke: Vec<String> = CONDITIONS
         .iter()
         .map(|(kind, label)| {
-            let mine: Vec<&experiment_s0::StudyTrial> = trials.iter().filter(|t| t.condition == *kind).collect();
+            let mine: Vec<&maze::StudyTrial> = trials.iter().filter(|t| t.condition == *kind).collect();
             let bad = mine.iter().filter(|t| !t.properties_hold).count();
             format!("{label} {bad}/{}", mine.len())
         })
@@ -150,7 +150,7 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
         a.subjects,
         scenarios[0].trials.total()
     );
-    let trials = match experiment_s0::run(&scenarios, a.subjects, a.seed, a.jobs, &super::context().resources) {
+    let trials = match maze::run(&scenarios, a.subjects, a.seed, a.jobs, &super::context().resources) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: {e}");

@@ -14,11 +14,11 @@
 //! one trial to the next (`crate::session`).
 
 pub mod apf;
+pub mod fusion;
 pub mod passive;
 pub mod resolver;
-pub mod s0;
 
-pub use s0::Memory;
+pub use fusion::Memory;
 
 use crate::Resources;
 use crate::math::{Quat, V3};
@@ -46,7 +46,7 @@ pub enum ControllerError {
         verb: &'static str,
     },
     /// The SNG plan cannot be built.
-    Plan(s0::plan::PlanError),
+    Plan(fusion::plan::PlanError),
     /// S0's plan-initialised learner cannot learn from its simulated plan.
     PlanInit(crate::learning::thmm::HmmError),
     /// The conflict resolver's classifier model is unusable.
@@ -83,8 +83,8 @@ impl std::fmt::Display for ControllerError {
 
 impl std::error::Error for ControllerError {}
 
-impl From<s0::plan::PlanError> for ControllerError {
-    fn from(e: s0::plan::PlanError) -> Self {
+impl From<fusion::plan::PlanError> for ControllerError {
+    fn from(e: fusion::plan::PlanError) -> Self {
         ControllerError::Plan(e)
     }
 }
@@ -180,10 +180,10 @@ fn build_own(
             Ok(Box::new(resolver::ConflictResolver::new(inst, p, forest, layout)?))
         }
         Spec::Sng(p) if p.space == dyad_dsl::controllers::SngSpace::Pose => {
-            Ok(Box::new(s0::pose::PosePlanner::new(inst, p, layout, resources)?))
+            Ok(Box::new(fusion::pose::PosePlanner::new(inst, p, layout, resources)?))
         }
-        Spec::Sng(_) | Spec::Thmm(_) | Spec::PlanInit(_) | Spec::Homotopy(_) | Spec::Mcdm(_) => {
-            Ok(Box::new(s0::S0::new(inst, layout, memory, assisted, resources)?))
-        }
+        Spec::Sng(_) | Spec::Thmm(_) | Spec::PlanInit(_) | Spec::Homotopy(_) | Spec::Mcdm(_) => Ok(Box::new(
+            fusion::Fusion::new(inst, layout, memory, assisted, resources)?,
+        )),
     }
 }

@@ -41,10 +41,13 @@
 //! y, yaw, left J1–J7, right J1–J7); `robot.clearance` measures the chassis and each arm's
 //! links beyond its first joint.
 
-use super::arm::{
-    Dof, Joints, LinkShape, MAX_LAG, ORIENTATION_GAIN, POSITION_GAIN, VELOCITY_TIME, add_load, chain_joint,
-    clamp_torques, composite_dynamics, dls, frames, jacobian, joint_axes, limit_margin, link_body, movable_dofs,
-    parry_shape, read_joints, rot_error, shapes_clearance, solve_ik, to_pose, within_joint_limits, z_axis_pose,
+use super::arm::{Joints, MAX_LAG, ORIENTATION_GAIN, POSITION_GAIN, VELOCITY_TIME};
+use super::kinematics::{
+    Dof, add_load, clamp_torques, dls, frames, jacobian, joint_axes, limit_margin, movable_dofs, rot_error, solve_ik,
+    to_pose, within_joint_limits,
+};
+use super::multibody::{
+    LinkShape, chain_joint, composite_dynamics, link_body, parry_shape, read_joints, shapes_clearance, z_axis_pose,
 };
 use super::urdf::{Chain, JointKind};
 use super::{Robot, ToObstacles};
@@ -401,7 +404,7 @@ impl DualArm {
             robot.sides[s].offset = rel.translation;
             robot.sides[s].turn = rel.rotation;
         }
-        super::arm::with_masses(&mut robot.physics);
+        super::multibody::with_masses(&mut robot.physics);
         robot.set_configuration(&q0);
         robot.rot0 = bar_pose.rotation;
         robot.x_ref = mid;

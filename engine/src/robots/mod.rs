@@ -8,6 +8,8 @@ pub mod arm;
 mod cartesian;
 pub mod diffdrive;
 pub mod dual;
+mod kinematics;
+mod multibody;
 pub mod urdf;
 
 pub use arm::Arm;

@@ -2,7 +2,7 @@
 //! pure functions of the instance, and the plan's own path checked against the obstacles.
 
 use super::util::res;
-use dyad_engine::controllers::s0::{controller::Planner, plan};
+use dyad_engine::controllers::fusion::{controller::Planner, plan};
 use dyad_engine::session::Session;
 
 fn maze(condition: &str) -> dyad_dsl::Instance {

@@ -7,7 +7,7 @@
 //! [DECISION: ALGORITHMS.md §8.6's rule "u_learn = 0 → u_r = 0" is for a learner that asks to
 //! stay, not for one that has seen nothing].
 
-use super::fusion;
+use super::arbitration;
 use super::learner::{Learner, Memory};
 use super::plan;
 use crate::Resources;
@@ -142,8 +142,8 @@ pub fn simulated_plan(
     demo
 }
 
-/// An S0 controller.
-pub struct S0 {
+/// A planning–learning fusion controller: one of S0's conditions a)–e).
+pub struct Fusion {
     mode: Mode,
     planner: Option<Planner>,
     learner: Option<Learner>,
@@ -154,7 +154,7 @@ pub struct S0 {
     cost: f64,
 }
 
-impl S0 {
+impl Fusion {
     /// The controller of an instance, starting from what earlier trials taught it.
     /// `assisted: false` (a training trial, where it only publishes) skips plan-init's
     /// simulated demonstration and its EM, which nothing would use.
@@ -164,7 +164,7 @@ impl S0 {
         memory: Memory,
         assisted: bool,
         resources: &Resources,
-    ) -> Result<S0, ControllerError> {
+    ) -> Result<Fusion, ControllerError> {
         let (mode, sng, thmm): (Mode, Option<&SngParams>, Option<&ThmmParams>) = match &inst.robot.controller {
             Spec::Sng(p) => (Mode::Sng, Some(p), None),
             Spec::Thmm(p) => (Mode::Thmm, None, Some(p)),
@@ -234,7 +234,7 @@ impl S0 {
             .as_ref()
             .map_or(V3::ZERO, |p| V3::new(p.plan.goal[0], p.plan.goal[1], 0.0));
         let g = |n: &str| layout.get(n).unwrap_or(usize::MAX);
-        Ok(S0 {
+        Ok(Fusion {
             mode,
             planner,
             learner,
@@ -253,7 +253,7 @@ impl S0 {
     }
 }
 
-impl Controller for S0 {
+impl Controller for Fusion {
     fn step(&mut self, obs: &Observation) -> Command {
         let x = [obs.object.x, obs.object.y];
         let v = [obs.ee_vel.x, obs.ee_vel.y];
@@ -274,11 +274,11 @@ impl Controller for S0 {
             (Mode::Thmm | Mode::PlanInit, _, Some(l)) => l,
             (Mode::Homotopy, Some(p), Some(l)) => {
                 let gamma = advice.map_or(0.0, |a| a.certainty);
-                let h = fusion::homotopy(gamma, &l, &p);
+                let h = arbitration::homotopy(gamma, &l, &p);
                 [h[0], h[1]]
             }
             (Mode::Mcdm, Some(p), Some(l)) if trained => {
-                let m = fusion::mcdm(&l, &p, &v);
+                let m = arbitration::mcdm(&l, &p, &v);
                 [m[0], m[1]]
             }
             (Mode::Mcdm, Some(p), _) => p,
