@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Falsification rate and simulations-to-first-violation of `dyad check`'s random and
-# search methods on a family, over seeds 1..N (notes/stl.md §6 yardstick: FR over >= 10
-# seeds, median simulations per success, 300-simulation budget).
+# search methods on a family, over seeds 1..N (the yardstick of falsification
+# benchmarks, docs/monitor.md §6: FR over >= 10 seeds, median simulations per success,
+# 300-simulation budget).
 #
 # usage: tools/falsification_rate.sh [DYAD] [FILE] [PROPERTY] [SEEDS] [BUDGET]
 set -euo pipefail

@@ -122,7 +122,7 @@ wam_lim = [(-2.6, 2.6), (-1.985, 1.985), (-2.8, 2.8), (-0.9, PI), (-4.8, 1.3), (
 wam_eff = [60, 60, 45, 20, 5, 5, 5]
 rows = [(wam_a[i], wam_d[i], wam_alpha[i], wam_lim[i][0], wam_lim[i][1], 2.0, wam_eff[i]) for i in range(7)]
 write("engine/robots/wam.urdf", "wam",
-      "Barrett WAM 7-DoF: standard DH and joint limits from Barrett's published kinematics (numbers only: the GPL barrett_model files are not used); link masses from Barrett's inertial specifications as quoted in notes/physics.md; sim efforts 60/60/45/20/5/5/5 N m; velocity 2 rad/s [DECISION].",
+      "Barrett WAM 7-DoF: standard DH and joint limits from Barrett's published kinematics (numbers only: the GPL barrett_model files are not used); link masses from Barrett's inertial specifications as listed in docs/simulation.md §7; sim efforts 60/60/45/20/5/5/5 N m; velocity 2 rad/s [DECISION].",
       rows, [5.0, 3.875, 1.802, 1.0, 1.124, 0.518, 0.083], [0.08, 0.07, 0.06, 0.05, 0.05, 0.04, 0.04, 0.03], 0.0, False, 9.97)
 
 def thrusttube(path):

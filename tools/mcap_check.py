@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Reads a dyad MCAP trace with Python's `mcap` package — an independent reader — and
-checks what DESIGN.md promises: message counts equal the summary statistics, log times are
+checks what docs/traces.md promises: message counts equal the summary statistics, log times are
 monotone and equal each payload's timestamp, sequences are contiguous per channel, schema
 names and encodings are the documented ones, `dyad.run` and `dyad.result` are present, and
 the attachment's SHA-256 is the one `dyad.run` records (and a `robot.urdf` attachment's

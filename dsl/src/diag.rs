@@ -165,8 +165,12 @@ impl Diagnostic {
     }
 }
 
-/// Similarity above which a candidate is offered as "did you mean" (Jaro–Winkler, the
-/// threshold nickel uses for its Damerau–Levenshtein score).
+/// Jaro–Winkler similarity (strsim) at or above which a candidate is offered as "did you
+/// mean". Our choice, by what it offers: a slip of a letter or two in a key or name scores
+/// well above it (`stifness`/`stiffness` 0.978, `reaction_dealy`/`reaction_delay` 0.986,
+/// `follwer`/`follower` 0.975), words that merely share letters score well below
+/// (`mass`/`max_force` 0.574, `grasp`/`gravity` 0.676). The figures are Python
+/// jellyfish's, which the test below checks strsim against.
 pub const SUGGEST_THRESHOLD: f64 = 0.8;
 
 /// The candidate most similar to `found`, if it is similar enough.
@@ -347,5 +351,28 @@ impl<'a> Files<'a> for FilesView<'a> {
         })?;
         let end = starts.get(line_index + 1).copied().unwrap_or(f.text.len());
         Ok(start..end)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_suggestion_threshold_separates_slips_from_strangers() {
+        // Jaro–Winkler similarities computed by Python's jellyfish 1.3.0, an independent
+        // implementation.
+        for (a, b, jellyfish) in [
+            ("stifness", "stiffness", 0.9778),
+            ("reaction_dealy", "reaction_delay", 0.9857),
+            ("follwer", "follower", 0.975),
+            ("mass", "max_force", 0.5741),
+            ("grasp", "gravity", 0.6762),
+        ] {
+            let s = strsim::jaro_winkler(a, b);
+            assert!((s - jellyfish).abs() < 1e-4, "{a}/{b}: {s}");
+        }
+        assert_eq!(did_you_mean("stifness", ["stiffness", "damping"]), Some("stiffness"));
+        assert_eq!(did_you_mean("mass", ["max_force", "grasp"]), None);
     }
 }

@@ -1,6 +1,7 @@
 //! The parameter reference (`docs/scenario-reference.md`, `dyad schema --reference`),
 //! generated from the blocks' declarations (`crate::params`): every key of every block with
-//! its kind, unit, default and the default's source, range, and meaning.
+//! its kind, unit, default and the default's source, range, and meaning; then the signal
+//! vocabulary (`crate::signals`) and the unit symbols (`crate::units`).
 
 use crate::controllers::Controller;
 use crate::model::{Human, Limits, Plant};
@@ -98,7 +99,94 @@ pub fn markdown() -> String {
         let prefix = path.split(' ').next().unwrap_or("").to_string();
         section(&mut out, &prefix, &fields, false);
     }
+    signals(&mut out);
+    units(&mut out);
     out
+}
+
+/// The signal vocabulary (`crate::signals`): what formulas may name.
+fn signals(out: &mut String) {
+    use crate::signals::{Availability, BODIES, BODY_SIGNALS, JOINT_SIGNALS, SIGNALS, SignalKind};
+    out.push_str(
+        "## Signals\n\n\
+         What a formula may name (`crate::signals`, the one list the engine, the monitor and the\n\
+         traces share). World frame, z up, SI units; a vector `v` is the columns `v.x`, `v.y`,\n\
+         `v.z` and, in a formula, `norm(v)` or `v.x`. Enum and event comparisons\n\
+         (`robot.role == follower`) have robustness ±0.5.\n\n\
+         | signal | kind | unit | published | meaning |\n|---|---|---|---|---|\n",
+    );
+    for sig in SIGNALS {
+        let kind = match sig.kind {
+            SignalKind::Scalar => "scalar".to_string(),
+            SignalKind::Vector => "vector".to_string(),
+            SignalKind::Enum(labels) => format!("enum: {}", labels.join(", ")),
+            SignalKind::TargetEnum => "enum: the target names, none".to_string(),
+            SignalKind::Event => "event (1 on the tick)".to_string(),
+            SignalKind::Flag => "flag (1 while true)".to_string(),
+        };
+        let published = match sig.availability {
+            Availability::Always => "always".to_string(),
+            Availability::Controller(kinds) => format!("controllers {}", kinds.join(", ")),
+        };
+        out.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} |\n",
+            sig.name,
+            kind,
+            unit(sig.dim),
+            published,
+            cell(sig.doc)
+        ));
+    }
+    for (base, revolute, prismatic, doc) in JOINT_SIGNALS {
+        out.push_str(&format!(
+            "| `{base}.j1` … `{base}.jN` | scalar per joint, root first | {} (revolute), {} (prismatic) | articulated robots | {} |\n",
+            revolute.si_unit(),
+            prismatic.si_unit(),
+            cell(doc)
+        ));
+    }
+    for (name, dim, doc) in BODY_SIGNALS {
+        out.push_str(&format!(
+            "| `{name}` | scalar | {} | robots with a body (arms, bases) | {} |\n",
+            dim.si_unit(),
+            cell(doc)
+        ));
+    }
+    let bodies: Vec<String> = BODIES.iter().map(|(b, _)| format!("`{b}`")).collect();
+    out.push_str(&format!(
+        "\nDerived signals: `dist(A, B)` (m), the distance between two points, each a body ({}) or a\n\
+         target name; `clearance(object)` (m), the object's signed distance from its shape to the\n\
+         nearest obstacle (negative when penetrating).\n\n",
+        bodies.join(", ")
+    ));
+}
+
+/// A dimension's SI unit, or a dash for a pure number.
+fn unit(d: crate::units::Dim) -> String {
+    if d == crate::units::Dim::NONE {
+        "—".into()
+    } else {
+        d.si_unit()
+    }
+}
+
+/// The unit symbols the grammar accepts.
+fn units(out: &mut String) {
+    out.push_str(
+        "## Units\n\n\
+         Symbols, case-sensitive, combined with `*`, `/`, `^` and parentheses without spaces\n\
+         (`N*s/m`, `(m/s)/N`, `m/s^2`); a bare number is SI in the field's unit.\n\n\
+         | symbol | quantity | in SI |\n|---|---|---|\n",
+    );
+    for u in crate::units::UNITS {
+        out.push_str(&format!(
+            "| `{}` | {} | {} {} |\n",
+            u.symbol,
+            u.dim.quantity(),
+            crate::units::fmt_num(u.scale),
+            u.dim.si_unit()
+        ));
+    }
 }
 
 /// A block's table, then each nested block's, in file order.

@@ -1,6 +1,6 @@
 //! The signal vocabulary shared by the engine, the properties and the traces.
 //!
-//! This is the single list (DESIGN.md "Signals"): the engine publishes a column for every
+//! This is the single list (its table: `docs/scenario-reference.md`, "Signals"): the engine publishes a column for every
 //! entry that applies to the scenario, the formula checker resolves names against it, and the
 //! trace writer takes topics and units from it. Vectors are 3-D even in planar scenarios; a
 //! vector `v` is stored as the columns `v.x`, `v.y`, `v.z`.

@@ -1,4 +1,4 @@
-//! Criterion benchmarks of the simulation loop (DESIGN.md budgets: object-level tick
+//! Criterion benchmarks of the simulation loop (docs/budgets.md: object-level tick
 //! ≤ 10 µs median; a 20 s scenario at 1 kHz ≤ 0.25 s on one core).
 
 // criterion's macros generate undocumented public functions.

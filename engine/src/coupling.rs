@@ -1,8 +1,8 @@
 //! The robot's grasp: an explicit compliant wrist coupling, which is what the F/T sensor reads.
 //!
 //! The end effector holds the object through a 6-DoF spring–damper between the gripper frame
-//! and the object's grasp point (DESIGN.md "Signals" allows "an explicit compliant wrist
-//! coupling"): force F = K (x_ee − x_g) + D (v_ee − v_g) at the grasp point, torque
+//! and the object's grasp point (docs/simulation.md §3: a real
+//! wrist sensor reads such a spring): force F = K (x_ee − x_g) + D (v_ee − v_g) at the grasp point, torque
 //! τ = −K_r θ − D_r (ω − ω_w) holding the object at its initial orientation turned with the
 //! wrist (rotation W, angular velocity ω_w; the identity for a robot that never turns). The wrench is computed from
 //! the object's and gripper's motion — never from the controller's command — and a real

@@ -1,4 +1,4 @@
-//! The seed papers' evaluation measures, computed from a trace (ALGORITHMS.md §8.7).
+//! The seed papers' evaluation measures, computed from a trace (docs/algorithms.md §8.7).
 //!
 //! S3 (co-manipulation): t_i = the first time the object speed |V| exceeds 2 % of its
 //! maximum; t_f = the end of the task, which Dyad takes as the first time after which the

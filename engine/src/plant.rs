@@ -1,12 +1,12 @@
 //! The two plant modes: how the controller's and the human's forces become motion.
 //!
-//! - [`Admittance`] (S3; ALGORITHMS.md §8.3): the end effector tracks the reference velocity
+//! - [`Admittance`] (S3; docs/algorithms.md §8.3): the end effector tracks the reference velocity
 //!   of Y(s) = V_REF/F_T = K_A/(τ_A s + 1), discretised by zero-order hold (exact for a force
 //!   held over the tick): v[k] = a v[k−1] + K_A(1 − a) F[k−1], a = e^{−T/τ_A}. Applied per
 //!   axis in the horizontal plane; the robot holds height and orientation [DECISION: S3's
 //!   motions are planar, and a vertical admittance would let the weight the human carries
 //!   drive the robot upward].
-//! - [`VirtualAdmittance`] (S0 eq. 1; ALGORITHMS.md §1.4): the rendered object follows
+//! - [`VirtualAdmittance`] (S0 eq. 1; docs/algorithms.md §1.4): the rendered object follows
 //!   M ẍ + D ẋ = u_h + u_r, integrated by semi-implicit Euler
 //!   (ẋ ← ẋ + T M⁻¹(u − D ẋ); x ← x + T ẋ), in the horizontal plane.
 //! - [`PoseAdmittance`] (S0 §V's 6-D transport): the same law on the object's whole pose in
@@ -18,7 +18,7 @@
 //!
 //! ```
 //! use dyad_engine::plant::Admittance;
-//! // ALGORITHMS.md §8.3: a 10 N step from rest reaches 0.105564 m/s after 54 ticks.
+//! // docs/algorithms.md §8.3: a 10 N step from rest reaches 0.105564 m/s after 54 ticks.
 //! let mut y = Admittance::new(0.0167, 0.054, 1e-3);
 //! let mut v = 0.0;
 //! for _ in 0..54 { v = y.step([10.0, 0.0, 0.0])[0]; }

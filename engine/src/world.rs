@@ -1,6 +1,6 @@
 //! The rapier world: z-up gravity, fixed obstacles, the object as a dynamic body.
 //!
-//! Parameters follow `notes/physics.md`: rapier 0.36 on f64 with `enhanced-determinism`;
+//! Parameters (docs/simulation.md §1): rapier 0.36 on f64 with `enhanced-determinism`;
 //! gravity set to the instance's (rapier's default is −y); user forces persist until
 //! `reset_forces`, so every tick resets and re-applies them; `length_unit` is 0.1 m because
 //! the bodies are decimetre-sized, which makes the solver's allowed penetration 0.5 mm.

@@ -20,7 +20,7 @@
 //! - and reachability (`sometimes`), so that none of the above holds vacuously: proactive;
 //!   proactive again after a CD; re-armed after a CP; a fade that ran to 0.
 //!
-//! # What this proves, and what it does not (notes/stl.md §8)
+//! # What this proves, and what it does not (docs/monitor.md §8)
 //! It proves these properties of the discrete machine for every input sequence of any
 //! length — a sound over-approximation of what the controller feeds it, since the real
 //! estimator and classifier produce only some of those sequences. It says nothing about

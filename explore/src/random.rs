@@ -4,7 +4,7 @@
 //! thread generates the same case `i`, and a counterexample is shrunk by handing the same
 //! case's value tree back to `TestRunner::run_one`, with `max_shrink_iters` and
 //! `max_shrink_time` set explicitly (each shrink step is a simulation). proptest persists
-//! seeds, not values (notes/stl.md §7), so persistence is off and every counterexample is
+//! seeds, not values (docs/monitor.md §7), so persistence is off and every counterexample is
 //! saved as an explicit instance file instead.
 //!
 //! A continuous coordinate is `-1.0..=1.0`, which proptest shrinks toward 0, i.e. toward the

@@ -7,7 +7,7 @@
 //! property at 1 at nominal, a property that never moves (a constant clearance) would cap
 //! the minimum at 1 and hide every run where another property got worse than nominal
 //! (measured on `scenarios/explore/planted-apf-gain.yaml`: whole generations tied at 1.0),
-//! the masking that notes/stl.md §6 warns about. Each generation samples [`BATCH`] points from a Gaussian per
+//! the masking of docs/monitor.md §6. Each generation samples [`BATCH`] points from a Gaussian per
 //! continuous coordinate (clamped to [-1, 1], so the boundary of the family is reachable)
 //! and a categorical distribution per discrete one; the best quarter (the elites) pull the
 //! distribution toward themselves with smoothing 0.7. The first restart starts at the

@@ -1,6 +1,6 @@
-//! Criterion benchmarks of the STL monitor (DESIGN.md budget: ≥ 50 M samples/s for
+//! Criterion benchmarks of the STL monitor (docs/budgets.md: ≥ 50 M samples/s for
 //! `always (x <= c)` and for bounded always/eventually/until, independent of the window).
-//! The trace is the 100,000-sample shape of notes/stl.md §5's RTAMT measurements.
+//! The trace is the 100,000-sample shape of docs/monitor.md §5's RTAMT measurements.
 
 // criterion's macros generate undocumented public functions.
 #![allow(missing_docs)]
@@ -50,7 +50,7 @@ fn bench(c: &mut Criterion) {
         ("until[0,5s] (500 samples)", "(x <= 40) until[0 s, 5 s] (y >= 0.5)"),
         ("until[0,50s] (5000 samples)", "(x <= 40) until[0 s, 50 s] (y >= 0.5)"),
         (
-            "response latency (F2 of notes/stl.md)",
+            "response latency (as in docs/monitor.md §5)",
             "always (rise (y >= 0.5) -> eventually[0 s, 0.5 s] (x >= 0))",
         ),
     ] {

@@ -3,7 +3,7 @@
 //! The verdict of a formula is ρ(φ, 0), with one refinement for the most common shape: a
 //! top-level unbounded `always ψ` whose body looks h ahead is evaluated on the samples whose
 //! windows the run covers, [0, T − h] — the last h seconds are not judged on cut windows
-//! (notes/stl.md §3: truncation must never decide a safety verdict). Any other formula whose
+//! (docs/monitor.md §3: truncation must never decide a safety verdict). Any other formula whose
 //! bounded horizon passes the end of the run is reported with `window_cut: true`, and a cut
 //! verdict never counts as holding. A formula holds when its robustness is > 0 and no
 //! window was cut.

@@ -10,7 +10,7 @@
 # acos(0.8 / 1) = 36.9 deg about the way. The robot plans the board's whole pose
 # (`space: pose`: x, y, z, roll, pitch, yaw, rotations weighted by the board's radius) over
 # the room at S0 Table II's alpha = Pc = 0.985; balls under 4 cm are not kept (`min_radius`,
-# ALGORITHMS.md §1.1 step 4), which is what makes the 6-D cover of a walled room finish in
+# docs/algorithms.md §1.1 step 4), which is what makes the 6-D cover of a walled room finish in
 # seconds rather than hours. The simulated partner walks straight for the goal and does not
 # tilt the board: the tilt is the plan's. The Cartesian robot stands in for S0's mobile
 # platform (a 6 m workspace); no gravity, as the admittance carries the board's weight.

@@ -236,3 +236,147 @@ fn no_module_imports_a_module_that_imports_it_back() {
         }
     }
 }
+
+/// The repository's text files that may cite documents (the vendored crate's own notes
+/// included, its sources not).
+fn text_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if p.is_dir() {
+            if name != "target" && !name.starts_with('.') || name == ".ci" {
+                text_files(&p, out);
+            }
+        } else if ["rs", "md", "py", "sh", "yaml", "toml", "urdf", "pest"]
+            .iter()
+            .any(|x| name.ends_with(&format!(".{x}")))
+            || name == "run"
+        {
+            out.push(p);
+        }
+    }
+}
+
+/// The section numbers of a Markdown file's headings (`## 8. …` gives 8, `### 8.2 …` 8.2).
+fn sections(doc: &str) -> std::collections::BTreeSet<String> {
+    doc.lines()
+        .filter(|l| l.starts_with('#'))
+        .filter_map(|l| {
+            let n: String = l
+                .trim_start_matches('#')
+                .trim_start()
+                .chars()
+                .take_while(|c| c.is_ascii_digit() || *c == '.')
+                .collect();
+            let n = n.trim_end_matches('.').to_string();
+            (!n.is_empty()).then_some(n)
+        })
+        .collect()
+}
+
+/// The section numbers cited at the start of `rest` (what follows a document's name):
+/// `§8.2`, `§2, §8.6`, `§1.1 and §1.5`, `§8.1–8.4` (both ends).
+fn cited_sections(rest: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut s = rest.trim_start_matches('`');
+    loop {
+        let t = s.trim_start_matches([' ', ',', '(']);
+        let t = t.strip_prefix("and ").unwrap_or(t).trim_start();
+        let Some(after) = t.strip_prefix('§') else { break };
+        let after = after.trim_start();
+        let num = |x: &str| -> String {
+            x.chars()
+                .take_while(|c| c.is_ascii_digit() || *c == '.')
+                .collect::<String>()
+                .trim_end_matches('.')
+                .to_string()
+        };
+        let first = num(after);
+        if first.is_empty() {
+            break;
+        }
+        let mut tail = &after[first.len()..];
+        out.push(first);
+        if let Some(range) = tail.strip_prefix('–') {
+            let second = num(range);
+            tail = &range[second.len()..];
+            out.push(second);
+        }
+        s = tail;
+    }
+    out
+}
+
+/// Every document under `docs/` that the repository cites exists, and so does every section cited with it
+/// (`docs/algorithms.md §8.2`); inside a document a bare `§N` is its own section, except a
+/// seed paper's (`S3 §2.3`). Nothing cites documents that live outside the repository.
+#[test]
+fn every_cited_document_section_exists() {
+    let root = repo();
+    let mut files = Vec::new();
+    text_files(&root, &mut files);
+    let mut checked = 0;
+    for f in &files {
+        // Test fixtures of broken input (not UTF-8) cite nothing.
+        let Ok(text) = std::fs::read_to_string(f) else { continue };
+        let rel = f.strip_prefix(&root).unwrap().display().to_string();
+        // Spelled in pieces, so that this file does not cite them itself.
+        for outside in [
+            concat!("ALGORITHMS", ".md"),
+            concat!("DESIGN", ".md"),
+            concat!("STYLE", ".md"),
+            concat!("notes/", "physics.md"),
+            concat!("notes/", "mcap.md"),
+            concat!("notes/", "stl.md"),
+            concat!("notes/", "dsl.md"),
+            concat!("../", "shared"),
+        ] {
+            assert!(
+                !text.contains(outside),
+                "{rel} cites {outside}, which is not in the repository"
+            );
+        }
+        let mut cites: Vec<(String, Vec<String>)> = Vec::new();
+        for (i, _) in text.match_indices("docs/") {
+            let stem: String = text[i + 5..]
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '-' || *c == '_')
+                .collect();
+            if stem.is_empty() || !text[i + 5 + stem.len()..].starts_with(".md") {
+                continue;
+            }
+            let name = format!("{stem}.md");
+            cites.push((name.clone(), cited_sections(&text[i + 5 + name.len()..])));
+        }
+        if let Some(own) = rel.strip_prefix("docs/") {
+            // Bare references inside a document are to itself.
+            for (i, _) in text.match_indices('§') {
+                let before = &text[..i];
+                let seed = before.len() >= 3 && {
+                    let b = before.as_bytes();
+                    b[b.len() - 1] == b' ' && b[b.len() - 3] == b'S' && b[b.len() - 2].is_ascii_digit()
+                };
+                let cited_doc = before.rfind("docs/").is_some_and(|d| {
+                    let between = &before[d..];
+                    between.len() < 40 && !between.contains(')') && !between.contains('\n')
+                });
+                if !seed && !cited_doc {
+                    cites.push((own.to_string(), cited_sections(&text[i..])));
+                }
+            }
+        }
+        for (name, secs) in cites {
+            let path = root.join("docs").join(&name);
+            assert!(path.exists(), "{rel} cites docs/{name}, which does not exist");
+            let have = sections(&std::fs::read_to_string(&path).unwrap());
+            for s in secs {
+                assert!(
+                    have.contains(&s),
+                    "{rel} cites docs/{name} §{s}, which has no such section"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 100, "only {checked} cited sections found");
+}

@@ -197,7 +197,7 @@ pub fn iff(a: f64, b: f64) -> f64 {
     if a == b { -0.0 } else { -(a - b).abs() }
 }
 
-/// Robustness of `a op b` (DESIGN.md / notes/stl.md §2).
+/// Robustness of `a op b` (docs/monitor.md §2).
 pub fn cmp_robustness(a: f64, op: CmpOp, b: f64) -> f64 {
     match op {
         CmpOp::Lt | CmpOp::Le => b - a,

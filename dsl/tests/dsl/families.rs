@@ -123,7 +123,7 @@ fn defaults_come_from_the_seed_papers() {
         (p.alpha.value(), p.confidence.value(), p.speed.value()),
         (0.99, 0.99, 0.025)
     );
-    // The plane and no smallest ball unless asked (ALGORITHMS.md §1.1: r_min = 0).
+    // The plane and no smallest ball unless asked (docs/algorithms.md §1.1: r_min = 0).
     assert_eq!(p.space, dyad_dsl::controllers::SngSpace::Plane);
     assert_eq!(p.min_radius.value(), 0.0);
     let text = base().replace(

@@ -1,5 +1,5 @@
 //! `apf`: S3 condition C2, the hybrid artificial potential field toward a fixed target
-//! (S3 eq. 2; ALGORITHMS.md §8.1).
+//! (S3 eq. 2; docs/algorithms.md §8.1).
 //!
 //! With ρ_T = |Q − Q_T|, ρ_S = |Q − Q_S|, l = |Q_S − Q_T| (Q_S: the object position when the
 //! trajectory was generated), the first matching case wins:
@@ -10,13 +10,13 @@
 //!
 //! Planar: positions are taken in the horizontal plane (S3's motions), F has no z part.
 //! The role scale s multiplies F: 1 while proactive; after a switch to follower it falls
-//! linearly to 0 over T_fade = 0.5 s (ALGORITHMS.md §8.1). C2 is proactive throughout unless
+//! linearly to 0 over T_fade = 0.5 s (docs/algorithms.md §8.1). C2 is proactive throughout unless
 //! `roles:` script otherwise.
 //!
 //! ```
 //! use dyad_engine::controllers::apf::hybrid_apf;
 //! use dyad_engine::math::V3;
-//! // ALGORITHMS.md §8.3: Q_S = (0,0), Q_T = (0.5,0), xi = 125, d_t = 0.08, d_s = 0.04.
+//! // docs/algorithms.md §8.1: Q_S = (0,0), Q_T = (0.5,0), xi = 125, d_t = 0.08, d_s = 0.04.
 //! let f = |x: f64| hybrid_apf(V3::new(x, 0.0, 0.0), V3::ZERO, V3::new(0.5, 0.0, 0.0), 125.0, 0.08, 0.04).x;
 //! assert!((f(0.0) - 0.8).abs() < 1e-12);
 //! assert!((f(0.02) - 5.4).abs() < 1e-12);
@@ -34,7 +34,7 @@ use dyad_trace::Layout;
 /// Fade-out time of the attractive force after a switch to follower (s).
 pub const FADE: f64 = 0.5;
 
-/// The hybrid APF force at Q (planar), ALGORITHMS.md §8.1.
+/// The hybrid APF force at Q (planar), docs/algorithms.md §8.1.
 pub fn hybrid_apf(q: V3, q_start: V3, q_target: V3, xi: f64, d_t: f64, d_s: f64) -> V3 {
     let flat = |v: V3| V3::new(v.x, v.y, 0.0);
     let (q, qs, qt) = (flat(q), flat(q_start), flat(q_target));

@@ -1,4 +1,4 @@
-//! The time-based left-to-right HMM of S0 (ALGORITHMS.md §2): Gaussian emissions over
+//! The time-based left-to-right HMM of S0 (docs/algorithms.md §2): Gaussian emissions over
 //! observations o_t = [t, x, ẋ, f], k-bins initialisation, scaled forward–backward,
 //! Baum–Welch over all stored demonstrations (warm-started), Viterbi (batch and online), GMR
 //! on time for the short-term prediction, and the certainty γ the homotopy fusion uses.
@@ -141,7 +141,7 @@ impl Hmm {
         self.states.len()
     }
 
-    /// k-bins initialisation of an `n`-state left-to-right model (ALGORITHMS.md §2).
+    /// k-bins initialisation of an `n`-state left-to-right model (docs/algorithms.md §2).
     pub fn kbins(demos: &[Vec<DVector<f64>>], n: usize, reg: f64) -> Result<Hmm, HmmError> {
         let d = demos
             .first()
@@ -412,7 +412,7 @@ impl Hmm {
     }
 
     /// The certainty γ = exp(−½ d²) of observation `o` in state `q`, d² the Mahalanobis
-    /// distance with input weights `w` (ALGORITHMS.md §2 [RECONSTRUCTED]).
+    /// distance with input weights `w` (docs/algorithms.md §2 [RECONSTRUCTED]).
     pub fn certainty(&self, q: usize, o: &DVector<f64>, w: &[f64]) -> f64 {
         let g = &self.states[q];
         let sw = DVector::from_iterator(o.len(), w.iter().map(|x| x.sqrt()));
@@ -475,7 +475,7 @@ mod tests {
         xs.iter().map(|x| DVector::from_element(1, *x)).collect()
     }
 
-    // ALGORITHMS.md §2's sanity numbers (hmmlearn and numpy).
+    // docs/algorithms.md §2's sanity numbers (hmmlearn and numpy).
     #[test]
     fn likelihood_and_viterbi() {
         let hmm = Hmm::new(

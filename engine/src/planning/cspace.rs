@@ -1,5 +1,5 @@
 //! Free-space distance oracles for the SNG planner, from a scenario's obstacles through
-//! parry queries (ALGORITHMS.md §1.1, notes/physics.md).
+//! parry queries (docs/algorithms.md §1.1 and §1.5, docs/simulation.md §6).
 //!
 //! - [`PointSpace`]: a point object moving in the horizontal plane at a fixed height (S0's
 //!   2-DoF maze): `dist(x, y)` is the signed distance from the point to the nearest obstacle
@@ -10,7 +10,7 @@
 //!   the workspace clearance divided by √2 (the shrink of LaValle eq. 8.53), and every pose
 //!   in a ball of that radius is collision-free.
 //! - [`PoseSpace`]: a rigid object's full pose (x, y, z, roll, pitch, yaw) in coordinates
-//!   (x, y, z, a_r·roll, a_r·pitch, a_r·yaw) (S0 §V's 6-D case, ALGORITHMS.md §1.1's
+//!   (x, y, z, a_r·roll, a_r·pitch, a_r·yaw) (S0 §V's 6-D case, docs/algorithms.md §1.1's
 //!   [DECISION] weight a_r). With R = Rz(yaw)·Ry(pitch)·Rx(roll) and a bi-invariant metric on
 //!   rotations, the angle between two orientations is at most |Δroll| + |Δpitch| + |Δyaw|
 //!   ≤ √3·|Δθ| (one factor changed at a time), and a rotation by φ moves a point at radius

@@ -1,11 +1,11 @@
-//! The sampling-based neighborhood graph (ALGORITHMS.md §1; S0 §II-B; LaValle §8.5.1).
+//! The sampling-based neighborhood graph (docs/algorithms.md §1; S0 §II-B; LaValle §8.5.1).
 //!
 //! A cover of free space by open balls, grown from uniform samples until `m` consecutive
 //! samples land in already covered space (m = ⌈ln(1 − Pc)/ln α − 1⌉: then the covered
 //! fraction is ≥ α with probability ≥ Pc under a uniform prior); a graph of overlapping
 //! balls; Dijkstra from the goal for the cost-to-go of every ball; and the feedback
 //! direction k(x) toward the portal into the next ball, which makes progress monotone in
-//! the cost-to-go. The control law is S0 eq. 2 with the gain and saturation ALGORITHMS.md
+//! the cost-to-go. The control law is S0 eq. 2 with the gain and saturation docs/algorithms.md
 //! §1.4 decides.
 //!
 //! Points are slices of any length (2-D point object, planar pose, 6-D pose with a weighted
@@ -60,7 +60,7 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
 }
 
-/// ALGORITHMS.md §1.1 step 4's bounds on a new ball's radius: r = min(dist, max), and a
+/// docs/algorithms.md §1.1 step 4's bounds on a new ball's radius: r = min(dist, max), and a
 /// sample whose r < min is discarded, neither a success nor a failure (so space narrower
 /// than `min` counts as obstacle for the coverage estimate).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,7 +72,7 @@ pub struct Radius {
 }
 
 impl Radius {
-    /// ALGORITHMS.md's defaults: r_min = 0, r_max = ∞.
+    /// docs/algorithms.md's defaults: r_min = 0, r_max = ∞.
     pub const ANY: Radius = Radius {
         min: 0.0,
         max: f64::INFINITY,
@@ -82,7 +82,7 @@ impl Radius {
 /// Most draws without a single free sample before the space is declared full.
 pub const MAX_EMPTY_DRAWS: usize = 1_000_000;
 
-/// Grows a cover of the free part of the box `[lo, hi]` (ALGORITHMS.md §1.1).
+/// Grows a cover of the free part of the box `[lo, hi]` (docs/algorithms.md §1.1).
 pub fn cover(
     dist: &(dyn Fn(&[f64]) -> f64 + Sync),
     lo: &[f64],
@@ -274,7 +274,7 @@ impl Grid {
 }
 
 impl Plan {
-    /// The navigation function over `balls` toward `goal` (ALGORITHMS.md §1.2): a goal ball is
+    /// The navigation function over `balls` toward `goal` (docs/algorithms.md §1.2): a goal ball is
     /// added when no ball contains the goal.
     pub fn new(mut balls: Vec<Ball>, goal: &[f64], dist: &dyn Fn(&[f64]) -> f64) -> Result<Plan, SngError> {
         if balls.iter().any(|b| b.c.len() != goal.len()) {
@@ -392,7 +392,7 @@ impl Plan {
         })
     }
 
-    /// The feedback direction k(x) (ALGORITHMS.md §1.3; not normalised; zero at the goal or
+    /// The feedback direction k(x) (docs/algorithms.md §1.3; not normalised; zero at the goal or
     /// where the plan cannot reach it).
     pub fn direction(&self, x: &[f64]) -> Vec<f64> {
         self.direction_in(self.locate(x), x)
@@ -470,7 +470,7 @@ mod tests {
         assert!(a.iter().zip(b).all(|(x, y)| (x - y).abs() < tol), "{a:?} vs {b:?}");
     }
 
-    // ALGORITHMS.md §1's sanity numbers.
+    // docs/algorithms.md §1's sanity numbers.
     #[test]
     fn termination_counts() {
         assert_eq!(termination_count(0.99, 0.99), 458);
@@ -503,7 +503,7 @@ mod tests {
     fn a_cover_around_a_disc_stays_free_and_reaches_the_goal() {
         // Disc obstacle radius 1 at (5, 5) in the box [0, 10]²; the walls count as obstacles.
         let disc = |q: &[f64]| ((q[0] - 5.0).powi(2) + (q[1] - 5.0).powi(2)).sqrt() - 1.0;
-        assert!((disc(&[2.0, 2.0]) - 3.242641).abs() < 1e-6); // ALGORITHMS.md: √18 − 1
+        assert!((disc(&[2.0, 2.0]) - 3.242641).abs() < 1e-6); // docs/algorithms.md: √18 − 1
         let dist = |q: &[f64]| disc(q).min(q[0]).min(q[1]).min(10.0 - q[0]).min(10.0 - q[1]);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         let balls = cover(&dist, &[0.0, 0.0], &[10.0, 10.0], 0.99, 0.99, Radius::ANY, &mut rng).unwrap();

@@ -1,6 +1,6 @@
 //! MCAP traces: recording a run, reading one back, comparing two.
 //!
-//! Layout (DESIGN.md "Traces", notes/mcap.md §4), JSON messages with `jsonschema` schemas:
+//! Layout (docs/traces.md §4), JSON messages with `jsonschema` schemas:
 //!
 //! | topic | schema | rate |
 //! |---|---|---|
@@ -21,8 +21,8 @@
 //! channel's message count. Before the first message: metadata `dyad.run` and the attachment
 //! `instance.yaml` (the exact bytes of the concrete instance) and, when the robot is the
 //! user's own URDF, `robot.urdf` (its exact bytes, whose SHA-256 the instance carries) and
-//! `robot.mesh:FILENAME` for each collision mesh it names (additions to DESIGN.md's layout,
-//! so a trace replays without the files); before `finish()`: metadata
+//! `robot.mesh:FILENAME` for each collision mesh it names (so a trace replays without
+//! the files); before `finish()`: metadata
 //! `dyad.result`. zstd, 1 MiB chunks, single-threaded compression, message indexes and CRCs
 //! on. Files are written to `NAME.mcap.tmp` and renamed after a checked `finish()`; the
 //! recorder flushes a chunk at least every simulated second, so a run that is killed leaves

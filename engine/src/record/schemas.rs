@@ -59,7 +59,7 @@ fn dyad(name: &str) -> String {
 pub fn schema(name: &str) -> String {
     if name == "foxglove.JointStates" {
         // Not in the vendored @foxglove/schemas 2.1.0 bundle: written here with Foxglove's
-        // field names (notes/mcap.md §3), every field required.
+        // field names (docs/traces.md §3), every field required.
         return format!(
             r#"{{"title":"foxglove.JointStates","description":"Joint positions (rad), velocities (rad/s), accelerations (rad/s²) and motor efforts (N·m), root to end effector","type":"object","properties":{{"timestamp":{TIME},"joints":{{"type":"array","items":{{"type":"object","properties":{{"name":{{"type":"string"}},"position":{{"type":["number","null"]}},"velocity":{{"type":["number","null"]}},"acceleration":{{"type":["number","null"]}},"effort":{{"type":["number","null"]}}}},"required":["name","position","velocity","acceleration","effort"]}}}}}},"required":["timestamp","joints"]}}"#
         );

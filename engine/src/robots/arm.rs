@@ -21,7 +21,7 @@
 //!    the joint-space mass matrix (composite bodies), so every mode of the arm settles at the
 //!    same rate — per-joint gains M_ii/T_v made the Panda's near-parallel J1 and J3 fight
 //!    each other into saturation. [Deviation from the issue's "rapier
-//!    motors": rapier's multibody motors do not write back their impulse (notes/physics.md
+//!    motors": rapier's multibody motors do not write back their impulse (docs/simulation.md
 //!    §3), so the joint torque — the thing whose limit must bind and be reported — would be
 //!    unknowable; the torque is computed here and applied as an equal and opposite pair on
 //!    the joint's two links, which is exactly a joint torque.] Position limits are rapier's
@@ -34,8 +34,8 @@
 //! the object's velocities in a UR5 trace and finds the reading to 3e-13 N; its torque
 //! balances I ω̇ and the forces' moments to 1.1e-5 N·m of 0.44 N·m
 //! (`the_wrist_torque_balances_the_held_object_s_rotation`).
-//! [Deviation from issue #9, within DESIGN.md "Signals", which allows "an explicit compliant
-//! wrist coupling": the object is not held by a fixed joint. The object lives in the scene's
+//! [Deviation from issue #9, within the explicit compliant wrist coupling of
+//! docs/simulation.md §3: the object is not held by a fixed joint. The object lives in the scene's
 //! world with its contacts and the human's force; the arm in its own, stepped with one solver
 //! iteration. A fixed joint would put them in one rapier world, whose contacts take the
 //! default four: with four, the 20 s UR5 ES2 benchmark (`arm/es2_c2_20s_1kHz_ur5`) took

@@ -22,7 +22,7 @@
 //!
 //! The body is kinematic: loads do not move it, as on a real base whose motors hold their
 //! speed. Its footprint and mast (a cylinder) are measured against the obstacles for
-//! `robot.clearance`. [Deviation from notes/physics.md §4, a `kinematic_velocity_based`
+//! `robot.clearance`. [deviation, docs/simulation.md §4: not a `kinematic_velocity_based`
 //! rapier body: nothing in the world would act on that body (the robot is measured, not
 //! collided, like the arms' links), so the unicycle is integrated here, exactly, instead of
 //! by rapier's first-order step.]

@@ -1,7 +1,7 @@
 //! `mobile-2x7`: S0's 6-D platform — an omnidirectional base (planar x, y, yaw) carrying two
 //! 7-DoF arms that hold one object together.
 //!
-//! The robot is one branching rapier multibody (notes/physics.md §4: a fixed world anchor,
+//! The robot is one branching rapier multibody (docs/simulation.md §4: a fixed world anchor,
 //! prismatic x, prismatic y, revolute z, the chassis, then the two arms), in its own world
 //! as [`super::Arm`]'s is. Both hands hold a **grasp bar**, a light body fixed to the left
 //! flange in the multibody and to the right flange by an impulse joint: that joint closes

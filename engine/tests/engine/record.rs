@@ -259,7 +259,7 @@ fn recording_the_same_instance_twice_gives_the_same_bytes() {
 }
 
 /// An articulated robot's recording has `/robot/joint_states` at every tick: Foxglove's
-/// field names (notes/mcap.md §3) satisfied through the schema written for it, the URDF's
+/// field names (docs/traces.md §3) satisfied through the schema written for it, the URDF's
 /// joint names, and position, velocity and effort equal to the trace's `robot.joints.*`
 /// columns bit for bit; a cartesian recording has no such channel.
 #[test]

@@ -1,5 +1,5 @@
 //! The shipped robot models against the published numbers they were written from:
-//! forward kinematics against the Denavit–Hartenberg products (notes/physics.md §9),
+//! forward kinematics against the Denavit–Hartenberg products (docs/simulation.md §7),
 //! limits and masses against the cited values.
 
 use dyad_engine::robots::urdf::Chain;

@@ -57,7 +57,7 @@ fn scripted_roles_override_the_controller_and_the_apf_fades_out() {
     assert_eq!(r.trace.label("robot.role", 1000), Some("follower"));
     assert_eq!(r.trace.label("robot.role", 2000), Some("proactive"));
     let s = col(&r, "robot.apf.scale");
-    // ALGORITHMS.md §8.1: s falls linearly to 0 over T_fade = 0.5 s after the switch.
+    // docs/algorithms.md §8.1: s falls linearly to 0 over T_fade = 0.5 s after the switch.
     assert_eq!(s[999], 1.0);
     assert!((s[1250] - 0.498).abs() < 1e-9, "{}", s[1250]);
     assert_eq!(s[1500], 0.0);

@@ -1,4 +1,4 @@
-//! The role machine against ALGORITHMS.md §8.1–8.2, and its model check, including broken
+//! The role machine against docs/algorithms.md §8.1, §8.2 and §8.4, and its model check, including broken
 //! machines the check must catch.
 
 use dyad_dsl::model::Role;

@@ -1,6 +1,6 @@
 //! The offline robustness monitor: ρ(φ, k) for every sample k, in O(n) per operator.
 //!
-//! Discrete-time semantics exactly as RTAMT's offline evaluator (notes/stl.md §2–3): bounds
+//! Discrete-time semantics exactly as RTAMT's offline evaluator (docs/monitor.md §2–3): bounds
 //! in seconds become sample counts (a bound that is not a multiple of the period is an
 //! error); future windows are cut at the trace end and past windows at its start; an empty
 //! window gives +∞ for `always`/`historically` and −∞ for `eventually`/`once`/`until`/`since`;

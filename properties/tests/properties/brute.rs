@@ -1,4 +1,4 @@
-//! A brute-force evaluator written straight from the definitions of notes/stl.md §2, with
+//! A brute-force evaluator written straight from the definitions of docs/monitor.md §2, with
 //! no sliding windows and no decompositions: the oracle for the fast monitor.
 
 use dyad_dsl::formula::{Formula, cmp_robustness};

@@ -1,4 +1,4 @@
-//! Hand-worked traces: the start- and end-of-trace cases of notes/stl.md §2–3.
+//! Hand-worked traces: the start- and end-of-trace cases of docs/monitor.md §2–3.
 
 use super::util::{formula, rho, trace};
 use dyad_properties::stl::{MonitorError, robustness};
@@ -7,7 +7,7 @@ const INF: f64 = f64::INFINITY;
 
 #[test]
 fn truncation_at_the_end_follows_option_a() {
-    // notes/stl.md §3: eventually(always[0,1](x > 0)) on x = [-1, 2, -3, 4, 5] is 5 under
+    // docs/monitor.md §3: eventually(always[0,1](x > 0)) on x = [-1, 2, -3, 4, 5] is 5 under
     // truncation (the last window holds one sample).
     let t = trace(1.0, &[("x", &[-1.0, 2.0, -3.0, 4.0, 5.0])]);
     assert_eq!(rho("eventually (always[0 s, 1 s] (x > 0))", &t)[0], 5.0);

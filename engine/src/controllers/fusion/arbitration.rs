@@ -1,10 +1,10 @@
-//! S0's two ways of fusing the planner's and the learner's forces (ALGORITHMS.md §2, §8.6).
+//! S0's two ways of fusing the planner's and the learner's forces (docs/algorithms.md §2, §8.6).
 //!
 //! - [`homotopy`]: u_r = γ u_learn + (1 − γ) u_plan, γ the learner's certainty (S0 §III-B2).
 //! - [`mcdm`]: the learner's force when the planner does not object to it (cosine utility
 //!   U(u) = uᵀu_plan/(|u||u_plan|) ≥ 0), else the learner's force rotated onto the boundary
 //!   U = 0 with its magnitude kept — the most learner-like force on the planner's efficient
-//!   frontier (S0 eq. 4; closed form of ALGORITHMS.md §8.6, any dimension).
+//!   frontier (S0 eq. 4; closed form of docs/algorithms.md §8.6, any dimension).
 
 /// Below this norm a force counts as zero (N).
 const EPS: f64 = 1e-9;
@@ -60,7 +60,7 @@ pub fn mcdm(u_learn: &[f64], u_plan: &[f64], xdot: &[f64]) -> Vec<f64> {
     u.iter().map(|x| nl * x / nu).collect()
 }
 
-/// The same fusion by search (ALGORITHMS.md §8.6): bisection on the great circle from û_learn
+/// The same fusion by search (docs/algorithms.md §8.6): bisection on the great circle from û_learn
 /// to û_plan for the first direction the utility `utility` accepts (≥ 0), at |u_learn|.
 /// For utilities other than the cosine, and as an independent check of [`mcdm`].
 pub fn mcdm_search(u_learn: &[f64], u_plan: &[f64], utility: &dyn Fn(&[f64]) -> f64) -> Vec<f64> {
@@ -91,7 +91,7 @@ pub fn mcdm_search(u_learn: &[f64], u_plan: &[f64], utility: &dyn Fn(&[f64]) -> 
 }
 
 #[cfg(test)]
-// The expected values are ALGORITHMS.md's printed sanity numbers, digit for digit.
+// The expected values are docs/algorithms.md's sanity numbers, digit for digit.
 #[allow(clippy::approx_constant)]
 mod tests {
     use super::*;
@@ -104,7 +104,7 @@ mod tests {
         move |u: &[f64]| dot(u, plan) / (norm(u) * norm(plan))
     }
 
-    // ALGORITHMS.md §8.6's sanity numbers (numpy).
+    // docs/algorithms.md §8.6's sanity numbers (numpy).
     #[test]
     fn planar_examples() {
         close(&mcdm(&[-1.0, 1.0], &[1.0, 0.0], &[0.0, 0.0]), &[0.0, 1.414214], 1e-6);

@@ -4,7 +4,7 @@
 //!
 //! Without a trained model the learner has no opinion: `thmm` and `plan-init` follow
 //! (u_r = 0, role follower), `homotopy` is the planner (γ = 0), and `mcdm` is the planner too
-//! [DECISION: ALGORITHMS.md §8.6's rule "u_learn = 0 → u_r = 0" is for a learner that asks to
+//! [DECISION, docs/algorithms.md §8.6: a rule "u_learn = 0 → u_r = 0" is for a learner that asks to
 //! stay, not for one that has seen nothing].
 
 use super::arbitration;
@@ -101,9 +101,9 @@ impl Planner {
     }
 }
 
-/// Simulates S0 eq. 1 with u_h = 0 and u_r = u_plan from `x0` (ALGORITHMS.md §2 plan-based
+/// Simulates S0 eq. 1 with u_h = 0 and u_r = u_plan from `x0` (docs/algorithms.md §2 plan-based
 /// initialisation) and records it as a demonstration at the learner's rate: until the object
-/// is within `tolerance` of the goal, or 120 s [deviation: ALGORITHMS.md stops at the goal
+/// is within `tolerance` of the goal, or 120 s [deviation, docs/algorithms.md §2: not only to the goal
 /// ball; running on to the goal makes the simulated demonstration end where a human's does].
 pub fn simulated_plan(
     planner_force: &dyn Fn([f64; 2], [f64; 2]) -> [f64; 2],

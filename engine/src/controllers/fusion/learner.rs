@@ -1,4 +1,4 @@
-//! S0's learner in a control loop (ALGORITHMS.md §2): what it keeps from trial to trial
+//! S0's learner in a control loop (docs/algorithms.md §2): what it keeps from trial to trial
 //! ([`Memory`]: the demonstrations and the model trained on them) and what it does in a
 //! trial ([`Learner`]: online Viterbi, GMR one look-ahead ahead, u_learn of S0 eq. 3, the
 //! certainty γ, and the recording of this trial as the next demonstration).
@@ -19,7 +19,7 @@ use nalgebra::DVector;
 
 /// Rate demonstrations are stored at (Hz).
 pub const DEMO_RATE: f64 = 25.0;
-/// Covariance regularisation ε_reg (SI units, ALGORITHMS.md §2).
+/// Covariance regularisation ε_reg (SI units, docs/algorithms.md §2).
 pub const REG: f64 = 1e-6;
 /// Observation dimension: t, x, y, ẋ, ẏ, f_x, f_y.
 pub const DIM: usize = 7;

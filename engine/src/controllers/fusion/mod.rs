@@ -1,4 +1,4 @@
-//! Planning–learning fusion, S0's controllers (ALGORITHMS.md §1, §2, §8.6): the SNG feedback planner, the tHMM
+//! Planning–learning fusion, S0's controllers (docs/algorithms.md §1, §2, §8.6): the SNG feedback planner, the tHMM
 //! learner, and the three synergies (plan-based initialisation, homotopy blending, MCDM
 //! fusion) — conditions a)–e) of S0 §IV.
 //!

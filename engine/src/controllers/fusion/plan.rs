@@ -1,6 +1,6 @@
 //! The SNG feedback plan of an instance: the cover of the plane the object moves in, built
 //! once per environment and kept in the run's [`Resources`] (and the store they were given),
-//! and the navigation function toward the controller's goal (ALGORITHMS.md §1).
+//! and the navigation function toward the controller's goal (docs/algorithms.md §1).
 //!
 //! Configuration space [DECISION: the issue leaves it open]: the object's reference point
 //! in the horizontal plane at its starting height; the obstacles grow by the object's planar
@@ -359,7 +359,7 @@ pub fn pose_plan(
 /// The smallest clearance of the object along a planar path at its starting height and
 /// orientation (m; 0 when a step between two points sweeps into an obstacle): the distance
 /// at every point (parry `distance`) and a shape cast along every step (parry
-/// `cast_shapes`, notes/physics.md §7), so nothing between the samples is missed. This is
+/// `cast_shapes`, docs/simulation.md §6), so nothing between the samples is missed. This is
 /// S0's "collision-free SNG path" check, run on the path k(x) drives the object along with
 /// u_h = 0.
 pub fn path_clearance(inst: &Instance, path: &[[f64; 2]]) -> f64 {

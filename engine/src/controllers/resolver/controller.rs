@@ -37,7 +37,7 @@ use dyad_dsl::model::{Role, values};
 use dyad_trace::Layout;
 use std::sync::Arc;
 
-/// Fraction of the top speed below which the object counts as still (ALGORITHMS.md §8.2).
+/// Fraction of the top speed below which the object counts as still (docs/algorithms.md §8.2).
 pub const STILL_FRACTION: f64 = 0.02;
 
 /// The C3 controller.

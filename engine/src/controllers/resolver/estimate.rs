@@ -1,4 +1,4 @@
-//! The human's target from the settling direction of their force (S3 §2.3, ALGORITHMS.md
+//! The human's target from the settling direction of their force (S3 §2.3, docs/algorithms.md
 //! §8.2): angles θ = atan2(F_y, F_x) of the human force, pushed into a FIFO of `n` samples
 //! when |F| ≥ the force gate; settled when the mean absolute wrapped deviation from the
 //! circular mean is below θ_THR; the target is where the ray from the object along the
@@ -89,7 +89,7 @@ pub fn on_circle(q: [f64; 2], theta: f64, r: f64) -> Option<[f64; 2]> {
 mod tests {
     use super::*;
 
-    // ALGORITHMS.md §8.2's sanity examples.
+    // docs/algorithms.md §8.2's sanity examples.
     #[test]
     fn the_worked_examples() {
         let mut e = Estimator::new(30, 0.08, 1.0);

@@ -1,5 +1,5 @@
-//! The 30 haptic interaction features (ALGORITHMS.md §5; S3 eqs. 3–5, after Noohi & Žefran
-//! and Al-Saadi et al.). The ratio forms are ALGORITHMS.md's [RECONSTRUCTED] ones, kept in
+//! The 30 haptic interaction features (docs/algorithms.md §5; S3 eqs. 3–5, after Noohi & Žefran
+//! and Al-Saadi et al.). The ratio forms are docs/algorithms.md's [RECONSTRUCTED] ones, kept in
 //! this one module so they can be swapped if the original text becomes available.
 //!
 //! For one plane and one quantity, with the human's and the robot's vectors v_H, v_R acting
@@ -72,7 +72,7 @@ pub fn features(human: [f64; 6], robot: [f64; 6]) -> [f64; N_FEATURES] {
 }
 
 #[cfg(test)]
-// The expected values are ALGORITHMS.md's printed sanity numbers, digit for digit.
+// The expected values are docs/algorithms.md's sanity numbers, digit for digit.
 #[allow(clippy::approx_constant)]
 mod tests {
     use super::*;
@@ -84,7 +84,7 @@ mod tests {
         }
     }
 
-    // ALGORITHMS.md §5's numpy sanity examples.
+    // docs/algorithms.md §5's numpy sanity examples.
     #[test]
     fn the_worked_examples() {
         close(

@@ -38,7 +38,7 @@ pub const FORMAT: u32 = 1;
 /// smartcore forests grown in parallel and joined (fixed, so the model is independent of the
 /// thread count).
 pub const CHUNKS: usize = 4;
-/// The feature set the model was trained on (ALGORITHMS.md §5, this build's reconstruction).
+/// The feature set the model was trained on (docs/algorithms.md §5, this build's reconstruction).
 pub const FEATURE_SET: &str = "s3-haptic-30/v1";
 
 const LEAF: u16 = u16::MAX;

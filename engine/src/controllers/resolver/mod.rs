@@ -1,5 +1,5 @@
 //! The pieces of S3's conflict resolver (C3), each a small deterministic module with
-//! ALGORITHMS.md's sanity numbers as tests:
+//! docs/algorithms.md's sanity numbers as tests:
 //! - [`roles`]: the role machine (follower / proactive, fade, re-arm), model-checked by
 //!   `dyad check --model`;
 //! - [`features`]: the 30 haptic interaction features of a human/robot wrench pair (§5);

@@ -1,4 +1,4 @@
-//! The conflict resolver's role machine (S3 §2–3, ALGORITHMS.md §8.1–8.4) as a pure
+//! The conflict resolver's role machine (S3 §2–3, docs/algorithms.md §8.1–8.4) as a pure
 //! transition function, so that the controller and the model checker
 //! (`dyad_properties::model`) run the same code.
 //!
@@ -7,11 +7,11 @@
 //! whether the force-angle estimate is settled, whether the object is still
 //! (|V| < 0.02·v_max). Rules, in order:
 //! 1. a fade in progress advances one tick (the APF scale `s` falls linearly to 0 over
-//!    `fade_ticks`, ALGORITHMS.md §8.1);
+//!    `fade_ticks`, docs/algorithms.md §8.1);
 //! 2. a **CD** emission (conflict in direction): follower, target dropped, fade starts if
 //!    the robot was proactive, the estimate is cleared and re-armed (re-estimate at once);
 //! 3. a **CP** emission (conflict in parking): the same, but estimation is disarmed until
-//!    the object has been still for `rearm_ticks` consecutive ticks (2 s, ALGORITHMS.md
+//!    the object has been still for `rearm_ticks` consecutive ticks (2 s, docs/algorithms.md
 //!    §8.2 [DECISION]); re-arming clears the estimate so it is made from fresh samples;
 //! 4. otherwise a follower whose estimation is armed and settled becomes proactive toward
 //!    the estimate (scale 1).
@@ -40,7 +40,7 @@ pub struct RoleParams {
     pub rearm_ticks: u32,
 }
 
-/// Stillness before re-arming after a parking conflict (s), ALGORITHMS.md §8.2 [DECISION].
+/// Stillness before re-arming after a parking conflict (s), docs/algorithms.md §8.2 [DECISION].
 pub const REARM_S: f64 = 2.0;
 
 impl RoleParams {

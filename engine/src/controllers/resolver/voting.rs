@@ -1,4 +1,4 @@
-//! The voting buffer (S3 §3.2.1, ALGORITHMS.md §8.4): every `hop` raw predictions, the most
+//! The voting buffer (S3 §3.2.1, docs/algorithms.md §8.4): every `hop` raw predictions, the most
 //! frequent label of the last `window` is emitted and held until the next emission;
 //! nothing is emitted before `window` predictions exist. Ties [DECISION]: the previous
 //! emission if it is among the tied labels, else the tied label seen latest in the window.
@@ -83,7 +83,7 @@ mod tests {
         out
     }
 
-    // ALGORITHMS.md §8.4's sanity examples (labels 1 = WH, 2 = CD, 3 = CP).
+    // docs/algorithms.md §8.4's sanity examples (labels 1 = WH, 2 = CD, 3 = CP).
     #[test]
     fn the_worked_examples() {
         use Vote::*;
