@@ -380,3 +380,55 @@ fn every_cited_document_section_exists() {
     }
     assert!(checked > 100, "only {checked} cited sections found");
 }
+
+/// Each package's enabled features, as `cargo tree ARGS -e features…` resolves them.
+fn resolved_features(args: &[&str]) -> std::collections::BTreeMap<String, std::collections::BTreeSet<String>> {
+    let out = std::process::Command::new(env!("CARGO"))
+        .args(["tree", "--prefix", "none", "--offline", "--format", "{p} {f}"])
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut map: std::collections::BTreeMap<String, std::collections::BTreeSet<String>> = Default::default();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        // Package lines are `NAME vVERSION [(path)] [(proc-macro)] [(*)] [FEATURES]`;
+        // feature lines (`NAME feature "F"`) are skipped.
+        if words.len() < 2 || !words[1].starts_with('v') {
+            continue;
+        }
+        let features = words[2..]
+            .iter()
+            .rev()
+            .find(|w| !w.starts_with('(') && !w.ends_with(')'));
+        let entry = map.entry(format!("{} {}", words[0], words[1])).or_default();
+        if let Some(f) = features {
+            entry.extend(f.split(',').map(str::to_string));
+        }
+    }
+    map
+}
+
+/// The README's two commands share one build: every dependency of the binary that
+/// `cargo run --release` compiles has the same features in `cargo test --release
+/// --workspace`, whose dev-dependencies would otherwise switch features on and rebuild the
+/// tree (the feature-unification entries in Cargo.toml keep them equal).
+#[test]
+fn the_run_and_the_tests_share_one_build() {
+    let run = resolved_features(&["-p", "dyad", "-e", "features,normal,build"]);
+    let tests = resolved_features(&["--workspace", "-e", "features"]);
+    assert!(run.len() > 100, "{} packages", run.len());
+    let differ: Vec<String> = run
+        .iter()
+        .filter_map(|(p, f)| {
+            let t = tests.get(p)?;
+            (t != f).then(|| format!("{p}: tests add {:?}", t.difference(f).collect::<Vec<_>>()))
+        })
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "features differ between the run and the tests:\n{}",
+        differ.join("\n")
+    );
+}
