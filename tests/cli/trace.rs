@@ -309,6 +309,25 @@ fn a_classifier_model_travels_with_its_trace() {
         "{}",
         explained.stdout
     );
+    // Pinned to that hash, the scenario loads; once the file changes, it is refused.
+    let pinned = d.join("pinned.yaml");
+    std::fs::write(
+        &pinned,
+        text.replace("model: m.rf", &format!("model: {{ file: m.rf, sha256: {sha} }}")),
+    )
+    .unwrap();
+    let r = dyad(&["validate", pinned.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let mut changed = std::fs::read(d.join("m.rf")).unwrap();
+    changed.push(0);
+    std::fs::write(d.join("m.rf"), &changed).unwrap();
+    let r = dyad(&["validate", pinned.to_str().unwrap()]);
+    assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stderr.contains("bad-model") && r.stderr.contains("not the") && r.stderr.contains(&sha),
+        "{}",
+        r.stderr
+    );
     std::fs::remove_file(d.join("m.rf")).unwrap();
     let p = dyad(&["replay", out.to_str().unwrap(), "--json"]);
     assert_eq!(p.code, 0, "{}{}", p.stdout, p.stderr);

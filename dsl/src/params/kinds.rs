@@ -341,7 +341,7 @@ fn classifier(
     {
         cx.push(
             Diagnostic::new(
-                ErrorKind::BadUrdf,
+                ErrorKind::BadModel,
                 cx.span(&format!("{at}.sha256")),
                 format!("{shown} has SHA-256 {sha}, not the {want} this scenario was written with"),
             )
