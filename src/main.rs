@@ -10,7 +10,7 @@ fn main() -> ExitCode {
     let outcome = match dyad::cli::run(cli) {
         Ok(o) => o,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            dyad::cli::out::stderr(format_args!("error: {e:#}\n"));
             Outcome::Invalid
         }
     };

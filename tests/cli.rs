@@ -2,6 +2,7 @@
 
 mod cli {
     pub mod check;
+    pub mod hostile;
     pub mod monitor;
     pub mod robot;
     pub mod run;

@@ -5,7 +5,7 @@
 
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Where a scenario's files come from.
 #[derive(Clone, Copy, Debug, Default)]
@@ -37,13 +37,143 @@ pub struct ModelFile {
     pub sha256: String,
 }
 
-/// A file's bytes, at most one past `limit`: a device file (`/dev/zero`) reports size 0 and
-/// never ends, so the size the metadata gives is not enough.
-pub fn read_bounded(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+/// Why a file was not read. Every file Dyad reads — scenario, include, URDF, mesh, model,
+/// trace, CSV, results, cache — goes through [`read_bounded`], so each refusal reads the
+/// same way whatever the file was for.
+#[derive(Debug)]
+pub struct ReadError {
+    /// The file as the user named it.
+    pub path: PathBuf,
+    /// What it was read as ("a URDF").
+    pub what: &'static str,
+    /// What was wrong.
+    pub why: Why,
+}
+
+/// What was wrong with a file that was not read.
+#[derive(Debug)]
+pub enum Why {
+    /// The operating system's error (no such file, permission denied, …).
+    Io(std::io::Error),
+    /// Not a regular file: a folder, a FIFO (reading it blocks until someone writes), a
+    /// device (`/dev/zero` never ends) or a socket. A symbolic link counts as what it
+    /// points to.
+    NotRegular(&'static str),
+    /// Larger than the limit for its kind.
+    TooLarge {
+        /// The limit (bytes).
+        limit: u64,
+        /// The size the file system gives, if it gave one over the limit.
+        size: Option<u64>,
+    },
+    /// Not UTF-8 text ([`read_text`]).
+    NotText {
+        /// The first invalid byte.
+        offset: usize,
+    },
+}
+
+impl std::fmt::Display for ReadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (p, what) = (self.path.display(), self.what);
+        match &self.why {
+            Why::Io(e) => write!(f, "cannot read {what} {p}: {e}"),
+            Why::NotRegular("a folder") => write!(f, "{p} is a folder, not {what}"),
+            Why::NotRegular(kind) => write!(
+                f,
+                "{p} is {kind}, not a regular file: Dyad reads {what} only from a regular file (copy the data into one)"
+            ),
+            Why::TooLarge { limit, size } => {
+                let size = size.map(|n| format!(" ({n} bytes)")).unwrap_or_default();
+                write!(
+                    f,
+                    "{p} is larger{size} than {}, the most Dyad reads as {what}",
+                    bytes(*limit)
+                )
+            }
+            Why::NotText { offset } => write!(f, "{p} is not UTF-8 text (invalid byte at offset {offset})"),
+        }
+    }
+}
+
+impl std::error::Error for ReadError {}
+
+/// A byte count as people write it: `4 MiB` when it is a whole number of MiB.
+pub fn bytes(n: u64) -> String {
+    match n {
+        n if n >= 1 << 30 && n % (1 << 30) == 0 => format!("{} GiB", n >> 30),
+        n if n >= 1 << 20 && n % (1 << 20) == 0 => format!("{} MiB", n >> 20),
+        n if n >= 1 << 10 && n % (1 << 10) == 0 => format!("{} KiB", n >> 10),
+        n => format!("{n} bytes"),
+    }
+}
+
+/// The kind of a file that is not regular, for a message.
+fn kind(t: std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "a FIFO";
+        }
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if t.is_dir() { "a folder" } else { "not a regular file" }
+}
+
+/// A regular file's bytes, at most `limit` of them, read as `what` ("a URDF"). The file is
+/// looked at before it is opened, because opening a FIFO blocks until a writer comes, and
+/// again once open, in case it was swapped in between; the read itself stops one byte past
+/// the limit, because a file may grow while it is read.
+pub fn read_bounded(path: &Path, limit: u64, what: &'static str) -> Result<Vec<u8>, ReadError> {
     use std::io::Read;
+    let err = |why| ReadError {
+        path: path.to_path_buf(),
+        what,
+        why,
+    };
+    let regular = |m: std::fs::Metadata| {
+        if !m.is_file() {
+            return Err(err(Why::NotRegular(kind(m.file_type()))));
+        }
+        if m.len() > limit {
+            return Err(err(Why::TooLarge {
+                limit,
+                size: Some(m.len()),
+            }));
+        }
+        Ok(())
+    };
+    regular(std::fs::metadata(path).map_err(|e| err(Why::Io(e)))?)?;
+    let file = std::fs::File::open(path).map_err(|e| err(Why::Io(e)))?;
+    regular(file.metadata().map_err(|e| err(Why::Io(e)))?)?;
     let mut bytes = Vec::new();
-    std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| err(Why::Io(e)))?;
+    if bytes.len() as u64 > limit {
+        return Err(err(Why::TooLarge { limit, size: None }));
+    }
     Ok(bytes)
+}
+
+/// [`read_bounded`], as UTF-8 text.
+pub fn read_text(path: &Path, limit: u64, what: &'static str) -> Result<String, ReadError> {
+    String::from_utf8(read_bounded(path, limit, what)?).map_err(|e| ReadError {
+        path: path.to_path_buf(),
+        what,
+        why: Why::NotText {
+            offset: e.utf8_error().valid_up_to(),
+        },
+    })
 }
 
 /// Lowercase hex SHA-256.

@@ -115,48 +115,38 @@ pub fn load_carried(name: &str, text: &str, carried: &Carried) -> Result<Loaded,
     let mut sources = SourceMap::new();
     if text.len() as u64 > MAX_FILE_BYTES {
         sources.add(name, None, String::new());
-        return Err(Error::single(sources, too_large(text.len() as u64)));
+        return Err(Error::single(sources, too_large(Some(text.len() as u64))));
     }
     let file = sources.add(name, None, text.to_string());
     finish(sources, file, None, carried)
 }
 
-fn too_large(n: u64) -> Diagnostic {
+fn too_large(n: Option<u64>) -> Diagnostic {
+    let n = n.map(|n| format!("{n} bytes")).unwrap_or_else(|| "larger".into());
     Diagnostic::whole_file(
         ErrorKind::Limit,
-        format!("the file is {n} bytes, more than the limit of {MAX_FILE_BYTES}"),
+        format!("the file is {n}, more than the limit of {MAX_FILE_BYTES} bytes"),
     )
     .help("a scenario file is a few kilobytes; split generated content into a family with distributions")
 }
 
 fn read_text(path: &Path) -> Result<String, Diagnostic> {
-    let io = |e: std::io::Error| {
-        Diagnostic::whole_file(ErrorKind::Io, format!("cannot read {}: {e}", path.display())).help("check the path")
-    };
-    let meta = std::fs::metadata(path).map_err(io)?;
-    if meta.is_dir() {
-        return Err(Diagnostic::whole_file(
+    use crate::files::Why;
+    crate::files::read_text(path, MAX_FILE_BYTES, "a scenario file").map_err(|e| match e.why {
+        Why::NotRegular("a folder") => Diagnostic::whole_file(
             ErrorKind::Io,
             format!("{} is a folder, not a scenario file", path.display()),
         )
-        .help("name a .yaml file, e.g. scenarios/conflict/es1-c1.yaml"));
-    }
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(too_large(meta.len()));
-    }
-    let bytes = crate::files::read_bounded(path, MAX_FILE_BYTES).map_err(io)?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(too_large(bytes.len() as u64));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        Diagnostic::whole_file(
+        .help("name a .yaml file, e.g. scenarios/conflict/es1-c1.yaml"),
+        Why::TooLarge { size, .. } => too_large(size),
+        Why::NotText { offset } => Diagnostic::whole_file(
             ErrorKind::NotText,
-            format!(
-                "the file is not UTF-8 text (invalid byte at offset {})",
-                e.utf8_error().valid_up_to()
-            ),
+            format!("the file is not UTF-8 text (invalid byte at offset {offset})"),
         )
-        .help("scenario files are YAML text")
+        .help("scenario files are YAML text"),
+        Why::NotRegular(_) => Diagnostic::whole_file(ErrorKind::Io, e.to_string())
+            .help("a scenario and its includes are regular files; copy what a pipe or device gives into one"),
+        Why::Io(_) => Diagnostic::whole_file(ErrorKind::Io, e.to_string()).help("check the path"),
     })
 }
 

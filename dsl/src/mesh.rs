@@ -25,6 +25,9 @@ use std::sync::Arc;
 /// Largest mesh file read (a robot link's collision mesh is tens to hundreds of kB).
 pub const MAX_MESH_BYTES: u64 = 64 << 20;
 
+/// Largest `package.xml` looked into when resolving `package://` (a real one is a few KB).
+const MAX_PACKAGE_XML_BYTES: u64 = 1 << 20;
+
 /// A collision mesh as read: where it came from, its bytes and its vertices. Two are equal
 /// when their filename and bytes are (where the file was found takes no part, as spans do
 /// not: an instance replayed from a trace equals the one that was recorded).
@@ -120,7 +123,7 @@ fn package_dir(name: &str, dir: &Path) -> Option<PathBuf> {
 /// Whether `dir/package.xml` names package `name` (ROS finds a package by that `<name>`, so
 /// a package cloned into a folder of another name is still found).
 fn declares(dir: &Path, name: &str) -> bool {
-    let Ok(text) = std::fs::read_to_string(dir.join("package.xml")) else {
+    let Ok(text) = crate::files::read_text(&dir.join("package.xml"), MAX_PACKAGE_XML_BYTES, "a package.xml") else {
         return false;
     };
     text.split("<name>")
@@ -183,17 +186,7 @@ pub fn vertices(uri: &str, bytes: &[u8]) -> Result<Vec<[f64; 3]>, String> {
 
 /// Reads a mesh file and its vertices.
 pub fn read(uri: &str, path: &Path) -> Result<UrdfMesh, String> {
-    let io = |e: std::io::Error| format!("cannot read {}: {e}", path.display());
-    if std::fs::metadata(path).map_err(io)?.is_dir() {
-        return Err(format!("{} is a folder, not a mesh file", path.display()));
-    }
-    let bytes = crate::files::read_bounded(path, MAX_MESH_BYTES).map_err(io)?;
-    if bytes.len() as u64 > MAX_MESH_BYTES {
-        return Err(format!(
-            "{} is larger than the {MAX_MESH_BYTES} bytes a mesh may be",
-            path.display()
-        ));
-    }
+    let bytes = crate::files::read_bounded(path, MAX_MESH_BYTES, "a mesh file").map_err(|e| e.to_string())?;
     from_bytes(uri, path.display().to_string(), bytes)
 }
 

@@ -217,31 +217,8 @@ fn load_meshes(
     Some(out)
 }
 
-fn read(path: &Path) -> Result<String, String> {
-    let io = |e: std::io::Error| format!("cannot read the URDF {}: {e}", path.display());
-    let meta = std::fs::metadata(path).map_err(io)?;
-    if meta.is_dir() {
-        return Err(format!("{} is a folder, not a URDF file", path.display()));
-    }
-    if meta.len() > MAX_URDF_BYTES {
-        return Err(format!(
-            "{} is {} bytes; the largest URDF read is {MAX_URDF_BYTES} bytes",
-            path.display(),
-            meta.len()
-        ));
-    }
-    let bytes = crate::files::read_bounded(path, MAX_URDF_BYTES).map_err(io)?;
-    if bytes.len() as u64 > MAX_URDF_BYTES {
-        return Err(format!(
-            "{} is larger than the {MAX_URDF_BYTES} bytes a URDF may be",
-            path.display()
-        ));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        format!(
-            "{} is not UTF-8 text (invalid byte at offset {})",
-            path.display(),
-            e.utf8_error().valid_up_to()
-        )
-    })
+/// A URDF file's text, through the bounded reader ([`MAX_URDF_BYTES`]); `dyad robot show`
+/// reads a user's URDF with it too, so a file it shows is one a scenario may name.
+pub fn read(path: &Path) -> Result<String, String> {
+    crate::files::read_text(path, MAX_URDF_BYTES, "a URDF").map_err(|e| e.to_string())
 }

@@ -7,7 +7,6 @@
 //! process and thread, then renamed, so concurrent writers never leave a torn file.
 
 use dyad_engine::CoverStore;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// Largest cover file read.
@@ -33,20 +32,9 @@ impl DiskCovers {
 
 impl CoverStore for DiskCovers {
     fn load(&self, name: &str) -> Option<String> {
-        let path = self.dir.join(name);
-        if !std::fs::metadata(&path).ok()?.is_file() {
-            return None;
-        }
-        let mut bytes = Vec::new();
-        std::fs::File::open(&path)
-            .ok()?
-            .take(MAX_COVER_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .ok()?;
-        if bytes.len() as u64 > MAX_COVER_BYTES {
-            return None;
-        }
-        String::from_utf8(bytes).ok()
+        // A cache that cannot be read (missing, not a regular file, too large) only costs
+        // the rebuild.
+        dyad_dsl::files::read_text(&self.dir.join(name), MAX_COVER_BYTES, "a cover cache").ok()
     }
 
     fn store(&self, name: &str, text: &str) {

@@ -7,6 +7,10 @@ use dyad_properties::Outcome;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
+/// Largest `dyad check --json` result `dyad merge` reads (a result is kilobytes per
+/// scenario).
+pub const MAX_RESULT_BYTES: u64 = 64 << 20;
+
 /// The result of one `dyad check` (or of merging several).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CheckResult {

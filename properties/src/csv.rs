@@ -4,6 +4,10 @@
 use crate::stl::Columns;
 use std::collections::BTreeMap;
 
+/// Largest CSV file `dyad monitor --csv` reads: 1 GiB is some 50 million rows of a few
+/// columns, more than an hour at 1 kHz.
+pub const MAX_CSV_BYTES: u64 = 1 << 30;
+
 /// Columns read from a CSV file.
 #[derive(Clone, Debug)]
 pub struct CsvColumns {

@@ -2,6 +2,7 @@
 //! save each as a concrete scenario and an MCAP trace.
 
 use super::{Outcome, load, report_load_error};
+use crate::cli::out::{errln, outln};
 use dyad_explore::pipeline::Context;
 use dyad_explore::report::{CheckResult, ScenarioResult};
 use dyad_explore::{Config, Method, Progress, Shard};
@@ -112,9 +113,12 @@ impl Reporter {
                 b.set_message(format!("best normalised robustness {best}, {} violated", p.violated));
             }
             None if p.runs >= self.next_line => {
-                eprintln!(
+                errln!(
                     "check {}: {}/{} runs, best normalised robustness {best}, {} properties violated",
-                    self.label, p.runs, p.budget, p.violated
+                    self.label,
+                    p.runs,
+                    p.budget,
+                    p.violated
                 );
                 self.next_line = p.runs + (p.budget / 10).max(1);
             }
@@ -169,12 +173,14 @@ fn model_check(args: &Args, targets: &[Option<PathBuf>], jobs: usize) -> anyhow:
             let from = loaded
                 .as_ref()
                 .map_or("S3 defaults".to_string(), |l| l.scenario.id.clone());
-            println!("model     {} ({from})", r.machine);
-            println!(
+            outln!("model     {} ({from})", r.machine);
+            outln!(
                 "timers    fade {} ticks, re-arm {} ticks (sensor ticks); latency bound {} ticks",
-                r.fade_ticks, r.rearm_ticks, r.latency_ticks
+                r.fade_ticks,
+                r.rearm_ticks,
+                r.latency_ticks
             );
-            println!(
+            outln!(
                 "explored  {} states to depth {}{}: {}",
                 r.states,
                 r.depth,
@@ -192,19 +198,19 @@ fn model_check(args: &Args, targets: &[Option<PathBuf>], jobs: usize) -> anyhow:
                     .path
                     .as_ref()
                     .map_or(String::new(), |v| format!(" (path of {} ticks)", v.len()));
-                println!("  {:<9} {:<50} {word}{path}", p.kind, p.name);
+                outln!("  {:<9} {:<50} {word}{path}", p.kind, p.name);
                 if !p.holds && p.kind == "always" {
                     for (k, a) in p.path.iter().flatten().enumerate() {
-                        println!("    tick {k}: {a}");
+                        outln!("    tick {k}: {a}");
                     }
                 }
             }
-            println!();
+            outln!();
         }
         reports.push(r);
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&reports)?);
+        outln!("{}", serde_json::to_string_pretty(&reports)?);
     }
     Ok(outcome)
 }
@@ -266,7 +272,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 results.push(r);
             }
             Err(e) => {
-                eprintln!("error: {label}: {e}");
+                errln!("error: {label}: {e}");
                 outcome = outcome.max(Outcome::Invalid);
             }
         }
@@ -277,7 +283,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         scenarios: results,
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&result)?);
+        outln!("{}", serde_json::to_string_pretty(&result)?);
     }
     if let Some(path) = &args.junit {
         std::fs::write(path, dyad_explore::report::junit(&result))
@@ -292,8 +298,8 @@ fn rob(x: Option<f64>) -> String {
 
 /// Prints one family's result as a table.
 pub(crate) fn print_table(r: &ScenarioResult) {
-    println!("scenario  {} ({})", r.scenario, r.file);
-    println!(
+    outln!("scenario  {} ({})", r.scenario, r.file);
+    outln!(
         "method    {}, seed {}, budget {}, shard {}, {} job(s)",
         r.method,
         r.seed,
@@ -301,8 +307,8 @@ pub(crate) fn print_table(r: &ScenarioResult) {
         r.shards.join("+"),
         r.jobs
     );
-    println!("nominal   {}", r.nominal);
-    println!(
+    outln!("nominal   {}", r.nominal);
+    outln!(
         "explored  {} runs in {:.2} s ({:.1} runs/s, harness overhead {:.1} %): {} discarded by assumptions, {} invalid, {} simulation faults",
         r.runs,
         r.wall_s,
@@ -312,12 +318,17 @@ pub(crate) fn print_table(r: &ScenarioResult) {
         r.invalid,
         r.faults
     );
-    println!(
+    outln!(
         "  {:<24} {:>6} {:>10} {:>14} {:>8} {:>6}  first violation",
-        "property", "runs", "violated", "min robustness", "at (s)", "run"
+        "property",
+        "runs",
+        "violated",
+        "min robustness",
+        "at (s)",
+        "run"
     );
     for p in &r.properties {
-        println!(
+        outln!(
             "  {:<24} {:>6} {:>10} {:>14} {:>8.3} {:>6}  {}",
             p.name,
             p.runs,
@@ -330,7 +341,7 @@ pub(crate) fn print_table(r: &ScenarioResult) {
     }
     for c in &r.coverage {
         let vals: Vec<String> = c.values.iter().map(|(v, n)| format!("{v}: {n}")).collect();
-        println!("  coverage {}: {}", c.parameter, vals.join(", "));
+        outln!("  coverage {}: {}", c.parameter, vals.join(", "));
     }
     for c in &r.counterexamples {
         let what = match (&c.detail, c.robustness) {
@@ -339,7 +350,7 @@ pub(crate) fn print_table(r: &ScenarioResult) {
             (None, None) => "violated".into(),
         };
         let changed: Vec<String> = c.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
-        println!(
+        outln!(
             "counterexample {}: {what}; found at run {}, shrunk in {} simulations{}",
             c.property,
             c.found_at_run,
@@ -351,15 +362,15 @@ pub(crate) fn print_table(r: &ScenarioResult) {
             }
         );
         if !changed.is_empty() {
-            println!("  values   {}", changed.join(", "));
+            outln!("  values   {}", changed.join(", "));
         }
         if let Some(i) = &c.instance {
-            println!("  instance {i}");
+            outln!("  instance {i}");
         }
         if let Some(t) = &c.trace {
-            println!("  trace    {t}");
+            outln!("  trace    {t}");
         }
     }
-    println!("outcome   {}", r.outcome);
-    println!();
+    outln!("outcome   {}", r.outcome);
+    outln!();
 }

@@ -1,6 +1,7 @@
 //! `dyad explain [FILE]`: the resolved nominal instance, every default written out.
 
 use super::{Outcome, report_load_error};
+use crate::cli::out::{out, outln};
 use dyad_dsl::{Dist, Site};
 use std::path::PathBuf;
 
@@ -47,11 +48,11 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     let s = &loaded.scenario;
     let inst = s.nominal();
-    println!(
+    outln!(
         "# dyad explain: the nominal instance of `{}`, every default resolved, SI units.",
         s.id
     );
-    println!(
+    outln!(
         "# {} ticks at {} Hz ({} s).",
         inst.ticks(),
         inst.rate.value(),
@@ -59,19 +60,19 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     );
     let sites = s.sites();
     if sites.is_empty() {
-        println!("# The scenario is concrete (no distributions).");
+        outln!("# The scenario is concrete (no distributions).");
     } else {
-        println!(
+        outln!(
             "# Family parameters ({}), shown at their nominal values below:",
             sites.len()
         );
         for site in &sites {
-            println!("#   {}", describe(site));
+            outln!("#   {}", describe(site));
         }
     }
     for p in s.assume.iter().chain(&s.properties) {
-        println!("# {}: {}", p.name, p.formula);
+        outln!("# {}: {}", p.name, p.formula);
     }
-    print!("{}", inst.to_yaml());
+    out!("{}", inst.to_yaml());
     Ok(Outcome::Holds)
 }

@@ -2,6 +2,7 @@
 //! for a damaged file, what is readable and where it breaks.
 
 use super::Outcome;
+use crate::cli::out::{errln, outln};
 use dyad_engine::record::read::{Inspection, inspect};
 use std::path::PathBuf;
 
@@ -17,7 +18,8 @@ pub struct Args {
 
 /// Reads a trace file, or says why it cannot.
 pub(crate) fn read(path: &std::path::Path) -> Result<Vec<u8>, String> {
-    std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    dyad_dsl::files::read_bounded(path, dyad_engine::record::read::MAX_TRACE_BYTES, "a trace")
+        .map_err(|e| e.to_string())
 }
 
 fn verdicts(i: &Inspection) -> Vec<serde_json::Value> {
@@ -33,7 +35,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let bytes = match read(&args.trace) {
         Ok(b) => b,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
@@ -60,39 +62,39 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             "attachments": i.attachments.keys().collect::<Vec<_>>(),
             "verdicts": vs,
         });
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
     } else {
-        println!("file      {}", args.trace.display());
-        println!(
+        outln!("file      {}", args.trace.display());
+        outln!(
             "scenario  {} (seed {})",
             run.get("scenario_id").map_or("?", |s| s),
             run.get("seed").map_or("?", |s| s)
         );
         if let (Some(k), Some(n)) = (run.get("trial"), run.get("trials")) {
-            println!("trial     {k} of {n}");
+            outln!("trial     {k} of {n}");
         }
-        println!(
+        outln!(
             "recorded  by dyad {} ({})",
             run.get("dyad_version").map_or("?", |s| s),
             run.get("git_commit").map_or("?", |s| s)
         );
-        println!(
+        outln!(
             "messages  {}{}",
             i.messages.len(),
             duration.map(|d| format!(" over {d:.3} s")).unwrap_or_default()
         );
         if let Some(r) = &result {
-            println!("outcome   {}", r.get("outcome").map_or("?", |s| s));
+            outln!("outcome   {}", r.get("outcome").map_or("?", |s| s));
         }
         if !i.attachments.is_empty() {
             let names: Vec<&str> = i.attachments.keys().map(String::as_str).collect();
-            println!("attached  {}", names.join(", "));
+            outln!("attached  {}", names.join(", "));
         }
         for (t, (schema, n)) in &i.topics {
-            println!("  {t:<20} {n:>8}  {schema}");
+            outln!("  {t:<20} {n:>8}  {schema}");
         }
         for v in &vs {
-            println!(
+            outln!(
                 "  verdict {:<24} holds={} robustness={}",
                 v["property"].as_str().unwrap_or(""),
                 v["holds"],
@@ -100,9 +102,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             );
         }
         match &i.error {
-            Some(e) => println!("damaged   {e}"),
-            None if !i.complete => println!("damaged   no summary"),
-            None => println!("complete  summary and CRCs check out"),
+            Some(e) => outln!("damaged   {e}"),
+            None if !i.complete => outln!("damaged   no summary"),
+            None => outln!("complete  summary and CRCs check out"),
         }
     }
     Ok(if i.error.is_some() && i.messages.is_empty() && i.metadata.is_empty() {

@@ -2,6 +2,7 @@
 
 use super::Outcome;
 use super::check::print_table;
+use crate::cli::out::{errln, outln};
 use dyad_explore::report::{CheckResult, merge};
 use std::path::PathBuf;
 
@@ -20,17 +21,17 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let mut all = Vec::new();
     for path in &args.results {
-        let text = match std::fs::read_to_string(path) {
+        let text = match dyad_dsl::files::read_text(path, dyad_explore::report::MAX_RESULT_BYTES, "a check result") {
             Ok(t) => t,
             Err(e) => {
-                eprintln!("error: cannot read {}: {e}", path.display());
+                errln!("error: {e}");
                 return Ok(Outcome::Invalid);
             }
         };
         match serde_json::from_str::<CheckResult>(&text) {
             Ok(r) => all.push(r),
             Err(e) => {
-                eprintln!(
+                errln!(
                     "error: {}:{}:{}: not a `dyad check --json` result: {e}",
                     path.display(),
                     e.line(),
@@ -43,12 +44,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let merged = match merge(&all) {
         Ok(m) => m,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&merged)?);
+        outln!("{}", serde_json::to_string_pretty(&merged)?);
     } else {
         for s in &merged.scenarios {
             print_table(s);

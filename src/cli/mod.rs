@@ -1,6 +1,7 @@
 //! Subcommands. Raw clap arguments become checked options, then each subcommand's `run`
 //! calls the crates and returns an [`Outcome`]; `main` turns it into the exit code.
 
+use crate::cli::out::err;
 use clap::{Parser, Subcommand};
 
 mod check;
@@ -8,6 +9,7 @@ mod explain;
 mod inspect;
 mod merge;
 mod monitor;
+pub mod out;
 mod print;
 mod replay;
 mod report;
@@ -127,5 +129,5 @@ pub fn context() -> dyad_explore::pipeline::Context {
 /// Prints a load error to stderr (with colour on a terminal) or as JSON.
 pub(crate) fn report_load_error(e: &dyad_dsl::Error) {
     use std::io::IsTerminal;
-    eprint!("{}", e.render(std::io::stderr().is_terminal()));
+    err!("{}", e.render(std::io::stderr().is_terminal()));
 }

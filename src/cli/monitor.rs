@@ -2,6 +2,7 @@
 
 use super::Outcome;
 use super::print::number;
+use crate::cli::out::{errln, outln};
 use dyad_properties::csv::{CsvColumns, CsvVocabulary};
 use dyad_properties::stl::robustness;
 use std::path::PathBuf;
@@ -29,20 +30,20 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         return run_mcap(&args, m);
     }
     let Some(csv) = &args.csv else {
-        eprintln!("error: give --csv FILE or --mcap TRACE");
+        errln!("error: give --csv FILE or --mcap TRACE");
         return Ok(Outcome::Invalid);
     };
-    let text = match std::fs::read_to_string(csv) {
+    let text = match dyad_dsl::files::read_text(csv, dyad_properties::csv::MAX_CSV_BYTES, "a CSV file") {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("error: cannot read {}: {e}", csv.display());
+            errln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
     let cols = match CsvColumns::parse(&text) {
         Ok(c) => c,
         Err(e) => {
-            eprintln!("error: {}: {e}", csv.display());
+            errln!("error: {}: {e}", csv.display());
             return Ok(Outcome::Invalid);
         }
     };
@@ -65,17 +66,17 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let rho = match robustness(&f, &cols) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
     if args.trace {
         let t = dyad_properties::stl::Columns::column(&cols, "t").unwrap_or(&[]);
         for (k, r) in rho.iter().enumerate() {
-            println!("{},{}", t.get(k).copied().unwrap_or(k as f64), number(*r));
+            outln!("{},{}", t.get(k).copied().unwrap_or(k as f64), number(*r));
         }
     }
-    println!("{}", number(rho[0]));
+    outln!("{}", number(rho[0]));
     Ok(Outcome::Holds)
 }
 
@@ -84,13 +85,13 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
     let bytes = match super::inspect::read(path) {
         Ok(b) => b,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
     let rec = dyad_engine::record::read::inspect(&bytes);
     if let Some(e) = &rec.error {
-        eprintln!(
+        errln!(
             "warning: {} is damaged ({e}); monitoring what is readable",
             path.display()
         );
@@ -98,7 +99,7 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
     let (names, columns, period) = match dyad_engine::record::read::signal_columns(&bytes) {
         Ok(c) => c,
         Err(e) => {
-            eprintln!("error: {}: {e}", path.display());
+            errln!("error: {}: {e}", path.display());
             return Ok(Outcome::Invalid);
         }
     };
@@ -107,7 +108,7 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
         .and_then(Result::ok)
         .map(|l| l.scenario);
     let Some(inst) = inst else {
-        eprintln!("error: {} has no loadable instance.yaml attachment", path.display());
+        errln!("error: {} has no loadable instance.yaml attachment", path.display());
         return Ok(Outcome::Invalid);
     };
     let targets = inst.target_names();
@@ -135,15 +136,15 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
     let rho = match robustness(&f, &trace) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
     if args.trace {
         for (k, r) in rho.iter().enumerate() {
-            println!("{},{}", k as f64 * period, number(*r));
+            outln!("{},{}", k as f64 * period, number(*r));
         }
     }
-    println!("{}", number(rho[0]));
+    outln!("{}", number(rho[0]));
     Ok(Outcome::Holds)
 }

@@ -2,6 +2,7 @@
 //! message with the recording. Exit 0 identical, 1 divergence, 2 bad file.
 
 use super::Outcome;
+use crate::cli::out::{errln, outln};
 use std::path::PathBuf;
 
 /// Arguments of `dyad replay`.
@@ -16,9 +17,9 @@ pub struct Args {
 
 fn bad(json: bool, msg: String) -> anyhow::Result<Outcome> {
     if json {
-        println!("{}", serde_json::json!({"status": "bad-file", "error": msg}));
+        outln!("{}", serde_json::json!({"status": "bad-file", "error": msg}));
     } else {
-        eprintln!("error: {msg}");
+        errln!("error: {msg}");
     }
     Ok(Outcome::Invalid)
 }
@@ -45,16 +46,16 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 "field": d.field, "recorded": d.recorded, "replayed": d.replayed,
             })),
         });
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
     } else {
         for w in &r.warnings {
-            eprintln!("warning: {w}");
+            errln!("warning: {w}");
         }
         match diff {
             None => {
-                println!("identical: {total} messages re-simulated bit for bit; {verdicts} recorded verdicts confirmed")
+                outln!("identical: {total} messages re-simulated bit for bit; {verdicts} recorded verdicts confirmed")
             }
-            Some(d) => println!(
+            Some(d) => outln!(
                 "diverged at message {} ({} at tick {}, t = {:.3} s): `{}` recorded {} but replayed {}",
                 d.index,
                 d.topic,

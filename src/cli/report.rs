@@ -4,6 +4,7 @@
 //! trials) as the README's table, per trial as S0's Figure 9 plots it.
 
 use super::Outcome;
+use crate::cli::out::{errln, out, outln};
 use dyad_explore::studies::conflict::{self as experiment, TrialResult, mean_sem};
 use dyad_explore::studies::maze;
 use std::path::PathBuf;
@@ -136,14 +137,14 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
         }
     }
     if scenarios.is_empty() {
-        eprintln!("error: no sng/thmm/plan-init/homotopy/mcdm.yaml in {}", a.dir.display());
+        errln!("error: no sng/thmm/plan-init/homotopy/mcdm.yaml in {}", a.dir.display());
         return Ok(Outcome::Invalid);
     }
     if a.subjects == 0 {
-        eprintln!("error: --subjects must be at least 1");
+        errln!("error: --subjects must be at least 1");
         return Ok(Outcome::Invalid);
     }
-    eprintln!(
+    errln!(
         "simulating {} sessions ({} conditions × {} participants, {} trials each)…",
         scenarios.len() * a.subjects,
         scenarios.len(),
@@ -153,14 +154,14 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
     let trials = match maze::run(&scenarios, a.subjects, a.seed, a.jobs, &super::context().resources) {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(Outcome::Fault);
         }
     };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&trials)?);
+        outln!("{}", serde_json::to_string_pretty(&trials)?);
     } else {
-        print!("{}", maze_table(&trials, a.subjects));
+        out!("{}", maze_table(&trials, a.subjects));
     }
     Ok(Outcome::Holds)
 }
@@ -272,15 +273,15 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         }
     }
     if scenarios.is_empty() {
-        eprintln!("error: no es<k>-c<j>.yaml files in {}", a.dir.display());
+        errln!("error: no es<k>-c<j>.yaml files in {}", a.dir.display());
         return Ok(Outcome::Invalid);
     }
     if a.subjects == 0 || a.repetitions == 0 {
-        eprintln!("error: --subjects and --repetitions must be at least 1");
+        errln!("error: --subjects and --repetitions must be at least 1");
         return Ok(Outcome::Invalid);
     }
     scenarios.sort_by(|x, y| x.id.cmp(&y.id));
-    eprintln!(
+    errln!(
         "simulating {} trials ({} files × {} subjects × {})…",
         scenarios.len() * a.subjects * a.repetitions,
         scenarios.len(),
@@ -297,7 +298,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     ) {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(match e {
                 experiment::ExperimentError::Setup(_) => Outcome::Invalid,
                 experiment::ExperimentError::Fault(_) => Outcome::Fault,
@@ -305,10 +306,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         }
     };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&trials)?);
+        outln!("{}", serde_json::to_string_pretty(&trials)?);
     } else {
         let ids: Vec<String> = scenarios.iter().map(|s| s.id.clone()).collect();
-        print!("{}", table(&trials, &ids, a.subjects, a.repetitions));
+        out!("{}", table(&trials, &ids, a.subjects, a.repetitions));
     }
     Ok(Outcome::Holds)
 }

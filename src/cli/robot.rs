@@ -2,6 +2,7 @@
 //! (built-in name or a URDF file) before writing a scenario with it.
 
 use super::Outcome;
+use crate::cli::out::{errln, outln};
 use dyad_engine::robots::urdf::{BUILTIN, Chain};
 use std::path::PathBuf;
 
@@ -56,7 +57,7 @@ fn load(m: &Model) -> Result<Chain, String> {
     }
     let path = PathBuf::from(&m.model);
     if path.extension().is_some_and(|e| e == "urdf") || path.exists() {
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let text = dyad_dsl::urdf::read(&path)?;
         let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
         // The collision meshes, found and read as a scenario reads them.
         let meshes = dyad_dsl::mesh::read_all(&text, &path).map_err(|e| at(&e))?;
@@ -123,10 +124,11 @@ fn num(x: f64) -> serde_json::Value {
 fn telepresence(command: &RobotCommand, json: bool) -> anyhow::Result<Outcome> {
     use dyad_engine::robots::diffdrive::{BODY, HANDLE, MAST, MAX_WHEEL_ACCELERATION, MAX_WHEEL_SPEED, TRACK};
     if let RobotCommand::Fk { .. } = command {
-        eprintln!(
+        errln!(
             "error: `telepresence` has no joints: its handle is {HANDLE} m ahead of the wheel axle, at the \
              grasp's height ({}–{} m)",
-            MAST.0, MAST.1
+            MAST.0,
+            MAST.1
         );
         return Ok(Outcome::Invalid);
     }
@@ -138,18 +140,21 @@ fn telepresence(command: &RobotCommand, json: bool) -> anyhow::Result<Outcome> {
             "handle_height_m": [MAST.0, MAST.1],
             "body": {"kind": "cylinder", "radius_m": BODY.0, "bottom_m": BODY.1, "top_m": BODY.2},
         });
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
     } else {
-        println!("robot     telepresence (differential drive, kinematic, no joints)");
-        println!("  track                {TRACK} m between the wheels");
-        println!("  wheel speed          ≤ {MAX_WHEEL_SPEED} m/s at the rim, change ≤ {MAX_WHEEL_ACCELERATION} m/s²");
-        println!(
+        outln!("robot     telepresence (differential drive, kinematic, no joints)");
+        outln!("  track                {TRACK} m between the wheels");
+        outln!("  wheel speed          ≤ {MAX_WHEEL_SPEED} m/s at the rim, change ≤ {MAX_WHEEL_ACCELERATION} m/s²");
+        outln!(
             "  handle               {HANDLE} m ahead of the axle, at the grasp's height ({}–{} m)",
-            MAST.0, MAST.1
+            MAST.0,
+            MAST.1
         );
-        println!(
+        outln!(
             "  body                 cylinder, radius {} m, {}–{} m above the floor (what robot.clearance measures)",
-            BODY.0, BODY.1, BODY.2
+            BODY.0,
+            BODY.1,
+            BODY.2
         );
     }
     Ok(Outcome::Holds)
@@ -166,7 +171,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let chain = match load(m) {
         Ok(c) => c,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
@@ -195,17 +200,23 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                         }).collect::<Vec<_>>(),
                     })).collect::<Vec<_>>(),
                 });
-                println!("{}", serde_json::to_string_pretty(&j)?);
+                outln!("{}", serde_json::to_string_pretty(&j)?);
             } else {
-                println!("robot     {} ({} DoF, {total:.3} kg)", chain.name, chain.dof());
-                println!("chain     {} → {}", chain.root, chain.ee_link);
-                println!(
+                outln!("robot     {} ({} DoF, {total:.3} kg)", chain.name, chain.dof());
+                outln!("chain     {} → {}", chain.root, chain.ee_link);
+                outln!(
                     "  {:<14} {:<10} {:<16} {:>9} {:>9} {:>10} {:>9}",
-                    "joint", "kind", "child", "lower", "upper", "velocity", "effort"
+                    "joint",
+                    "kind",
+                    "child",
+                    "lower",
+                    "upper",
+                    "velocity",
+                    "effort"
                 );
                 for j in &chain.joints {
                     if j.kind == dyad_engine::robots::urdf::JointKind::Fixed {
-                        println!("  {:<14} {:<10} {:<16}", j.name, j.kind.name(), j.child);
+                        outln!("  {:<14} {:<10} {:<16}", j.name, j.kind.name(), j.child);
                         continue;
                     }
                     let unit = if j.kind == dyad_engine::robots::urdf::JointKind::Prismatic {
@@ -213,7 +224,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                     } else {
                         ("rad", "rad/s", "N·m")
                     };
-                    println!(
+                    outln!(
                         "  {:<14} {:<10} {:<16} {:>9.4} {:>9.4} {:>10} {:>9}",
                         j.name,
                         j.kind.name(),
@@ -224,7 +235,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                         format!("{:.1} {}", j.effort, unit.2)
                     );
                 }
-                println!(
+                outln!(
                     "  positions in {}",
                     if chain
                         .movable()
@@ -236,18 +247,18 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                     }
                 );
                 for (n, x) in &chain.masses {
-                    println!("  link {n:<14} {x:>8.4} kg");
+                    outln!("  link {n:<14} {x:>8.4} kg");
                 }
                 // What `robot.clearance` measures: primitives and meshes' hulls, from the
                 // second moving link.
                 for (link, shapes) in collision_rows(&chain) {
                     for (kind, dims) in shapes {
                         let d: Vec<String> = dims.iter().map(|(k, v)| format!("{k} {v:.4} m")).collect();
-                        println!("  collision {link:<14} {kind:<8} {}", d.join(", "));
+                        outln!("  collision {link:<14} {kind:<8} {}", d.join(", "));
                     }
                 }
                 if let Some(first) = chain.movable().next() {
-                    println!(
+                    outln!(
                         "  robot.clearance measures the links after `{}` (it and the base sit on the mount); a mesh as its convex hull",
                         first.child
                     );
@@ -258,12 +269,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             let pose = match chain.fk(q) {
                 Ok(p) => p,
                 Err(e) => {
-                    eprintln!("error: {e}");
+                    errln!("error: {e}");
                     return Ok(Outcome::Invalid);
                 }
             };
             for (name, x, lo, hi) in chain.out_of_limits(q) {
-                eprintln!("warning: {name} = {x} is outside its limits [{lo}, {hi}]");
+                errln!("warning: {name} = {x} is outside its limits [{lo}, {hi}]");
             }
             let t = pose.translation.vector;
             let r = pose.rotation.quaternion();
@@ -272,9 +283,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                     "robot": chain.name, "ee_link": chain.ee_link, "q": q,
                     "position_m": [t.x, t.y, t.z], "quaternion_wxyz": [r.w, r.i, r.j, r.k],
                 });
-                println!("{}", serde_json::to_string_pretty(&j)?);
+                outln!("{}", serde_json::to_string_pretty(&j)?);
             } else {
-                println!("{} {} {} {} {} {} {}", t.x, t.y, t.z, r.w, r.i, r.j, r.k);
+                outln!("{} {} {} {} {} {} {}", t.x, t.y, t.z, r.w, r.i, r.j, r.k);
             }
         }
     }

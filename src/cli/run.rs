@@ -3,6 +3,7 @@
 
 use super::print::{num, robustness, unit, verdict_json, verdicts};
 use super::{Outcome, load, report_load_error, report_setup_error};
+use crate::cli::out::{errln, outln};
 use dyad_explore::pipeline::{self, Executed, PipelineError};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -68,7 +69,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let ex = match executed {
         Ok(ex) => ex,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
@@ -94,31 +95,35 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             "properties": verdicts.iter().map(|(kind, v)| verdict_json(kind, v)).collect::<Vec<_>>(),
             "trace": args.record.as_ref().map(|p| p.display().to_string()),
         });
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
     } else {
-        println!(
+        outln!(
             "scenario  {} (seed {}, instance {})",
             inst.id,
             inst.seed,
             &inst.sha256()[..12]
         );
-        println!(
+        outln!(
             "simulated {simulated:.3} s in {} ticks at {} Hz",
             result.trace.len(),
             inst.rate.value()
         );
-        println!("wall      {wall:.3} s ({:.0}× real time)", simulated / wall.max(1e-9));
-        println!("outcome   {status}");
+        outln!("wall      {wall:.3} s ({:.0}× real time)", simulated / wall.max(1e-9));
+        outln!("outcome   {status}");
         if let Some(p) = &args.record {
-            println!("trace     {}", p.display());
+            outln!("trace     {}", p.display());
         }
         for (k, v) in &metrics {
-            println!("  {k:<16} {v:>10.4} {}", unit(k));
+            outln!("  {k:<16} {v:>10.4} {}", unit(k));
         }
-        println!();
-        println!(
+        outln!();
+        outln!(
             "  {:<11} {:<22} {:<6} {:>12} {:>9}  note",
-            "kind", "name", "holds", "robustness", "at (s)"
+            "kind",
+            "name",
+            "holds",
+            "robustness",
+            "at (s)"
         );
         for (kind, v) in &verdicts {
             let holds = if v.holds { "yes" } else { "NO" };
@@ -130,7 +135,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 note.push_str(&format!("latency {} s; ", super::print::number(l)));
             }
             let rob = robustness(v.robustness);
-            println!(
+            outln!(
                 "  {kind:<11} {:<22} {holds:<6} {rob:>12} {:>9.3}  {}",
                 v.name,
                 v.at_s,

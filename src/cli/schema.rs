@@ -2,6 +2,7 @@
 //! reference (`docs/scenario-reference.md`) as Markdown.
 
 use super::Outcome;
+use crate::cli::out::out;
 
 /// Arguments of `dyad schema`.
 #[derive(clap::Args, Debug)]
@@ -15,9 +16,9 @@ pub struct Args {
 /// Runs `dyad schema`.
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     if args.reference {
-        print!("{}", dyad_dsl::reference::markdown());
+        out!("{}", dyad_dsl::reference::markdown());
     } else {
-        print!("{}", dyad_dsl::schema::json_schema_text());
+        out!("{}", dyad_dsl::schema::json_schema_text());
     }
     Ok(Outcome::Holds)
 }

@@ -4,6 +4,7 @@
 //! `dyad train conflict-classifier --out engine/models/conflict-classifier.rf`.
 
 use super::Outcome;
+use crate::cli::out::{err, errln, out, outln};
 use dyad_engine::controllers::resolver::train::{self, LABEL_NAMES, TrainConfig, TrainReport};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -113,7 +114,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let TrainCommand::ConflictClassifier(a) = args.command;
     let files = dyad_dsl::load::scenario_files(&a.scenarios);
     if files.is_empty() {
-        eprintln!(
+        errln!(
             "error: no training scenarios in {} (expected S3's TS1–TS16 as YAML files, e.g. scenarios/conflict/training)",
             a.scenarios.display()
         );
@@ -130,11 +131,11 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         }
     }
     if a.subjects == 0 || a.repetitions == 0 || a.trees == 0 || a.stride == 0 {
-        eprintln!("error: --subjects, --repetitions, --trees and --stride must be at least 1");
+        errln!("error: --subjects, --repetitions, --trees and --stride must be at least 1");
         return Ok(Outcome::Invalid);
     }
     if a.test_per_subject >= scenarios.len() * a.repetitions {
-        eprintln!(
+        errln!(
             "error: --test-per-subject {} leaves no training trial ({} per subject)",
             a.test_per_subject,
             scenarios.len() * a.repetitions
@@ -153,7 +154,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let tty = std::io::stderr().is_terminal();
     let progress = move |done: usize, total: usize| {
         if tty || done == total || done.is_multiple_of((total / 8).max(1)) {
-            eprint!(
+            err!(
                 "{}simulating trials: {done}/{total}{}",
                 if tty { "\r" } else { "" },
                 if tty { "" } else { "\n" }
@@ -163,19 +164,19 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let trials = match train::dataset(&scenarios, &cfg, &super::context().resources, &progress) {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("\nerror: {e}");
+            errln!("\nerror: {e}");
             return Ok(Outcome::Invalid);
         }
     };
     if tty {
-        eprintln!();
+        errln!();
     }
-    eprintln!("growing {} trees…", cfg.trees);
+    errln!("growing {} trees…", cfg.trees);
     let ids = scenarios.iter().map(|s| s.id.clone()).collect();
     let (forest, report) = match train::fit(&trials, &cfg, ids) {
         Ok(x) => x,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             return Ok(Outcome::Invalid);
         }
     };
@@ -185,10 +186,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     write_atomic(&report_file, serde_json::to_string_pretty(&report)?.as_bytes())
         .map_err(|e| anyhow::anyhow!("cannot write the report {}: {e}", report_file.display()))?;
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        outln!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        print!("{}", table(&report));
-        println!("\nmodel  {}\nreport {}", a.out.display(), report_file.display());
+        out!("{}", table(&report));
+        outln!("\nmodel  {}\nreport {}", a.out.display(), report_file.display());
     }
     Ok(Outcome::Holds)
 }

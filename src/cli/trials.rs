@@ -5,6 +5,7 @@
 
 use super::Outcome;
 use super::print::{num, robustness, unit, verdict_json, verdicts};
+use crate::cli::out::{err, errln, out, outln};
 use dyad_dsl::Instance;
 use dyad_engine::session::Session;
 use dyad_engine::{RunEnd, Trial};
@@ -46,12 +47,12 @@ pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance, cx: &Conte
         let ex = match executed {
             Ok(ex) => ex,
             Err(e) => {
-                eprintln!("error: trial {k}: {e}");
+                errln!("error: trial {k}: {e}");
                 return Ok(Outcome::Invalid);
             }
         };
         if !json {
-            eprint!("\rtrial {k}/{} done", inst.trials.total());
+            err!("\rtrial {k}/{} done", inst.trials.total());
         }
         let metrics = dyad_engine::metrics::metrics_with(&ex.result.trace, goal, reference.as_deref());
         let fault = !ex.result.end.is_completed();
@@ -66,7 +67,7 @@ pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance, cx: &Conte
         }
     }
     if !json {
-        eprintln!();
+        errln!();
     }
     let wall = start.elapsed().as_secs_f64();
     let assisted: Vec<dyad_properties::Report> = done
@@ -113,10 +114,10 @@ pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance, cx: &Conte
             "properties": verdicts(&worst).into_iter().map(|(k, v)| verdict_json(k, v)).collect::<Vec<_>>(),
             "trials": trials,
         });
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
         return Ok(outcome);
     }
-    println!(
+    outln!(
         "scenario  {} (seed {}, instance {}): {} trials, the first {} unassisted training",
         inst.id,
         inst.seed,
@@ -124,19 +125,19 @@ pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance, cx: &Conte
         inst.trials.total(),
         inst.trials.training
     );
-    println!("wall      {wall:.3} s");
-    println!("outcome   {status} (each property by its worst assisted trial)");
+    outln!("wall      {wall:.3} s");
+    outln!("outcome   {status} (each property by its worst assisted trial)");
     let keys = ["x_RMS", "u_D", "completion_time", "F_H_AVE"];
-    print!("\n  {:>5} {:<9}", "trial", "kind");
+    out!("\n  {:>5} {:<9}", "trial", "kind");
     for k in keys {
-        print!(" {:>18}", format!("{k} ({})", unit(k)));
+        out!(" {:>18}", format!("{k} ({})", unit(k)));
     }
-    println!("  outcome");
+    outln!("  outcome");
     for d in &done {
-        print!("  {:>5} {:<9}", d.trial.index, trial_word(&d.trial));
+        out!("  {:>5} {:<9}", d.trial.index, trial_word(&d.trial));
         for k in keys {
             let v = d.metrics.get(k).copied().unwrap_or(f64::NAN);
-            print!(" {:>18}", if v.is_finite() { format!("{v:.4}") } else { "—".into() });
+            out!(" {:>18}", if v.is_finite() { format!("{v:.4}") } else { "—".into() });
         }
         let failed: Vec<&str> =
             d.ex.report
@@ -147,21 +148,25 @@ pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance, cx: &Conte
                 .collect();
         let word = pipeline::outcome_word(&d.ex.result.end, &d.ex.report);
         if failed.is_empty() {
-            println!("  {word}");
+            outln!("  {word}");
         } else {
-            println!("  {word}: {}", failed.join(", "));
+            outln!("  {word}: {}", failed.join(", "));
         }
         if let Some(p) = &d.trace {
-            println!("  {:>5} trace {}", "", p.display());
+            outln!("  {:>5} trace {}", "", p.display());
         }
     }
-    println!();
-    println!(
+    outln!();
+    outln!(
         "  {:<11} {:<22} {:<6} {:>12} {:>9}",
-        "kind", "name", "holds", "robustness", "at (s)"
+        "kind",
+        "name",
+        "holds",
+        "robustness",
+        "at (s)"
     );
     for (kind, v) in verdicts(&worst) {
-        println!(
+        outln!(
             "  {kind:<11} {:<22} {:<6} {:>12} {:>9.3}",
             v.name,
             if v.holds { "yes" } else { "NO" },

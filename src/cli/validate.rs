@@ -1,6 +1,7 @@
 //! `dyad validate FILE…`: load every file and report every problem.
 
 use super::{Outcome, report_load_error};
+use crate::cli::out::outln;
 use std::path::PathBuf;
 
 /// Arguments of `dyad validate`.
@@ -36,7 +37,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     for file in expand(&args.files) {
         if is_fragment(&file) {
             if !args.json {
-                println!(
+                outln!(
                     "skip {} (include fragment: checked through the files that include it)",
                     file.display()
                 );
@@ -54,7 +55,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                     } else {
                         String::new()
                     };
-                    println!(
+                    outln!(
                         "ok   {} ({}: {} properties, {} assumptions{family})",
                         file.display(),
                         s.id,
@@ -79,7 +80,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&results)?);
+        outln!("{}", serde_json::to_string_pretty(&results)?);
     }
     Ok(outcome)
 }

@@ -432,3 +432,45 @@ fn the_run_and_the_tests_share_one_build() {
         differ.join("\n")
     );
 }
+
+#[test]
+fn every_file_is_read_through_the_bounded_reader() {
+    // The product's code (not its tests, benches or build script) opens files in one place,
+    // dyad_dsl::files::read_bounded, which refuses FIFOs, devices and folders and stops at a
+    // limit; a second way in would be a hole (`/dev/zero` as a URDF read 5 GB once).
+    let mut files = Vec::new();
+    for dir in [
+        "src",
+        "dsl/src",
+        "engine/src",
+        "explore/src",
+        "properties/src",
+        "trace/src",
+    ] {
+        rust_files(&repo().join(dir), &mut files);
+    }
+    let reader = repo().join("dsl/src/files.rs");
+    let ways_in = [
+        "fs::read(",
+        "fs::read_to_string",
+        "File::open",
+        "read_to_end",
+        "read_to_string(",
+        "OpenOptions",
+    ];
+    let mut found = Vec::new();
+    for f in files.iter().filter(|f| **f != reader) {
+        let text = std::fs::read_to_string(f).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            if !line.trim_start().starts_with("//") && ways_in.iter().any(|w| line.contains(w)) {
+                found.push(format!("{}:{}: {}", f.display(), i + 1, line.trim()));
+            }
+        }
+    }
+    assert!(files.len() > 50);
+    assert!(
+        found.is_empty(),
+        "files read around the bounded reader:\n{}",
+        found.join("\n")
+    );
+}

@@ -295,45 +295,29 @@ fn classifier(
     let shown = path.display().to_string();
     let bytes: Vec<u8> = match files.classifier {
         Some(b) => b.to_vec(),
-        None => {
-            let read = std::fs::metadata(&path).and_then(|m| {
-                if m.is_dir() {
-                    Err(std::io::Error::other("it is a folder"))
-                } else {
-                    crate::files::read_bounded(&path, crate::files::MAX_MODEL_BYTES)
-                }
-            });
-            match read {
-                Ok(b) if b.len() as u64 <= crate::files::MAX_MODEL_BYTES => b,
-                Ok(_) => {
-                    cx.push(
-                        Diagnostic::new(
-                            ErrorKind::Limit,
-                            span,
-                            format!(
-                                "the classifier model {shown} is larger than {} bytes",
-                                crate::files::MAX_MODEL_BYTES
-                            ),
-                        )
+        None => match crate::files::read_bounded(&path, crate::files::MAX_MODEL_BYTES, "a classifier model") {
+            Ok(b) => b,
+            Err(
+                e @ crate::files::ReadError {
+                    why: crate::files::Why::TooLarge { .. },
+                    ..
+                },
+            ) => {
+                cx.push(
+                    Diagnostic::new(ErrorKind::Limit, span, e.to_string())
                         .help("train a smaller forest with `dyad train conflict-classifier --trees N`"),
-                    );
-                    return None;
-                }
-                Err(e) => {
-                    cx.push(
-                        Diagnostic::new(
-                            ErrorKind::Io,
-                            span,
-                            format!("cannot read the classifier model {shown}: {e}"),
-                        )
-                        .help(format!(
+                );
+                return None;
+            }
+            Err(e) => {
+                cx.push(
+                        Diagnostic::new(ErrorKind::Io, span, e.to_string()).help(format!(
                             "the path is relative to the scenario file's folder; train one with `dyad train conflict-classifier --out {shown}`"
                         )),
                     );
-                    return None;
-                }
+                return None;
             }
-        }
+        },
     };
     let sha = crate::files::sha256_hex(&bytes);
     if let Some(want) = sha256

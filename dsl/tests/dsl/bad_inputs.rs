@@ -113,8 +113,10 @@ fn a_missing_file_and_a_folder_are_io_errors() {
 }
 
 #[test]
-fn a_device_file_is_refused_by_size_not_read_forever() {
-    // `/dev/zero` reports size 0 and never ends: the reader stops one byte past the limit.
+fn a_device_file_is_refused_as_not_a_regular_file_not_read_forever() {
+    // `/dev/zero` reports size 0 and never ends: it is refused before it is opened.
     let e = load_file(std::path::Path::new("/dev/zero")).unwrap_err();
-    assert_eq!(e.diagnostics[0].kind, ErrorKind::Limit, "{}", e.render(false));
+    let r = e.render(false);
+    assert_eq!(e.diagnostics[0].kind, ErrorKind::Io, "{r}");
+    assert!(r.contains("/dev/zero is a character device, not a regular file"), "{r}");
 }

@@ -163,7 +163,7 @@ fn a_device_file_as_urdf_is_refused_not_read_forever() {
     let e = load_file(&d.join("s.yaml")).unwrap_err();
     let r = e.render(false);
     assert_eq!(e.diagnostics[0].kind, ErrorKind::Io, "{r}");
-    assert!(r.contains("larger than"), "{r}");
+    assert!(r.contains("is a character device, not a regular file"), "{r}");
 }
 
 /// A copy of the shipped elbow6 package (`scenarios/robots/elbow6_description`) under a

@@ -25,6 +25,10 @@ pub struct Message {
     pub data: Vec<u8>,
 }
 
+/// Largest trace read (`inspect`, `replay`, `monitor --mcap`): an hour at 1 kHz, the longest
+/// run a scenario may ask for, records about 2.1 GB.
+pub const MAX_TRACE_BYTES: u64 = 4 << 30;
+
 /// What a recording holds.
 #[derive(Clone, Debug, Default)]
 pub struct Inspection {
