@@ -212,7 +212,8 @@ impl Error {
         let config = term::Config::default();
         for d in &self.diagnostics {
             let cs = self.to_codespan(d);
-            if term::emit(&mut buf, &config, &FilesView(&self.sources), &cs).is_err() {
+            let view = FilesView(&self.sources, d.span.map(|s| (s.file.0 as usize, s.start as usize)));
+            if term::emit(&mut buf, &config, &view, &cs).is_err() {
                 // A span outside its file is a bug of ours; still say what was wrong.
                 buf_write(&mut buf, &format!("error[{}]: {}\n", d.kind.code(), d.message));
             }
@@ -224,7 +225,15 @@ impl Error {
         let mut cs = CsDiagnostic::error().with_code(d.kind.code()).with_message(&d.message);
         match d.span {
             Some(span) => {
-                let label = Label::primary(span.file.0 as usize, span.start as usize..span.end as usize);
+                // A span longer than a snippet shows is underlined for its first
+                // SNIPPET_BYTES (a 300 KB formula is not reprinted).
+                let (start, end) = (span.start as usize, span.end as usize);
+                let end = self
+                    .sources
+                    .files()
+                    .get(span.file.0 as usize)
+                    .map_or(end, |f| boundary(&f.text, end.min(start + SNIPPET_BYTES)));
+                let label = Label::primary(span.file.0 as usize, start..end);
                 cs = cs.with_labels(vec![match &d.expected {
                     Some(e) => label.with_message(format!("expected {e}")),
                     None => label,
@@ -311,7 +320,37 @@ fn buf_write(buf: &mut termcolor::Buffer, s: &str) {
 }
 
 /// Adapter from our [`SourceMap`] to codespan's `Files`.
-struct FilesView<'a>(&'a SourceMap);
+/// Longest part of a source line a diagnostic shows; a longer line is cut to a window
+/// around the problem, so a hostile one-line file (a 1 MiB flow sequence, a formula of 16k
+/// terms) gives an error of a few lines, not the whole file again.
+const SNIPPET_BYTES: usize = 160;
+
+/// The largest char boundary of `text` at or below `i`.
+fn boundary(text: &str, i: usize) -> usize {
+    let mut i = i.min(text.len());
+    while !text.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+/// The files as codespan sees them, with long lines cut: the line holding the focus (the
+/// diagnostic's start) to a window around it, any other to its first [`SNIPPET_BYTES`].
+/// Columns stay those of the whole line.
+struct FilesView<'a>(&'a SourceMap, Option<(usize, usize)>);
+
+impl FilesView<'_> {
+    fn whole_line(&self, id: usize, line_index: usize) -> Result<Range<usize>, FilesError> {
+        let f = self.0.files().get(id).ok_or(FilesError::FileMissing)?;
+        let starts = f.line_starts();
+        let start = *starts.get(line_index).ok_or(FilesError::LineTooLarge {
+            given: line_index,
+            max: starts.len() - 1,
+        })?;
+        let end = starts.get(line_index + 1).copied().unwrap_or(f.text.len());
+        Ok(start..end)
+    }
+}
 
 impl<'a> Files<'a> for FilesView<'a> {
     type FileId = usize;
@@ -343,14 +382,26 @@ impl<'a> Files<'a> for FilesView<'a> {
     }
 
     fn line_range(&'a self, id: usize, line_index: usize) -> Result<Range<usize>, FilesError> {
-        let f = self.0.files().get(id).ok_or(FilesError::FileMissing)?;
-        let starts = f.line_starts();
-        let start = *starts.get(line_index).ok_or(FilesError::LineTooLarge {
-            given: line_index,
-            max: starts.len() - 1,
-        })?;
-        let end = starts.get(line_index + 1).copied().unwrap_or(f.text.len());
-        Ok(start..end)
+        let whole = self.whole_line(id, line_index)?;
+        if whole.len() <= 2 * SNIPPET_BYTES {
+            return Ok(whole);
+        }
+        let text = &self.0.files()[id].text;
+        let (from, to) = match self.1 {
+            Some((file, at)) if file == id && whole.contains(&at) => {
+                let from = at.saturating_sub(SNIPPET_BYTES / 2).max(whole.start);
+                (from, (at + 2 * SNIPPET_BYTES).min(whole.end))
+            }
+            _ => (whole.start, whole.start + SNIPPET_BYTES),
+        };
+        Ok(boundary(text, from)..boundary(text, to))
+    }
+
+    fn column_number(&'a self, id: usize, line_index: usize, byte_index: usize) -> Result<usize, FilesError> {
+        let whole = self.whole_line(id, line_index)?;
+        let text = &self.0.files()[id].text;
+        let to = boundary(text, byte_index.clamp(whole.start, whole.end));
+        Ok(text[whole.start..to].chars().count() + 1)
     }
 }
 

@@ -46,6 +46,7 @@ pub mod templates;
 pub mod timeline;
 pub mod units;
 pub mod urdf;
+pub mod urdf_file;
 pub mod validate;
 pub mod values;
 

@@ -492,14 +492,19 @@ pub fn is_fragment(p: &Path) -> bool {
         .is_some_and(|n| n.starts_with('_'))
 }
 
-/// Every scenario file (`*.yaml`, `*.yml`) below `dir`, sorted, fragments left out.
+/// Every scenario file (`*.yaml`, `*.yml`) below `dir`, sorted, fragments left out. A
+/// symbolic link to a folder is not followed (`ln -s . a` would list every file again per
+/// level, and two such links never end); a link to a file is listed like the file.
 pub fn scenario_files(dir: &Path) -> Vec<PathBuf> {
     fn walk(d: &Path, out: &mut Vec<PathBuf>) {
         let Ok(rd) = std::fs::read_dir(d) else { return };
         for e in rd.flatten() {
             let p = e.path();
+            let linked = e.file_type().is_ok_and(|t| t.is_symlink());
             if p.is_dir() {
-                walk(&p, out);
+                if !linked {
+                    walk(&p, out);
+                }
             } else if p.extension().is_some_and(|x| x == "yaml" || x == "yml") && !is_fragment(&p) {
                 out.push(p);
             }

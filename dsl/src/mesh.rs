@@ -221,7 +221,7 @@ pub fn collision_uris(robot: &urdf_rs::Robot) -> Vec<(String, String)> {
 /// commands' path. An error names the link, the mesh and the file. Text that is not a URDF
 /// has no meshes (the chain builder says what is wrong with it).
 pub fn read_all(text: &str, urdf: &Path) -> Result<Vec<UrdfMesh>, String> {
-    let Ok(robot) = urdf_rs::read_from_string(text) else {
+    let Ok(robot) = crate::urdf_file::parse(text) else {
         return Ok(Vec::new());
     };
     collision_uris(&robot)

@@ -77,16 +77,12 @@ pub(crate) fn load(cx: &mut Cx, at: &str, raw: &RawUrdf, files: &Files) -> Optio
         );
         return None;
     }
-    let robot = match urdf_rs::read_from_string(&text) {
+    let robot = match crate::urdf_file::parse(&text) {
         Ok(r) => r,
         Err(e) => {
             cx.push(
-                Diagnostic::new(
-                    ErrorKind::BadUrdf,
-                    file_span,
-                    format!("{shown} is not a URDF robot: {e}"),
-                )
-                .help("check it with `dyad robot show PATH`"),
+                Diagnostic::new(ErrorKind::BadUrdf, file_span, format!("{shown}: {e}"))
+                    .help("check it with `dyad robot show PATH`"),
             );
             return None;
         }

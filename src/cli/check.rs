@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long, value_name = "K/N", value_parser = parse_shard)]
     pub shard: Option<Shard>,
     /// Worker threads (default: every core). Results do not depend on it.
-    #[arg(long, value_name = "J")]
+    #[arg(long, value_name = "J", value_parser = super::parse_jobs)]
     pub jobs: Option<usize>,
     /// Simulations each counterexample's shrinking may spend.
     #[arg(long, default_value_t = 64)]
@@ -217,10 +217,7 @@ fn model_check(args: &Args, targets: &[Option<PathBuf>], jobs: usize) -> anyhow:
 
 /// Runs `dyad check`.
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
+    let jobs = args.jobs.unwrap_or_else(super::cores).max(1);
     let cfg = Config {
         budget: args.budget,
         method: args.method,

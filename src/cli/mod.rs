@@ -87,6 +87,28 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
 }
 
 /// Loads a scenario file, or the embedded default when `file` is `None`.
+/// Cores this machine has (1 when it cannot tell).
+pub(crate) fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Most worker threads `--jobs` may ask for, as a multiple of the cores: more threads than
+/// that only cost memory (each holds a simulation), and `--jobs 1000000` would spawn a
+/// million of them.
+pub(crate) const JOBS_PER_CORE: usize = 8;
+
+/// Parses `--jobs J`: 1 ≤ J ≤ [`JOBS_PER_CORE`] × the cores.
+pub(crate) fn parse_jobs(s: &str) -> Result<usize, String> {
+    let most = JOBS_PER_CORE * cores();
+    match s.parse::<usize>() {
+        Ok(j) if (1..=most).contains(&j) => Ok(j),
+        _ => Err(format!(
+            "`{s}` is not a number of worker threads: give 1 to {most} ({JOBS_PER_CORE} per core on this machine's {})",
+            cores()
+        )),
+    }
+}
+
 pub(crate) fn load(file: Option<&std::path::Path>) -> Result<dyad_dsl::Loaded, dyad_dsl::Error> {
     match file {
         Some(f) => dyad_dsl::load_file(f),

@@ -40,7 +40,7 @@ pub struct MazeArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Worker threads.
-    #[arg(long, default_value_t = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))]
+    #[arg(long, default_value_t = super::cores(), value_parser = super::parse_jobs)]
     pub jobs: usize,
     /// Print every trial as JSON instead of the table.
     #[arg(long)]
@@ -182,7 +182,7 @@ pub struct ConflictArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Worker threads.
-    #[arg(long, default_value_t = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))]
+    #[arg(long, default_value_t = super::cores(), value_parser = super::parse_jobs)]
     pub jobs: usize,
     /// Print every trial as JSON instead of the table.
     #[arg(long)]

@@ -49,7 +49,7 @@ pub struct ClassifierArgs {
     #[arg(long, default_value_t = 8)]
     pub stride: usize,
     /// Worker threads (the model does not depend on it).
-    #[arg(long, default_value_t = default_jobs())]
+    #[arg(long, default_value_t = super::cores(), value_parser = super::parse_jobs)]
     pub jobs: usize,
     /// The model file to write.
     #[arg(long, default_value = "conflict-classifier.rf")]
@@ -60,10 +60,6 @@ pub struct ClassifierArgs {
     /// Print the report as JSON instead of a table.
     #[arg(long)]
     pub json: bool,
-}
-
-fn default_jobs() -> usize {
-    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
 }
 
 fn report_path(out: &Path) -> PathBuf {

@@ -18,6 +18,7 @@ struct Case {
     stderr: Vec<String>,
     closed: bool,
     within: f64,
+    stderr_at_most: Option<usize>,
 }
 
 fn parse(text: &str) -> Case {
@@ -37,6 +38,7 @@ fn parse(text: &str) -> Case {
             "stderr" => c.stderr.push(v.into()),
             "stdout" => c.closed = v == "closed",
             "within" => c.within = v.parse().unwrap(),
+            "stderr-at-most" => c.stderr_at_most = Some(v.parse().unwrap()),
             _ => panic!("unknown key {k}"),
         }
     }
@@ -64,6 +66,19 @@ fn generate(path: &Path, generator: &str, n: usize) {
             let tail = " --></robot>\n";
             format!("{head}{}{tail}", "x".repeat(n.saturating_sub(head.len() + tail.len())))
         }
+        // n elements nested inside a one-link robot.
+        "nested-urdf" => format!(
+            "<robot name=\"r\"><link name=\"a\"/>{}{}</robot>\n",
+            "<x>".repeat(n),
+            "</x>".repeat(n)
+        ),
+        // A shipped scenario whose one property is a sum of n terms (one 370 KB line).
+        "long-formula" => {
+            let base = std::fs::read_to_string(repo().join("scenarios/conflict/es1-c1.yaml")).unwrap();
+            let head = &base[..base.find("properties:").unwrap()];
+            let sum = vec!["robot.wrench.force.x"; n].join(" + ");
+            format!("{head}properties:\n  - {{ name: p, formula: \"always ({sum} <= 40 N)\" }}\n")
+        }
         _ => panic!("unknown generator {generator}"),
     };
     std::fs::write(path, text).unwrap();
@@ -84,6 +99,12 @@ fn prepare(dir: &Path, setup: &[String]) {
             "append" => {
                 let mut f = std::fs::OpenOptions::new().append(true).open(&path).unwrap();
                 writeln!(f, "{}", arg.replace("\\n", "\n")).unwrap();
+            }
+            "replace" => {
+                let (from, to) = arg.split_once(" => ").unwrap();
+                let text = std::fs::read_to_string(&path).unwrap();
+                assert!(text.contains(from), "{name} does not contain {from}");
+                std::fs::write(&path, text.replace(from, to)).unwrap();
             }
             "gen" => {
                 let (generator, n) = arg.split_once(' ').unwrap();
@@ -142,6 +163,11 @@ fn run(name: &str, c: &Case) -> Vec<String> {
         }
     } else if code != c.code {
         problems.push(format!("exit {code:?}, expected {:?}", c.code));
+    }
+    if let Some(n) = c.stderr_at_most
+        && stderr.len() > n
+    {
+        problems.push(format!("{} bytes on standard error, more than {n}", stderr.len()));
     }
     for want in &c.stderr {
         if !stderr.contains(want.as_str()) {

@@ -474,3 +474,31 @@ fn every_file_is_read_through_the_bounded_reader() {
         found.join("\n")
     );
 }
+
+#[test]
+fn every_urdf_is_parsed_by_the_checked_parser() {
+    // urdf-rs recurses per element and trusts every number: only dyad_dsl::urdf_file calls
+    // it, after bounding the XML's depth, and checks what it returns.
+    let mut files = Vec::new();
+    for dir in [
+        "src",
+        "dsl/src",
+        "engine/src",
+        "explore/src",
+        "properties/src",
+        "trace/src",
+    ] {
+        rust_files(&repo().join(dir), &mut files);
+    }
+    let parser = repo().join("dsl/src/urdf_file.rs");
+    let found: Vec<String> = files
+        .iter()
+        .filter(|f| **f != parser)
+        .filter(|f| std::fs::read_to_string(f).unwrap().contains("urdf_rs::read_"))
+        .map(|f| f.display().to_string())
+        .collect();
+    assert!(
+        found.is_empty(),
+        "URDF parsed around dyad_dsl::urdf_file::parse: {found:?}"
+    );
+}

@@ -177,8 +177,8 @@ pub struct Chain {
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum UrdfError {
-    /// urdf-rs could not read the text (its message).
-    Parse(String),
+    /// The text is not a URDF Dyad accepts (XML, numbers, structure; `dyad_dsl::urdf_file`).
+    File(dyad_dsl::urdf_file::UrdfFileError),
     /// A joint names a link the file does not define.
     UndefinedLink {
         /// The joint.
@@ -300,7 +300,7 @@ impl std::fmt::Display for UrdfError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let mesh = |link: &str, uri: &str| format!("link `{link}`'s collision mesh `{uri}`");
         match self {
-            UrdfError::Parse(e) => write!(f, "not a URDF robot: {e}"),
+            UrdfError::File(e) => write!(f, "{e}"),
             UrdfError::UndefinedLink { joint, role, link } => write!(
                 f,
                 "joint `{joint}` names {role} link `{link}`, which is not defined: add <link name=\"{link}\"/> or fix the name"
@@ -600,7 +600,7 @@ impl Chain {
     /// [`Chain::from_urdf`] with the collision meshes the DSL read for it
     /// (`dyad_dsl::mesh`), each measured as its convex hull.
     pub fn from_urdf_meshes(text: &str, ee_link: Option<&str>, meshes: &[UrdfMesh]) -> Result<Chain, UrdfError> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Parse(e.to_string()))?;
+        let robot = dyad_dsl::urdf_file::parse(text).map_err(UrdfError::File)?;
         for j in &robot.joints {
             for (role, l) in [("parent", &j.parent.link), ("child", &j.child.link)] {
                 if !robot.links.iter().any(|x| x.name == *l) {
@@ -673,7 +673,12 @@ impl Chain {
                 }
             };
             let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
-            let axis = Unit::try_new(axis, 1e-12).ok_or_else(|| UrdfError::ZeroAxis(j.name.clone()))?;
+            // URDF ignores a fixed joint's axis (Franka's own panda.urdf writes `0 0 0`).
+            let axis = match Unit::try_new(axis, 1e-12) {
+                Some(a) => a,
+                None if kind == JointKind::Fixed => Vector3::z_axis(),
+                None => return Err(UrdfError::ZeroAxis(j.name.clone())),
+            };
             let (lower, upper) = match kind {
                 JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
                 _ => (j.limit.lower, j.limit.upper),

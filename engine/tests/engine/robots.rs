@@ -347,7 +347,7 @@ fn malformed_urdfs_name_the_element() {
                 joint("j1", "revolute", "a", "neg")
             )),
             None,
-            "link `neg` has mass -2",
+            "link `neg` mass is -2",
         ),
     ];
     for (text, ee, want) in cases {
