@@ -34,6 +34,7 @@ pub mod instance;
 pub mod load;
 pub mod mesh;
 pub mod model;
+pub mod nesting;
 pub mod params;
 pub mod parse;
 pub mod raw;

@@ -21,6 +21,10 @@ pub const MAX_FILE_BYTES: u64 = 1 << 20;
 /// Deepest chain of `include:`s.
 pub const MAX_INCLUDE_DEPTH: usize = 8;
 
+/// Most files one scenario may include in all, counting repeats: with the depth bound alone,
+/// eight includes per file seven deep made 262,144 reads.
+pub const MAX_INCLUDED_FILES: usize = 64;
+
 /// A loaded scenario with the files it was read from.
 #[derive(Clone, Debug)]
 pub struct Loaded {
@@ -202,6 +206,19 @@ fn read_tree(
                 .help("start from an example: `dyad explain` with no file prints the embedded default scenario"),
         ]);
     }
+    if let Some(at) = crate::nesting::too_deep(&text) {
+        return Err(vec![
+            Diagnostic::new(
+                ErrorKind::Limit,
+                Span::new(file, at, at + 1),
+                format!(
+                    "the YAML nests more than {} brackets deep here",
+                    crate::nesting::MAX_FLOW_DEPTH
+                ),
+            )
+            .help("a scenario needs only a few levels; write nested data as indented blocks"),
+        ]);
+    }
     let mut value: Value = serde_yaml::from_str(&text).map_err(|e| vec![yaml_error(&e, file, &text)])?;
     let Value::Mapping(map) = &mut value else {
         return Err(vec![
@@ -263,6 +280,17 @@ fn read_tree(
                     span,
                     format!("`{p}` includes itself (a cycle)"),
                 )]);
+            }
+            // The depth bound alone allows 8 includes per file 8 deep: millions of reads.
+            if sources.files().len() > MAX_INCLUDED_FILES {
+                return Err(vec![
+                    Diagnostic::new(
+                        ErrorKind::Limit,
+                        span,
+                        format!("the scenario includes more than {MAX_INCLUDED_FILES} files in all"),
+                    )
+                    .help("a scenario shares a few common files; merge fragments that are always included together"),
+                ]);
             }
             let text = read_text(&canon).map_err(|d| vec![Diagnostic { span: Some(span), ..d }])?;
             let inc_file = sources.add(p.clone(), Some(&canon), text);

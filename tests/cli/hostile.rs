@@ -79,6 +79,22 @@ fn generate(path: &Path, generator: &str, n: usize) {
             let sum = vec!["robot.wrench.force.x"; n].join(" + ");
             format!("{head}properties:\n  - {{ name: p, formula: \"always ({sum} <= 40 N)\" }}\n")
         }
+        // `a:` then n opening brackets (a 1 MiB file at n ≈ 2^20).
+        "flow-brackets" => format!("scenario: x\na: {}\n", "[".repeat(n)),
+        // A shipped scenario including l0.yaml, which includes l1.yaml n times, … seven deep.
+        "include-fanout" => {
+            let dir = path.parent().unwrap();
+            for k in 0..7 {
+                let inc = if k < 6 {
+                    format!("include: [{}]\n", vec![format!("l{}.yaml", k + 1); n].join(", "))
+                } else {
+                    String::new()
+                };
+                std::fs::write(dir.join(format!("l{k}.yaml")), format!("{inc}x{k}: 1\n")).unwrap();
+            }
+            let base = std::fs::read_to_string(repo().join("scenarios/conflict/es1-c1.yaml")).unwrap();
+            format!("include: l0.yaml\n{base}")
+        }
         _ => panic!("unknown generator {generator}"),
     };
     std::fs::write(path, text).unwrap();
