@@ -227,6 +227,16 @@ fn read_tree(
         ]);
     };
     let own = SpanIndex::build(file, &text);
+    if let Some((tag, span)) = &own.tag {
+        return Err(vec![
+            Diagnostic::new(
+                ErrorKind::Yaml,
+                *span,
+                format!("the YAML tag `{tag}` is not part of the scenario format"),
+            )
+            .help("write the value without a tag: Dyad reads plain YAML values and units"),
+        ]);
+    }
     let include = map.remove("include");
     let mut base = Value::Mapping(Default::default());
     let mut merged_spans = SpanIndex::default();

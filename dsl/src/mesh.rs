@@ -25,6 +25,9 @@ use std::sync::Arc;
 /// Largest mesh file read (a robot link's collision mesh is tens to hundreds of kB).
 pub const MAX_MESH_BYTES: u64 = 64 << 20;
 
+/// Largest vertex coordinate in a mesh file's own units (a kilometre in millimetres).
+pub const MAX_VERTEX_COORDINATE: f64 = 1.0e6;
+
 /// Largest `package.xml` looked into when resolving `package://` (a real one is a few KB).
 const MAX_PACKAGE_XML_BYTES: u64 = 1 << 20;
 
@@ -180,6 +183,15 @@ pub fn vertices(uri: &str, bytes: &[u8]) -> Result<Vec<[f64; 3]>, String> {
     }
     if let Some(p) = points.iter().find(|p| p.iter().any(|x| !x.is_finite())) {
         return Err(format!("the mesh has a non-finite vertex {p:?}"));
+    }
+    // In the file's own units: a robot part in millimetres is at most a kilometre, 1e6.
+    if let Some(p) = points
+        .iter()
+        .find(|p| p.iter().any(|x| x.abs() > MAX_VERTEX_COORDINATE))
+    {
+        return Err(format!(
+            "the mesh has a vertex {p:?} farther than {MAX_VERTEX_COORDINATE:e} from its origin (in the file's units)"
+        ));
     }
     Ok(points)
 }

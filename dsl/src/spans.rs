@@ -21,6 +21,9 @@ pub struct SpanIndex {
     pub root: Span,
     /// Keys that appear twice in one mapping: (path, span of the second occurrence).
     pub duplicates: Vec<(String, Span)>,
+    /// The first YAML tag (`!foo`, `!!str`) in the file and where: serde_yaml drops tags it
+    /// does not know without a word, so the loader refuses them.
+    pub tag: Option<(String, Span)>,
 }
 
 impl SpanIndex {
@@ -37,6 +40,7 @@ impl SpanIndex {
                 map: BTreeMap::new(),
                 root: Span::new(file, 0, text.len().min(1)),
                 duplicates: Vec::new(),
+                tag: None,
             },
         };
         let mut parser = Parser::new_from_str(text);
@@ -153,6 +157,14 @@ fn join(path: &str, key: &str) -> String {
 
 impl MarkedEventReceiver for Builder<'_> {
     fn on_event(&mut self, ev: Event, mark: Marker) {
+        if let Event::Scalar(_, _, _, Some(t)) | Event::SequenceStart(_, Some(t)) | Event::MappingStart(_, Some(t)) =
+            &ev
+            && self.index.tag.is_none()
+        {
+            let s = self.offsets.byte(mark.index(), self.text.len());
+            let e = self.offsets.byte(mark.index() + 1, self.text.len());
+            self.index.tag = Some((format!("{}{}", t.handle, t.suffix), Span::new(self.file, s, e)));
+        }
         match ev {
             Event::Scalar(value, style, _, _) => {
                 let len = value.chars().count()

@@ -139,7 +139,20 @@ pub fn next_trial<'a, 'b>(session: &'a mut Session<'b>) -> Run<'a> {
 /// Runs `run` and checks it against `inst`, handing every row to `sink`.
 pub fn execute(inst: &Instance, run: Run<'_>, sink: &mut dyn FnMut(u64, &[f64])) -> Result<Executed, PipelineError> {
     let result = run(sink)?;
-    let report = dyad_properties::check(inst, &result.trace).map_err(PipelineError::Check)?;
+    let report = match dyad_properties::check(inst, &result.trace) {
+        Ok(r) => r,
+        // A faulted run's last sample is the non-finite one that ended it (a mass of
+        // 5e-324 kg gives NaN at tick 0): the run is a fault, exit 3, and its verdicts are
+        // those of the samples before it — none, if it faulted at once.
+        Err(_) if !result.end.is_completed() => match result.trace.len() {
+            0 | 1 => Report {
+                assumptions: Vec::new(),
+                properties: Vec::new(),
+            },
+            n => dyad_properties::check(inst, &result.trace.prefix(n - 1)).map_err(PipelineError::Check)?,
+        },
+        Err(e) => return Err(PipelineError::Check(e)),
+    };
     let (summary, verdicts) = summarize(&result, &report);
     Ok(Executed {
         result,

@@ -267,31 +267,8 @@ pub fn measured_latency(trigger: &Formula, response: &Formula, c: &dyn Columns) 
     Ok(worst)
 }
 
-/// The first property or assumption whose bounded look-ahead does not fit in the run:
-/// (name, span, message). A top-level `always` needs its body's horizon to be shorter than
-/// the run; any other formula needs its horizon to fit in it.
+/// The first property or assumption of an instance whose bounded look-ahead does not fit
+/// in its run (`dyad_dsl::formula::horizon::horizon_problem`).
 pub fn horizon_problem(inst: &Instance) -> Option<(String, dyad_dsl::source::Span, String)> {
-    let duration = inst.duration.value();
-    for p in inst.assume.iter().chain(&inst.properties) {
-        let (h, need) = match &p.formula {
-            Formula::Always(None, body) => (horizon(body).seconds, "shorter than"),
-            f => (horizon(f).seconds, "at most"),
-        };
-        let too_long = if need == "shorter than" {
-            h >= duration
-        } else {
-            h > duration + 1e-12
-        };
-        if too_long {
-            return Some((
-                p.name.clone(),
-                p.span,
-                format!(
-                    "`{}` looks {h} s ahead, which must be {need} the run's {duration} s",
-                    p.name
-                ),
-            ));
-        }
-    }
-    None
+    dyad_dsl::formula::horizon::horizon_problem(inst.duration.value(), inst.assume.iter().chain(&inst.properties))
 }

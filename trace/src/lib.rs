@@ -167,6 +167,16 @@ impl Trace {
         }
     }
 
+    /// A copy of the first `n` samples.
+    pub fn prefix(&self, n: usize) -> Trace {
+        let columns = self.columns.iter().map(|c| c[..n.min(c.len())].to_vec()).collect();
+        Trace {
+            dt: self.dt,
+            layout: self.layout.clone(),
+            columns,
+        }
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)

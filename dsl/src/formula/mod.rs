@@ -28,11 +28,13 @@
 pub mod ast;
 pub mod compiled;
 mod display;
+pub mod horizon;
 mod lower;
 pub mod vocabulary;
 
 pub use crate::signals::Derived;
 pub use ast::{CmpOp, Expr, Formula, Interval, cmp_robustness, iff};
 pub use compiled::{Compiled, Node};
+pub use horizon::{Horizon, horizon};
 pub use lower::{MAX_DEPTH, MAX_NODES, parse_formula};
 pub use vocabulary::{NameInfo, ScenarioVocabulary, Vocabulary, target_labels};

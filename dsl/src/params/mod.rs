@@ -315,14 +315,15 @@ pub const GRAVITY: Field = Field::num("gravity", Dim::ACCELERATION).at_least(-10
 /// A position coordinate.
 pub const POSITION: Field = Field::num("a position", Dim::LENGTH).at_least(-1000.0).at_most(1000.0);
 /// A size.
-pub const SIZE: Field = Field::num("a size", Dim::LENGTH).above(0.0).at_most(100.0);
+pub const SIZE: Field = Field::num("a size", Dim::LENGTH).at_least(1e-3).at_most(100.0);
 /// An orientation angle.
 pub const ANGLE: Field = Field::num("an angle", Dim::ANGLE)
     .default(0.0, "")
     .at_least(-2.0 * std::f64::consts::PI)
     .at_most(2.0 * std::f64::consts::PI);
-/// A mass.
-pub const MASS: Field = Field::num("a mass", Dim::MASS).above(0.0).at_most(1000.0);
+/// A mass: at least a gram. Any positive number passed once, and 5e-324 kg made the first
+/// tick's wrench NaN; a body lighter than a gram is not something a dyad carries.
+pub const MASS: Field = Field::num("a mass", Dim::MASS).at_least(1e-3).at_most(1000.0);
 /// A time on the timeline.
 pub const TIME_POINT: Field = Field::num("a time", Dim::TIME).at_least(0.0).at_most(MAX_DURATION_S);
 /// `path.key`, or `key` at the top.

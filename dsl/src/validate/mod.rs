@@ -411,6 +411,25 @@ pub(crate) fn validate(
         &SENSOR_RATE,
         &env,
     );
+    {
+        let support = |n: &Num| match &n.param {
+            crate::model::Param::Fixed(v) => (*v, *v),
+            crate::model::Param::Dist(d) => d.support(),
+        };
+        let (fastest_sensor, slowest_sim) = (support(&sensor_rate).1, support(&rate).0);
+        if fastest_sensor > slowest_sim {
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::OutOfRange,
+                    cx.span(&format!("{rp}.sensor_rate")),
+                    format!(
+                        "the sensor rate ({fastest_sensor} Hz) is above the simulation rate ({slowest_sim} Hz); a sensor samples at most once a tick"
+                    ),
+                )
+                .help("lower `sensor_rate` or raise `rate`"),
+            );
+        }
+    }
     cx.list_limit(&format!("{rp}.roles"), r.roles.len(), "roles");
     let mut roles = Vec::new();
     for (i, e) in r.roles.iter().enumerate().take(MAX_LIST) {
@@ -475,6 +494,21 @@ pub(crate) fn validate(
     let mut seen = BTreeSet::new();
     let assume = props(&mut cx, "assume", &raw.assume, &mut seen);
     let properties = props(&mut cx, "properties", &raw.properties, &mut seen);
+    // What `dyad run` would refuse, refused here: a look-ahead longer than the shortest run
+    // the family can draw.
+    let shortest = match &duration.param {
+        crate::model::Param::Fixed(v) => *v,
+        crate::model::Param::Dist(d) => d.support().0,
+    };
+    if cx.diags.is_empty()
+        && let Some((_, span, message)) =
+            crate::formula::horizon::horizon_problem(shortest, assume.iter().chain(&properties))
+    {
+        cx.push(
+            Diagnostic::new(ErrorKind::OutOfRange, span, message)
+                .help("lengthen `duration` or shorten the formula's time bounds"),
+        );
+    }
 
     if !cx.diags.is_empty() {
         let mut d = cx.diags;

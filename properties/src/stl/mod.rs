@@ -1,8 +1,8 @@
 //! Signal temporal logic over columnar traces: robustness, horizons.
 
-pub mod horizon;
 pub mod robustness;
 pub mod window;
 
-pub use horizon::horizon;
+/// The horizon is the language's (validation needs it); the monitor uses it from there.
+pub use dyad_dsl::formula::horizon;
 pub use robustness::{Columns, MonitorError, robustness};

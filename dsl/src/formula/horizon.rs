@@ -5,8 +5,11 @@
 //! (`once`, `historically`, `since`, `prev`, `rise`, `fall`) add nothing to the future.
 //! Unbounded future operators look "to the end of the run": they count as [`Horizon::End`],
 //! which a trace never cuts.
+//!
+//! It lives with the formulas, not the monitor, because validation needs it too: a property
+//! that looks past the end of the run is refused by `dyad validate`, not only by `dyad run`.
 
-use dyad_dsl::formula::Formula;
+use super::Formula;
 
 /// A future horizon.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,4 +74,35 @@ fn extend(hi: Option<f64>, h: Horizon) -> Horizon {
         },
         None => Horizon { to_end: true, ..h },
     }
+}
+
+/// The first property or assumption whose bounded look-ahead does not fit in a run of
+/// `duration` seconds: (name, span, message). A top-level `always` needs its body's horizon
+/// to be shorter than the run; any other formula needs its horizon to fit in it.
+pub fn horizon_problem<'a>(
+    duration: f64,
+    props: impl IntoIterator<Item = &'a crate::model::Property>,
+) -> Option<(String, crate::source::Span, String)> {
+    for p in props {
+        let (h, need) = match &p.formula {
+            Formula::Always(None, body) => (horizon(body).seconds, "shorter than"),
+            f => (horizon(f).seconds, "at most"),
+        };
+        let too_long = if need == "shorter than" {
+            h >= duration
+        } else {
+            h > duration + 1e-12
+        };
+        if too_long {
+            return Some((
+                p.name.clone(),
+                p.span,
+                format!(
+                    "`{}` looks {h} s ahead, which must be {need} the run's {duration} s",
+                    p.name
+                ),
+            ));
+        }
+    }
+    None
 }
