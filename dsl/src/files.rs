@@ -180,3 +180,127 @@ pub fn read_text(path: &Path, limit: u64, what: &'static str) -> Result<String, 
 pub fn sha256_hex(bytes: &[u8]) -> String {
     Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }
+
+/// Why a file could not be written.
+#[derive(Debug)]
+pub struct WriteError {
+    /// The file as the user named it.
+    pub path: PathBuf,
+    /// What it was written as ("a trace").
+    pub what: &'static str,
+    /// What was wrong.
+    pub why: WriteWhy,
+}
+
+/// What was wrong with a file that was not written.
+#[derive(Debug)]
+pub enum WriteWhy {
+    /// The target exists and is not a regular file (a folder, a device, a FIFO): writing
+    /// "to" `/dev/null` by renaming over it would replace the device.
+    NotRegular(&'static str),
+    /// The operating system's error, with what was being done.
+    Io(&'static str, std::io::Error),
+}
+
+impl std::fmt::Display for WriteError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (p, what) = (self.path.display(), self.what);
+        match &self.why {
+            WriteWhy::NotRegular(kind) => write!(
+                f,
+                "{p} is {kind}: Dyad writes {what} only as a regular file (name a new file)"
+            ),
+            WriteWhy::Io(doing, e) => write!(f, "cannot {doing} {what} {p}: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for WriteError {}
+
+/// Checks that `path` may be written as `what`: absent, or a regular file (a symbolic link
+/// counts as what it points to). Called before the work that produces the file, so a bad
+/// `--record` or `--out` is found before a long run, not after.
+pub fn writable(path: &Path, what: &'static str) -> Result<(), WriteError> {
+    match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() => Err(WriteError {
+            path: path.to_path_buf(),
+            what,
+            why: WriteWhy::NotRegular(kind(m.file_type())),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// A temporary name beside `path`, unique to this process, thread and moment: two
+/// commands writing `x.v1` and `x.v2` (or the same file) never share one, and the rename
+/// into place stays within one file system.
+pub fn temporary_beside(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    let thread = format!("{:?}", std::thread::current().id());
+    let thread: String = thread.chars().filter(char::is_ascii_digit).collect();
+    path.with_file_name(format!(".{name}.{}-{thread}-{nanos}.tmp", std::process::id()))
+}
+
+/// Writes `bytes` to `path` as `what`, whole or not at all: into a temporary name beside it,
+/// then renamed into place; the temporary file is removed if anything fails.
+pub fn write_atomic(path: &Path, bytes: &[u8], what: &'static str) -> Result<(), WriteError> {
+    writable(path, what)?;
+    let tmp = temporary_beside(path);
+    let io = |doing, e| WriteError {
+        path: path.to_path_buf(),
+        what,
+        why: WriteWhy::Io(doing, e),
+    };
+    if let Err(e) = std::fs::write(&tmp, bytes) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io("write", e));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io("rename into place", e)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn temporary_names_are_beside_their_file_and_never_shared() {
+        // `x.v1` and `x.v2` once both wrote through `x.mcap.tmp`.
+        let (a, b) = (
+            temporary_beside(Path::new("d/x.v1")),
+            temporary_beside(Path::new("d/x.v2")),
+        );
+        assert_ne!(a, b);
+        for (t, name) in [(&a, ".x.v1."), (&b, ".x.v2.")] {
+            assert_eq!(t.parent(), Some(Path::new("d")));
+            let f = t.file_name().unwrap().to_string_lossy();
+            assert!(f.starts_with(name) && f.ends_with(".tmp"), "{f}");
+        }
+    }
+
+    #[test]
+    fn a_file_is_written_whole_and_never_over_a_folder() {
+        let dir = std::env::temp_dir().join(format!("dyad-files-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        write_atomic(&dir.join("f"), b"one", "a test file").unwrap();
+        write_atomic(&dir.join("f"), b"two", "a test file").unwrap();
+        assert_eq!(std::fs::read(dir.join("f")).unwrap(), b"two");
+        let e = write_atomic(&dir.join("sub"), b"x", "a test file").unwrap_err();
+        assert!(matches!(e.why, WriteWhy::NotRegular("a folder")), "{e}");
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name())
+            .collect();
+        assert_eq!(left.len(), 2, "{left:?}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

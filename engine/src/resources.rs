@@ -58,12 +58,14 @@ impl Resources {
     }
 
     /// The plan known as `plan_key`, else built by `build` from the cover of `cover_key`
-    /// (from the store, else `build_cover`); and where the cover came from.
+    /// (from the store if `sound` accepts it, else `build_cover`); and where the cover came
+    /// from.
     pub(crate) fn plan<E>(
         &self,
         plan_key: &str,
         cover_key: &str,
         build_cover: impl FnOnce() -> Result<Vec<Ball>, SngError>,
+        sound: &dyn Fn(&[Ball]) -> bool,
         build: impl FnOnce(Vec<Ball>) -> Result<Plan, E>,
         cover_error: impl FnOnce(SngError) -> E,
     ) -> Result<(Arc<Plan>, Source), E> {
@@ -71,7 +73,8 @@ impl Resources {
             return Ok((p.clone(), Source::Cache));
         }
         // Built outside the lock: two threads may build the same plan, and get the same one.
-        let (balls, source) = cache::cover(self.store.as_deref(), cover_key, build_cover).map_err(cover_error)?;
+        let (balls, source) =
+            cache::cover(self.store.as_deref(), cover_key, build_cover, sound).map_err(cover_error)?;
         let plan = Arc::new(build(balls)?);
         lock(&self.plans).insert(plan_key.to_string(), plan.clone());
         Ok((plan, source))

@@ -14,7 +14,9 @@ use std::path::Path;
 
 /// Checks one family (read from `file`, a label for the result) and writes its
 /// counterexamples under `out` (`out/<scenario>/<property>/…`), recording their traces in
-/// the process's context `cx`. `progress` hears about every batch.
+/// the process's context `cx`. `progress` hears about every batch. `out` is checked for
+/// writing before the exploration; an unsharded check removes the scenario's earlier
+/// counterexample folders it did not find again (`files`).
 pub fn check_family(
     scenario: &Scenario,
     file: &str,
@@ -23,6 +25,7 @@ pub fn check_family(
     cx: &Context,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<ScenarioResult, String> {
+    files::prepare(out)?;
     let runner = |inst: &dyad_dsl::Instance| evaluate(inst, &cx.resources);
     let mut checked = crate::family::check(scenario, file, &runner, cfg, progress).map_err(|e| e.to_string())?;
     if !checked.result.counterexamples.is_empty() {
@@ -30,6 +33,16 @@ pub fn check_family(
             record_counterexample(inst, path, cx).map_err(|e| e.to_string())
         };
         files::write(out, &mut checked.result, &checked.instances, &record)?;
+    }
+    // A shard sees part of the family: what it did not find, another shard may have.
+    if cfg.shard == crate::config::Shard::ALL {
+        let found: Vec<String> = checked
+            .result
+            .counterexamples
+            .iter()
+            .map(|c| c.property.clone())
+            .collect();
+        files::clear_stale(out, &checked.result.scenario, &found)?;
     }
     Ok(checked.result)
 }

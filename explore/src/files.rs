@@ -4,6 +4,13 @@
 //!
 //! Recording is the caller's: this crate never writes traces itself, so the writer is
 //! handed in as `record`.
+//!
+//! Each counterexample folder is written as a unit: built under a temporary name beside
+//! its place, then renamed into it (an older folder of the same name is moved aside first
+//! and removed after), so a `dyad check` killed midway never leaves a new `instance.yaml`
+//! beside an old `trace.mcap`. Folders of a scenario's earlier counterexamples that the
+//! latest unsharded check did not find again are removed ([`clear_stale`]); the output
+//! folder is checked for writing before the exploration starts ([`prepare`]).
 
 use crate::report::ScenarioResult;
 use dyad_dsl::Instance;
@@ -43,25 +50,89 @@ pub fn write(
 ) -> Result<(), String> {
     let (method, seed) = (result.method.clone(), result.seed);
     for (c, inst) in result.counterexamples.iter_mut().zip(instances) {
-        let d = folder(dir, &result.scenario, &c.property);
-        std::fs::create_dir_all(&d).map_err(|e| format!("creating {}: {e}", d.display()))?;
-        let yaml = d.join("instance.yaml");
-        let header = format!(
-            "# Counterexample of `{}` ({}) in scenario `{}`, found by `dyad check --method {method} --seed {seed}`\n\
-             # at explored run {} and shrunk in {} simulations. `dyad run` on this file reproduces it.\n",
-            c.property, c.kind, result.scenario, c.found_at_run, c.shrink_runs
-        );
-        std::fs::write(&yaml, format!("{header}{}", inst.to_yaml()))
-            .map_err(|e| format!("writing {}: {e}", yaml.display()))?;
-        c.instance = Some(yaml.display().to_string());
-        if c.kind != crate::report::CounterexampleKind::Invalid {
-            let trace = d.join("trace.mcap");
-            record(inst, &trace)?;
-            c.trace = Some(trace.display().to_string());
+        let place = folder(dir, &result.scenario, &c.property);
+        let d = dyad_dsl::files::temporary_beside(&place);
+        let parent = place.parent().unwrap_or(dir);
+        std::fs::create_dir_all(parent).map_err(|e| format!("creating {}: {e}", parent.display()))?;
+        std::fs::create_dir(&d).map_err(|e| format!("creating {}: {e}", d.display()))?;
+        let staged = write_one(&d, &place, c, inst, (&method, seed, &result.scenario), record);
+        if let Err(e) = staged.and_then(|()| swap_into_place(&d, &place)) {
+            let _ = std::fs::remove_dir_all(&d);
+            return Err(e);
         }
-        let summary = d.join("summary.json");
-        let text = serde_json::to_string_pretty(&*c).map_err(|e| e.to_string())?;
-        std::fs::write(&summary, text + "\n").map_err(|e| format!("writing {}: {e}", summary.display()))?;
     }
     Ok(())
+}
+
+/// Moves a built folder into its place, an older one aside first.
+fn swap_into_place(built: &Path, place: &Path) -> Result<(), String> {
+    let aside = dyad_dsl::files::temporary_beside(place).with_extension("old");
+    let had = place.exists();
+    if had {
+        std::fs::rename(place, &aside).map_err(|e| format!("moving {} aside: {e}", place.display()))?;
+    }
+    std::fs::rename(built, place).map_err(|e| format!("renaming {} to {}: {e}", built.display(), place.display()))?;
+    if had {
+        let _ = std::fs::remove_dir_all(&aside);
+    }
+    Ok(())
+}
+
+/// Checks that `dir` can hold counterexamples: it is made if missing, and a file is
+/// written and removed in it. Called before exploring, so an unwritable `--out` is found
+/// before the work, not after it with the result lost.
+pub fn prepare(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create the output folder {}: {e}", dir.display()))?;
+    let probe = dyad_dsl::files::temporary_beside(&dir.join("probe"));
+    std::fs::write(&probe, b"").map_err(|e| format!("cannot write in the output folder {}: {e}", dir.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Removes the counterexample folders of `scenario` under `dir` (those holding a
+/// `summary.json`) whose property is not in `keep`: what an earlier check found and this
+/// one did not. Anything else in the folder is left alone.
+pub fn clear_stale(dir: &Path, scenario: &str, keep: &[String]) -> Result<(), String> {
+    let sdir = dir.join(component(scenario));
+    let Ok(entries) = std::fs::read_dir(&sdir) else {
+        return Ok(());
+    };
+    let keep: Vec<String> = keep.iter().map(|p| component(p)).collect();
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let linked = e.file_type().is_ok_and(|t| t.is_symlink());
+        let ours = e.path().join("summary.json").is_file();
+        if !linked && ours && !name.starts_with('.') && !keep.contains(&name) {
+            std::fs::remove_dir_all(e.path()).map_err(|err| format!("removing {}: {err}", e.path().display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes one counterexample's `instance.yaml`, trace and `summary.json` into the folder
+/// `d`, which will be renamed to `place` (the summary names the files there).
+fn write_one(
+    d: &Path,
+    place: &Path,
+    c: &mut crate::report::Counterexample,
+    inst: &Instance,
+    (method, seed, scenario): (&str, u64, &str),
+    record: &dyn Fn(&Instance, &Path) -> Result<(), String>,
+) -> Result<(), String> {
+    let header = format!(
+        "# Counterexample of `{}` ({}) in scenario `{scenario}`, found by `dyad check --method {method} --seed {seed}`\n\
+         # at explored run {} and shrunk in {} simulations. `dyad run` on this file reproduces it.\n",
+        c.property, c.kind, c.found_at_run, c.shrink_runs
+    );
+    let yaml = d.join("instance.yaml");
+    std::fs::write(&yaml, format!("{header}{}", inst.to_yaml()))
+        .map_err(|e| format!("writing {}: {e}", yaml.display()))?;
+    c.instance = Some(place.join("instance.yaml").display().to_string());
+    if c.kind != crate::report::CounterexampleKind::Invalid {
+        record(inst, &d.join("trace.mcap"))?;
+        c.trace = Some(place.join("trace.mcap").display().to_string());
+    }
+    let summary = d.join("summary.json");
+    let text = serde_json::to_string_pretty(&*c).map_err(|e| e.to_string())?;
+    std::fs::write(&summary, text + "\n").map_err(|e| format!("writing {}: {e}", summary.display()))
 }

@@ -1,11 +1,13 @@
 //! Replaying a trace: re-simulate the instance it carries and compare every message with
-//! the recording (topic, sequence, time, payload bytes), naming the first field that differs.
+//! the recording (topic, sequence, times, payload bytes), naming the first field that differs,
+//! then every other record it re-creates (`dyad_engine::record::compare`).
 //!
 //! A re-recording whose bytes equal the file's needs no decoding: every message is the
 //! same. Otherwise both are decoded and compared message by message
 //! (`dyad_engine::record::read::first_difference`).
 
 use crate::pipeline::{Context, PipelineError, attached_instance, record_in_memory};
+use dyad_engine::record::compare::first_record_difference;
 use dyad_engine::record::read::{Difference, first_difference, headers, inspect};
 use sha2::{Digest, Sha256};
 
@@ -69,7 +71,8 @@ pub fn replay(name: &str, bytes: &[u8], cx: &Context) -> Result<Replayed, BadTra
         run.get("dyad_version").cloned().unwrap_or_default(),
         run.get("git_commit").cloned().unwrap_or_default(),
     );
-    if v != build.version || c != build.commit {
+    let same_build = v == build.version && c == build.commit;
+    if !same_build {
         warnings.push(format!(
             "recorded by dyad {v} ({c}), replayed by dyad {} ({}): bit-exact replay is only promised within one build",
             build.version, build.commit
@@ -105,11 +108,16 @@ pub fn replay(name: &str, bytes: &[u8], cx: &Context) -> Result<Replayed, BadTra
         }
         let again = inspect(&replayed);
         let verdicts = full.messages.iter().filter(|m| m.topic == "/verdicts").count();
-        (
-            first_difference(&full.messages, &again.messages),
-            full.messages.len(),
-            verdicts,
-        )
+        let difference = match first_difference(&full.messages, &again.messages) {
+            Some(d) => Some(d),
+            // Same messages: the rest must be the same too (metadata, attachments, schemas,
+            // channels, statistics), or the file says something the run did not.
+            None => match first_record_difference(bytes, &replayed, same_build) {
+                Ok(d) => d,
+                Err(e) => return bad(format!("{name} is damaged: {e}")),
+            },
+        };
+        (difference, full.messages.len(), verdicts)
     };
     Ok(Replayed {
         difference,

@@ -44,6 +44,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             "difference": diff.as_ref().map(|d| serde_json::json!({
                 "index": d.index, "topic": d.topic, "tick": d.log_time / dt_ns, "log_time_ns": d.log_time,
                 "field": d.field, "recorded": d.recorded, "replayed": d.replayed,
+                "in": if d.record { "record" } else { "message" },
             })),
         });
         outln!("{}", serde_json::to_string_pretty(&j)?);
@@ -55,6 +56,14 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             None => {
                 outln!("identical: {total} messages re-simulated bit for bit; {verdicts} recorded verdicts confirmed")
             }
+            Some(d) if d.record => outln!(
+                "diverged in {} (record {}): `{}` recorded {} but replayed {}",
+                d.topic,
+                d.index,
+                d.field,
+                d.recorded,
+                d.replayed
+            ),
             Some(d) => outln!(
                 "diverged at message {} ({} at tick {}, t = {:.3} s): `{}` recorded {} but replayed {}",
                 d.index,

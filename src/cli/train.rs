@@ -70,12 +70,6 @@ fn report_path(out: &Path) -> PathBuf {
     out.with_file_name(format!("{stem}.report.json"))
 }
 
-fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
-}
-
 /// The report as a Markdown table (the README shows this output).
 pub fn table(r: &TrainReport) -> String {
     let mut s = String::new();
@@ -138,6 +132,14 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         );
         return Ok(Outcome::Invalid);
     }
+    // Both files are checked before the minute of training, not after.
+    let report_file = a.report.clone().unwrap_or_else(|| report_path(&a.out));
+    for (path, what) in [(&a.out, "a classifier model"), (&report_file, "a training report")] {
+        if let Err(e) = dyad_dsl::files::writable(path, what) {
+            errln!("error: {e}");
+            return Ok(Outcome::Invalid);
+        }
+    }
     let cfg = TrainConfig {
         seed: a.seed,
         subjects: a.subjects,
@@ -176,11 +178,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             return Ok(Outcome::Invalid);
         }
     };
-    let report_file = a.report.clone().unwrap_or_else(|| report_path(&a.out));
-    write_atomic(&a.out, &forest.to_bytes())
-        .map_err(|e| anyhow::anyhow!("cannot write the model {}: {e}", a.out.display()))?;
-    write_atomic(&report_file, serde_json::to_string_pretty(&report)?.as_bytes())
-        .map_err(|e| anyhow::anyhow!("cannot write the report {}: {e}", report_file.display()))?;
+    dyad_dsl::files::write_atomic(&a.out, &forest.to_bytes(), "a classifier model")?;
+    dyad_dsl::files::write_atomic(
+        &report_file,
+        serde_json::to_string_pretty(&report)?.as_bytes(),
+        "a training report",
+    )?;
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&report)?);
     } else {

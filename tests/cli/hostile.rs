@@ -16,7 +16,11 @@ struct Case {
     args: Vec<String>,
     code: Option<i32>,
     stderr: Vec<String>,
+    stdout: Vec<String>,
+    absent: Vec<String>,
+    present: Vec<String>,
     closed: bool,
+    env: Vec<(String, String)>,
     within: f64,
     stderr_at_most: Option<usize>,
 }
@@ -37,6 +41,13 @@ fn parse(text: &str) -> Case {
             "code" => c.code = Some(v.parse().unwrap()),
             "stderr" => c.stderr.push(v.into()),
             "stdout" => c.closed = v == "closed",
+            "stdout-has" => c.stdout.push(v.into()),
+            "absent" => c.absent.push(v.into()),
+            "env" => {
+                let (k, v) = v.split_once('=').unwrap();
+                c.env.push((k.into(), v.into()));
+            }
+            "present" => c.present.push(v.into()),
             "within" => c.within = v.parse().unwrap(),
             "stderr-at-most" => c.stderr_at_most = Some(v.parse().unwrap()),
             _ => panic!("unknown key {k}"),
@@ -49,9 +60,79 @@ fn parse(text: &str) -> Case {
     c
 }
 
+/// A trace of `scenarios/conflict/es1-c1.yaml` recorded at `path`, and its bytes.
+fn recorded(path: &Path) -> Vec<u8> {
+    let s = Command::new(env!("CARGO_BIN_EXE_dyad"))
+        .args(["run", "scenarios/conflict/es1-c1.yaml", "--record"])
+        .arg(path)
+        .current_dir(repo())
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(s.success());
+    std::fs::read(path).unwrap()
+}
+
+/// The offset and length of the last chunk record of an MCAP file, found by walking its
+/// records up to the summary.
+fn last_chunk(b: &[u8]) -> (usize, usize) {
+    let u64_at = |i: usize| u64::from_le_bytes(b[i..i + 8].try_into().unwrap()) as usize;
+    let summary = u64_at(b.len() - 8 - 29 + 9);
+    let (mut i, mut last) = (8, None);
+    while i < summary {
+        let len = u64_at(i + 1);
+        if b[i] == 0x06 {
+            last = Some((i, len));
+        }
+        i += 9 + len;
+    }
+    last.unwrap()
+}
+
 /// Generated inputs too large to commit.
 fn generate(path: &Path, generator: &str, n: usize) {
     let text = match generator {
+        // A recorded trace whose last chunk's contents (not its record header) are zeroed:
+        // it reads as an empty, uncompressed chunk with no CRC.
+        "zeroed-last-chunk" => {
+            let mut b = recorded(path);
+            let (at, len) = last_chunk(&b);
+            b[at + 9..at + 9 + len].fill(0);
+            std::fs::write(path, b).unwrap();
+            return;
+        }
+        // The SNG cover cache folder of a run of `scenarios/maze/sng.yaml`, every radius of
+        // every cover multiplied by n: well-formed, with the right key, and wrong.
+        "tampered-cover-cache" => {
+            let s = Command::new(env!("CARGO_BIN_EXE_dyad"))
+                .args(["run", "scenarios/maze/sng.yaml"])
+                .env("DYAD_CACHE_DIR", path)
+                .current_dir(repo())
+                .stdout(Stdio::null())
+                .status()
+                .unwrap();
+            assert!(s.success());
+            let covers: Vec<_> = std::fs::read_dir(path).unwrap().flatten().map(|e| e.path()).collect();
+            assert!(!covers.is_empty(), "the run stored no cover");
+            for f in covers {
+                let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
+                for b in v["balls"].as_array_mut().unwrap() {
+                    let b = b.as_array_mut().unwrap();
+                    let r = b.last().unwrap().as_f64().unwrap();
+                    *b.last_mut().unwrap() = serde_json::json!(r * n as f64);
+                }
+                std::fs::write(&f, v.to_string()).unwrap();
+            }
+            return;
+        }
+        // A recorded trace with byte n of the footer's summary CRC flipped.
+        "flipped-summary-crc" => {
+            let mut b = recorded(path);
+            let at = b.len() - 8 - 4 + n;
+            b[at] ^= 0xff;
+            std::fs::write(path, b).unwrap();
+            return;
+        }
         // `t,x` rows, x a slow ramp.
         "csv-rows" => {
             let mut s = String::from("t,x\n");
@@ -107,6 +188,7 @@ fn prepare(dir: &Path, setup: &[String]) {
         let path = dir.join(name);
         match verb {
             "fifo" => assert!(Command::new("mkfifo").arg(&path).status().unwrap().success()),
+            "dir" => std::fs::create_dir_all(&path).unwrap(),
             "link" => std::os::unix::fs::symlink(arg, &path).unwrap(),
             "copy" => {
                 std::fs::copy(repo().join(arg), &path).unwrap();
@@ -131,6 +213,19 @@ fn prepare(dir: &Path, setup: &[String]) {
     }
 }
 
+/// Every file and folder below `dir`, not following links.
+fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let p = e.path();
+        if e.file_type().is_ok_and(|t| t.is_dir()) {
+            out.extend(walk(&p));
+        }
+        out.push(p);
+    }
+    out
+}
+
 /// Runs one case; the problems found, if any.
 fn run(name: &str, c: &Case) -> Vec<String> {
     let dir = tmp(&format!("hostile-{name}"));
@@ -138,11 +233,17 @@ fn run(name: &str, c: &Case) -> Vec<String> {
     let d = dir.display().to_string();
     let args: Vec<String> = c.args.iter().map(|a| a.replace("{tmp}", &d)).collect();
     let err_path = dir.join(".stderr");
+    let out_path = dir.join(".stdout");
     let mut child = Command::new(env!("CARGO_BIN_EXE_dyad"))
         .args(&args)
+        .envs(c.env.iter().map(|(k, v)| (k, v.replace("{tmp}", &d))))
         .current_dir(repo())
         .stdin(Stdio::null())
-        .stdout(if c.closed { Stdio::piped() } else { Stdio::null() })
+        .stdout(if c.closed {
+            Stdio::piped()
+        } else {
+            Stdio::from(std::fs::File::create(&out_path).unwrap())
+        })
         .stderr(std::fs::File::create(&err_path).unwrap())
         .spawn()
         .unwrap();
@@ -184,6 +285,28 @@ fn run(name: &str, c: &Case) -> Vec<String> {
         && stderr.len() > n
     {
         problems.push(format!("{} bytes on standard error, more than {n}", stderr.len()));
+    }
+    for (want, paths) in [(false, &c.absent), (true, &c.present)] {
+        for p in paths {
+            let p = p.replace("{tmp}", &d);
+            if Path::new(&p).exists() != want {
+                problems.push(format!("{p} {}", if want { "is missing" } else { "is still there" }));
+            }
+        }
+    }
+    let leftovers: Vec<String> = walk(&dir)
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "tmp" || e == "old"))
+        .map(|p| p.display().to_string())
+        .collect();
+    if !leftovers.is_empty() {
+        problems.push(format!("temporary files left behind: {leftovers:?}"));
+    }
+    let stdout = std::fs::read_to_string(&out_path).unwrap_or_default();
+    for want in &c.stdout {
+        if !stdout.contains(want.as_str()) {
+            problems.push(format!("standard output lacks {want:?}"));
+        }
     }
     for want in &c.stderr {
         if !stderr.contains(want.as_str()) {

@@ -76,15 +76,26 @@ pub fn encode(key: &str, balls: &[Ball]) -> String {
     serde_json::json!({"version": VERSION, "key": key, "balls": rows}).to_string()
 }
 
-/// The cover for `key`: from `store` when a valid entry is there, else built by `build` and
-/// stored.
+/// The cover for `key`: from `store` when a valid entry is there and `sound` accepts it,
+/// else built by `build` and stored.
+///
+/// A stored cover is a file anyone may have written: well-formed JSON with the right key
+/// and every radius tripled once turned a maze run from "holds" into "violated". So the
+/// caller's `sound` re-checks what makes a cover a cover — every ball of the space's
+/// dimension and no larger than the clearance at its centre, and at least one ball — and a
+/// cover that fails is rebuilt, never used.
 pub fn cover(
     store: Option<&dyn CoverStore>,
     key: &str,
     build: impl FnOnce() -> Result<Vec<Ball>, SngError>,
+    sound: &dyn Fn(&[Ball]) -> bool,
 ) -> Result<(Vec<Ball>, Source), SngError> {
     let entry = name(key);
-    if let Some(balls) = store.and_then(|s| s.load(&entry)).and_then(|t| decode(&t, key)) {
+    if let Some(balls) = store
+        .and_then(|s| s.load(&entry))
+        .and_then(|t| decode(&t, key))
+        .filter(|b| !b.is_empty() && sound(b))
+    {
         return Ok((balls, Source::Cache));
     }
     let balls = build()?;
@@ -135,16 +146,17 @@ mod tests {
     fn built_once_then_loaded_bit_for_bit() {
         let store = Memory::default();
         let calls = std::cell::Cell::new(0);
+        let sound = |_: &[Ball]| true;
         let counted = |seed| {
             calls.set(calls.get() + 1);
             build(seed)
         };
-        let (a, s1) = cover(Some(&store), "disc seed 1", || counted(1)).unwrap();
-        let (b, s2) = cover(Some(&store), "disc seed 1", || counted(1)).unwrap();
+        let (a, s1) = cover(Some(&store), "disc seed 1", || counted(1), &sound).unwrap();
+        let (b, s2) = cover(Some(&store), "disc seed 1", || counted(1), &sound).unwrap();
         assert_eq!((s1, s2, calls.get()), (Source::Built, Source::Cache, 1));
         assert_eq!(a, b, "the loaded cover equals the built one exactly");
         // Another key is another entry.
-        let (_, s3) = cover(Some(&store), "disc seed 2", || counted(2)).unwrap();
+        let (_, s3) = cover(Some(&store), "disc seed 2", || counted(2), &sound).unwrap();
         assert_eq!((s3, calls.get()), (Source::Built, 2));
         // A damaged entry, or one whose key text differs, is rebuilt, not trusted.
         let n = name("disc seed 1");
@@ -152,17 +164,54 @@ mod tests {
             &n,
             "{\"version\": \"dyad-sng-cover/1\", \"key\": \"disc seed 1\", \"balls\": [[1, 2]",
         );
-        let (c, s4) = cover(Some(&store), "disc seed 1", || counted(1)).unwrap();
+        let (c, s4) = cover(Some(&store), "disc seed 1", || counted(1), &sound).unwrap();
         assert_eq!((s4, calls.get()), (Source::Built, 3));
         assert_eq!(c, a);
         let text = store.load(&n).unwrap().replace("disc seed 1", "other");
         store.store(&n, &text);
         assert_eq!(
-            cover(Some(&store), "disc seed 1", || counted(1)).unwrap().1,
+            cover(Some(&store), "disc seed 1", || counted(1), &sound).unwrap().1,
             Source::Built
         );
         // Without a store, every call builds.
-        assert_eq!(cover(None, "disc seed 1", || counted(1)).unwrap().1, Source::Built);
+        assert_eq!(
+            cover(None, "disc seed 1", || counted(1), &sound).unwrap().1,
+            Source::Built
+        );
         assert_eq!(calls.get(), 5);
+    }
+
+    #[test]
+    fn a_well_formed_cover_that_is_not_sound_is_rebuilt() {
+        // The disc's clearance, as `build` uses it: a stored ball larger than it, or a cover
+        // of no balls, or balls of another dimension, is rebuilt.
+        let dist = |q: &[f64]| {
+            let d = ((q[0] - 5.0).powi(2) + (q[1] - 5.0).powi(2)).sqrt() - 1.0;
+            d.min(q[0]).min(q[1]).min(10.0 - q[0]).min(10.0 - q[1])
+        };
+        let sound = |balls: &[Ball]| balls.iter().all(|b| b.c.len() == 2 && b.r > 0.0 && b.r <= dist(&b.c));
+        let store = Memory::default();
+        let (good, _) = cover(Some(&store), "disc", || build(1), &sound).unwrap();
+        assert!(sound(&good), "a built cover is sound");
+        let n = name("disc");
+        let tripled: Vec<Ball> = good
+            .iter()
+            .map(|b| Ball {
+                c: b.c.clone(),
+                r: 3.0 * b.r,
+            })
+            .collect();
+        let flat: Vec<Ball> = good
+            .iter()
+            .map(|b| Ball {
+                c: vec![b.c[0]],
+                r: b.r,
+            })
+            .collect();
+        for forged in [tripled, Vec::new(), flat] {
+            store.store(&n, &encode("disc", &forged));
+            let (again, source) = cover(Some(&store), "disc", || build(1), &sound).unwrap();
+            assert_eq!((source, &again), (Source::Built, &good));
+        }
     }
 }

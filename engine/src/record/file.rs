@@ -1,5 +1,8 @@
-//! Recording to a file: written to `NAME.mcap.tmp`, renamed into place after a checked
-//! `finish()`.
+//! Recording to a file: refused before the run if the target is not a regular file (a
+//! folder, or a device that the rename would replace), written to a temporary name beside
+//! it that no other command shares (`dyad_dsl::files::temporary_beside`), renamed into place
+//! after a checked `finish()`. A run that fails midway leaves the temporary file, a
+//! readable trace up to where it failed, and the error names it.
 
 use super::{Build, RecordError, Recorder, RunSummary, VerdictRecord};
 use dyad_dsl::Instance;
@@ -27,7 +30,8 @@ pub fn record_trial_to_file(
     trial: u32,
     run: impl FnOnce(&mut dyn FnMut(u64, &[f64])) -> (RunSummary, Vec<VerdictRecord>, u64),
 ) -> Result<(RunSummary, Vec<VerdictRecord>), RecordError> {
-    let tmp = path.with_extension("mcap.tmp");
+    dyad_dsl::files::writable(path, "a trace").map_err(RecordError::Target)?;
+    let tmp = dyad_dsl::files::temporary_beside(path);
     let file = std::fs::File::create(&tmp).map_err(|error| RecordError::File {
         action: "create",
         path: tmp.clone(),

@@ -33,6 +33,7 @@
 //! what brought a tick's recording to the 10 µs budget. Each tick's row is formatted once
 //! ([`json::Buffer::set_row`]); the typed topics copy their numbers from it.
 
+pub mod compare;
 mod file;
 mod json;
 pub mod read;
@@ -40,6 +41,7 @@ mod recorder;
 mod scene;
 pub mod schemas;
 mod topics;
+mod verify;
 
 pub use file::{record_to_file, record_trial_to_file};
 pub use recorder::Recorder;
@@ -111,6 +113,8 @@ pub enum RecordError {
         /// The operating system's error.
         error: std::io::Error,
     },
+    /// The target cannot be written as a trace (it is a folder or a device).
+    Target(dyad_dsl::files::WriteError),
 }
 
 impl std::fmt::Display for RecordError {
@@ -126,6 +130,7 @@ impl std::fmt::Display for RecordError {
             RecordError::File {
                 action, path, error, ..
             } => write!(f, "cannot {action} {}: {error}", path.display()),
+            RecordError::Target(e) => write!(f, "{e}"),
         }
     }
 }

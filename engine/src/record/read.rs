@@ -142,8 +142,17 @@ pub fn inspect(bytes: &[u8]) -> Inspection {
         Err(e) => out.error = Some(format!("cannot read messages: {e}")),
     }
     if let Ok(Some(summary)) = mcap::Summary::read(bytes) {
-        out.complete = out.error.is_none();
         out.summary_counts = summary_counts(&summary);
+        // Readable is not whole: the CRCs the file carries and the summary's own counts
+        // must agree with the bytes and with what was read (`super::verify`).
+        if out.error.is_none() {
+            let counted = match &out.summary_counts {
+                Some(c) => super::verify::counts(&out.topics, c),
+                None => Err("the summary has no statistics".into()),
+            };
+            out.error = super::verify::crcs(bytes).and(counted).err();
+        }
+        out.complete = out.error.is_none();
     } else if out.error.is_none() {
         out.error = Some("the file has no readable summary or footer (truncated?)".into());
     }
@@ -166,9 +175,12 @@ pub struct Difference {
     pub recorded: String,
     /// The re-simulated value.
     pub replayed: String,
+    /// Whether the difference is in a record other than a message (`index` then counts
+    /// those records and `topic` names the record: "metadata `dyad.result`").
+    pub record: bool,
 }
 
-/// Compares two recordings message by message (topic, sequence, log time, payload bytes);
+/// Compares two recordings message by message (topic, sequence, log and publish time, payload bytes);
 /// at the first difference decodes both payloads and names the field.
 pub fn first_difference(recorded: &[Message], replayed: &[Message]) -> Option<Difference> {
     for (i, (a, b)) in recorded.iter().zip(replayed).enumerate() {
@@ -179,6 +191,7 @@ pub fn first_difference(recorded: &[Message], replayed: &[Message]) -> Option<Di
             field: field.into(),
             recorded: x,
             replayed: y,
+            record: false,
         };
         if a.topic != b.topic {
             return Some(d("topic", a.topic.clone(), b.topic.clone()));
@@ -188,6 +201,13 @@ pub fn first_difference(recorded: &[Message], replayed: &[Message]) -> Option<Di
         }
         if a.log_time != b.log_time {
             return Some(d("log_time", a.log_time.to_string(), b.log_time.to_string()));
+        }
+        if a.publish_time != b.publish_time {
+            return Some(d(
+                "publish_time",
+                a.publish_time.to_string(),
+                b.publish_time.to_string(),
+            ));
         }
         if a.data != b.data {
             let pa: Result<serde_json::Value, _> = serde_json::from_slice(&a.data);
@@ -219,6 +239,7 @@ pub fn first_difference(recorded: &[Message], replayed: &[Message]) -> Option<Di
             field: "count".into(),
             recorded: recorded.len().to_string(),
             replayed: replayed.len().to_string(),
+            record: false,
         });
     }
     None

@@ -3,6 +3,7 @@
 //! pipeline on the engine.
 
 mod family;
+mod forged;
 mod model;
 mod pipeline;
 mod studies;

@@ -223,10 +223,15 @@ fn plan_for(
         plan_key.push(' ');
         plan_key.push_str(&fmt(*g));
     }
+    // A stored cover is checked ball by ball: of the space's dimension, and no larger than
+    // the clearance at its centre (a ball's radius is that clearance, capped).
+    let dim = goal.len();
+    let sound = |balls: &[Ball]| balls.iter().all(|b| b.c.len() == dim && b.r > 0.0 && b.r <= dist(&b.c));
     let (plan, source) = resources.plan(
         &plan_key,
         key,
         build_cover,
+        &sound,
         |balls| {
             Plan::new(balls, goal, dist).map_err(|e| match e {
                 sng::SngError::GoalInObstacle => goal_error(),
