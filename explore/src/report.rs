@@ -273,51 +273,139 @@ fn xml(s: &str) -> String {
         .replace('\'', "&apos;")
 }
 
-/// The result as JUnit XML: a test suite per family, a test case per property (plus one
-/// per simulation fault or invalid instance).
-pub fn junit(r: &CheckResult) -> String {
-    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"dyad check\">\n");
+/// A scenario file that could not be checked at all, for JUnit: its location (`file:line:col`)
+/// and the first problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unchecked {
+    /// `file:line:col` of the first problem (or the file).
+    pub at: String,
+    /// The file as given.
+    pub file: String,
+    /// What is wrong, one line.
+    pub message: String,
+}
+
+/// A JUnit time: seconds with three decimals (junit-10.xsd's `SUREFIRE_TIME`).
+fn seconds(s: f64) -> String {
+    format!("{:.3}", if s.is_finite() { s.max(0.0) } else { 0.0 })
+}
+
+/// The result as JUnit XML (valid against Jenkins xunit's `junit-10.xsd`, which CI checks):
+/// a test suite per family, a test case per property, plus one per simulation fault or
+/// invalid instance found, and a suite with one errored case per file that could not be
+/// checked (`unchecked`), so CI shows it rather than zero tests.
+///
+/// A violated property is a `<failure type="violation">`; a simulation fault or an
+/// instance that cannot be set up is an `<error>` (the run failed, not the property), and a
+/// run that faulted is not counted against the other properties. Every case has a `time`:
+/// each property is judged on every run of the family, so the family's wall time is shared
+/// evenly among its cases. The body text says what the message says and how to reproduce it.
+pub fn junit(r: &CheckResult, unchecked: &[Unchecked]) -> String {
+    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let (mut tests, mut failures, mut errors) = (0, 0, 0);
+    let mut suites = String::new();
     for sc in &r.scenarios {
         let extra: Vec<_> = sc
             .counterexamples
             .iter()
             .filter(|c| c.kind != CounterexampleKind::Violation)
             .collect();
-        let failures = sc.counterexamples.len();
-        s.push_str(&format!(
-            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" time=\"{:.3}\">\n",
+        let violated = sc
+            .counterexamples
+            .iter()
+            .filter(|c| c.kind == CounterexampleKind::Violation)
+            .count();
+        let cases = sc.properties.len() + extra.len();
+        let share = if cases == 0 { 0.0 } else { sc.wall_s / cases as f64 };
+        tests += cases;
+        failures += violated;
+        errors += extra.len();
+        suites.push_str(&format!(
+            "  <testsuite name=\"{}\" tests=\"{cases}\" failures=\"{violated}\" errors=\"{}\" skipped=\"0\" time=\"{}\" file=\"{}\">\n",
             xml(&sc.scenario),
-            sc.properties.len() + extra.len(),
-            sc.wall_s
+            extra.len(),
+            seconds(sc.wall_s),
+            xml(&sc.file)
         ));
         for p in &sc.properties {
-            s.push_str(&format!(
-                "    <testcase classname=\"{}\" name=\"{}\">\n",
+            suites.push_str(&format!(
+                "    <testcase classname=\"{}\" name=\"{}\" time=\"{}\">\n",
                 xml(&sc.scenario),
-                xml(&p.name)
+                xml(&p.name),
+                seconds(share)
             ));
-            if let Some(c) = sc.counterexamples.iter().find(|c| c.property == p.name) {
+            if let Some(c) = sc
+                .counterexamples
+                .iter()
+                .find(|c| c.property == p.name && c.kind == CounterexampleKind::Violation)
+            {
+                let found = if c.found_at_run == 0 {
+                    "by the nominal instance".to_string()
+                } else {
+                    format!(
+                        "in {} of {} explored runs (first at run {})",
+                        p.violations, p.runs, c.found_at_run
+                    )
+                };
                 let msg = format!(
-                    "violated (robustness {}) in {} of {} runs; counterexample {}",
-                    c.robustness.map_or("-".into(), |v| format!("{v:.4}")),
-                    p.violations,
-                    p.runs,
-                    c.instance.as_deref().unwrap_or("(not written)")
+                    "violated {found}; robustness {}",
+                    c.robustness.map_or("-".into(), |v| format!("{v:.4}"))
                 );
-                s.push_str(&format!("      <failure message=\"{}\"/>\n", xml(&msg)));
+                let body = format!(
+                    "{msg}\nshrunk counterexample: {}\ntrace: {}\nreproduce: dyad run {}\nreplay: dyad replay {}",
+                    c.instance.as_deref().unwrap_or("(not written)"),
+                    c.trace.as_deref().unwrap_or("(not written)"),
+                    c.instance.as_deref().unwrap_or("INSTANCE"),
+                    c.trace.as_deref().unwrap_or("TRACE")
+                );
+                suites.push_str(&format!(
+                    "      <failure type=\"violation\" message=\"{}\">{}</failure>\n",
+                    xml(&msg),
+                    xml(&body)
+                ));
             }
-            s.push_str("    </testcase>\n");
+            suites.push_str("    </testcase>\n");
         }
         for c in extra {
-            s.push_str(&format!(
-                "    <testcase classname=\"{}\" name=\"{}\">\n      <failure message=\"{}\"/>\n    </testcase>\n",
+            let msg = c.detail.as_deref().unwrap_or(c.kind.word());
+            let body = format!(
+                "{msg}\ninstance: {}\nreproduce: dyad run {}",
+                c.instance.as_deref().unwrap_or("(not written)"),
+                c.instance.as_deref().unwrap_or("INSTANCE")
+            );
+            suites.push_str(&format!(
+                "    <testcase classname=\"{}\" name=\"{}\" time=\"0.000\">\n      <error type=\"{}\" message=\"{}\">{}</error>\n    </testcase>\n",
                 xml(&sc.scenario),
                 xml(&c.property),
-                xml(c.detail.as_deref().unwrap_or(c.kind.word()))
+                c.kind.word(),
+                xml(msg),
+                xml(&body)
             ));
         }
-        s.push_str("  </testsuite>\n");
+        suites.push_str("  </testsuite>\n");
     }
+    if !unchecked.is_empty() {
+        tests += unchecked.len();
+        errors += unchecked.len();
+        suites.push_str(&format!(
+            "  <testsuite name=\"invalid scenario files\" tests=\"{n}\" failures=\"0\" errors=\"{n}\" skipped=\"0\" time=\"0.000\">\n",
+            n = unchecked.len()
+        ));
+        for u in unchecked {
+            suites.push_str(&format!(
+                "    <testcase classname=\"dyad check\" name=\"{}\" time=\"0.000\">\n      <error type=\"invalid\" message=\"{}: {}\">{}</error>\n    </testcase>\n",
+                xml(&u.file),
+                xml(&u.at),
+                xml(&u.message),
+                xml(&format!("{}: {}\ncheck it: dyad validate {}", u.at, u.message, u.file))
+            ));
+        }
+        suites.push_str("  </testsuite>\n");
+    }
+    s.push_str(&format!(
+        "<testsuites name=\"dyad check\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\">\n"
+    ));
+    s.push_str(&suites);
     s.push_str("</testsuites>\n");
     s
 }

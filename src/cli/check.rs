@@ -238,9 +238,22 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     if args.model {
         return model_check(&args, &targets, jobs);
     }
+    if let Some(path) = &args.junit
+        && let Err(e) = dyad_dsl::files::writable(path, "a JUnit report")
+    {
+        errln!("error: {e}");
+        return Ok(Outcome::Invalid);
+    }
     let cx = super::context();
     let mut outcome = Outcome::Holds;
     let mut results = Vec::new();
+    // Files that could not be checked at all: JUnit shows each as an errored case.
+    let mut unchecked = Vec::new();
+    let first_problem = |e: &dyad_dsl::Error, label: &str| dyad_explore::report::Unchecked {
+        at: e.locations().first().cloned().unwrap_or_else(|| label.to_string()),
+        file: label.to_string(),
+        message: e.diagnostics.first().map_or_else(String::new, |d| d.message.clone()),
+    };
     for target in &targets {
         let label = target
             .as_ref()
@@ -249,6 +262,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             Ok(l) => l,
             Err(e) => {
                 report_load_error(&e);
+                unchecked.push(first_problem(&e, &label));
                 outcome = outcome.max(Outcome::Invalid);
                 continue;
             }
@@ -256,7 +270,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         if let Some((_, span, message)) = dyad_properties::verdict::horizon_problem(&loaded.scenario.nominal()) {
             let d = dyad_dsl::Diagnostic::new(dyad_dsl::ErrorKind::OutOfRange, span, message)
                 .help("lengthen `duration` or shorten the formula's time bounds");
-            report_load_error(&dyad_dsl::Error::single(loaded.sources.clone(), d));
+            let e = dyad_dsl::Error::single(loaded.sources.clone(), d);
+            report_load_error(&e);
+            unchecked.push(first_problem(&e, &label));
             outcome = outcome.max(Outcome::Invalid);
             continue;
         }
@@ -270,6 +286,11 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             }
             Err(e) => {
                 errln!("error: {label}: {e}");
+                unchecked.push(dyad_explore::report::Unchecked {
+                    at: label.clone(),
+                    file: label.clone(),
+                    message: e.to_string(),
+                });
                 outcome = outcome.max(Outcome::Invalid);
             }
         }
@@ -283,8 +304,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         outln!("{}", serde_json::to_string_pretty(&result)?);
     }
     if let Some(path) = &args.junit {
-        std::fs::write(path, dyad_explore::report::junit(&result))
-            .map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
+        let xml = dyad_explore::report::junit(&result, &unchecked);
+        dyad_dsl::files::write_atomic(path, xml.as_bytes(), "a JUnit report")?;
     }
     Ok(outcome)
 }

@@ -77,9 +77,39 @@ fn a_counterexample_is_found_shrunk_saved_reproduced_and_replayed() {
     assert_eq!(rep.code, 0, "{}{}", rep.stdout, rep.stderr);
     assert!(rep.stdout.contains("identical"));
     let x = std::fs::read_to_string(&junit).unwrap();
-    assert!(x.contains("<testcase classname=\"planted-apf-gain\" name=\"bounded-force\">"));
-    assert!(x.contains("<failure message=\"violated"));
-    assert!(x.contains("name=\"collision-free\">\n    </testcase>"));
+    assert!(x.contains("<testcase classname=\"planted-apf-gain\" name=\"bounded-force\" time=\""));
+    assert!(x.contains("<failure type=\"violation\" message=\"violated in "), "{x}");
+    assert!(x.contains(&format!("reproduce: dyad run {inst}")), "{x}");
+    assert!(x.contains("errors=\"0\""), "{x}");
+    let free = x.find("name=\"collision-free\"").unwrap();
+    let end = free + x[free..].find("</testcase>").unwrap();
+    assert!(!x[free..end].contains("<failure"), "{}", &x[free..end]);
+}
+
+#[test]
+fn junit_shows_a_file_that_cannot_be_checked_as_an_error_case() {
+    // An empty <testsuites> once stood for an invalid scenario: CI showed 0 tests, no
+    // failure. Now it is an errored case naming the file and line.
+    let d = tmp("check-junit-invalid");
+    let bad = d.join("bad.yaml");
+    let text = std::fs::read_to_string(super::util::repo().join("scenarios/conflict/es1-c1.yaml")).unwrap();
+    let line = 1 + text.lines().position(|l| l.starts_with("duration: 15 s")).unwrap();
+    std::fs::write(&bad, text.replace("duration: 15 s", "duration: 15 kg")).unwrap();
+    let junit = d.join("junit.xml");
+    let out = d.join("cx");
+    let r = dyad(&[
+        "check",
+        bad.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--junit",
+        junit.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
+    let x = std::fs::read_to_string(&junit).unwrap();
+    let at = format!("{}:{line}:", bad.display());
+    assert!(x.contains("tests=\"1\" failures=\"0\" errors=\"1\""), "{x}");
+    assert!(x.contains(&format!("<error type=\"invalid\" message=\"{at}")), "{x}");
 }
 
 #[test]
