@@ -117,3 +117,105 @@ fn deeply_nested_formulas_are_refused_not_overflowed() {
         .unwrap();
     assert!(r);
 }
+
+/// XML- and number-significant pieces for URDF mutations.
+fn mutate_xml(text: &str, ops: &[(usize, u8, u8)]) -> String {
+    const PIECES: &[&str] = &[
+        "<",
+        ">",
+        "/",
+        "\"",
+        "'",
+        "=",
+        " ",
+        "NaN",
+        "inf",
+        "-1",
+        "1e308",
+        "0 0 0",
+        "<x>",
+        "</x>",
+        "</link>",
+        "<link name=\"a\"/>",
+        "<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"a\"/></joint>",
+        "<!--",
+        "-->",
+        "<![CDATA[",
+        "]]>",
+        "&amp;",
+        "&#0;",
+        "xacro:",
+        "<robot>",
+        "</robot>",
+    ];
+    let mut s = text.as_bytes().to_vec();
+    for &(pos, op, piece) in ops {
+        if s.is_empty() {
+            break;
+        }
+        let p = pos % s.len();
+        let piece = PIECES[piece as usize % PIECES.len()].as_bytes();
+        match op % 3 {
+            0 => {
+                s.splice(p..(p + 1).min(s.len()), piece.iter().copied());
+            }
+            1 => {
+                s.splice(p..p, piece.iter().copied());
+            }
+            _ => {
+                let end = (p + 1 + piece.len()).min(s.len());
+                s.drain(p..end);
+            }
+        }
+    }
+    String::from_utf8_lossy(&s).into_owned()
+}
+
+/// Every number urdf-rs gives for a robot, flattened.
+fn numbers(r: &urdf_rs::Robot) -> Vec<f64> {
+    let mut v = Vec::new();
+    let pose = |p: &urdf_rs::Pose, v: &mut Vec<f64>| {
+        v.extend(p.xyz.0);
+        v.extend(p.rpy.0);
+    };
+    for l in &r.links {
+        pose(&l.inertial.origin, &mut v);
+        let i = &l.inertial.inertia;
+        v.extend([l.inertial.mass.value, i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz]);
+        for c in &l.collision {
+            pose(&c.origin, &mut v);
+        }
+    }
+    for j in &r.joints {
+        pose(&j.origin, &mut v);
+        v.extend(j.axis.xyz.0);
+        v.extend([j.limit.lower, j.limit.upper, j.limit.velocity, j.limit.effort]);
+    }
+    v
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+    #[test]
+    fn mutated_urdfs_are_parsed_or_refused_and_never_carry_a_bad_number(
+        ops in proptest::collection::vec((any::<usize>(), any::<u8>(), any::<u8>()), 1..8),
+        depth in 0usize..200,
+    ) {
+        // The shipped user URDF with XML-significant pieces spliced in, and some of them
+        // wrapped in `depth` unknown elements: a robot whose every number is finite, or an
+        // error — never a panic or a stack overflow.
+        let base = std::fs::read_to_string(super::util::repo().join("scenarios/robots/elbow6.urdf")).unwrap();
+        let mut text = mutate_xml(&base, &ops);
+        if depth > 0 {
+            let at = text.find("</robot>").unwrap_or(text.len());
+            text.insert_str(at, &format!("{}{}", "<x>".repeat(depth), "</x>".repeat(depth)));
+        }
+        match dyad_dsl::urdf_file::parse(&text) {
+            Ok(r) => {
+                prop_assert!(depth <= dyad_dsl::urdf_file::MAX_XML_DEPTH);
+                prop_assert!(numbers(&r).iter().all(|x| x.is_finite()), "{:?}", numbers(&r));
+            }
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
+        }
+    }
+}

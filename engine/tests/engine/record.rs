@@ -303,3 +303,65 @@ fn an_arm_records_its_joint_states() {
     let (_, cartesian) = record(&instance());
     assert!(!inspect(&cartesian).topics.contains_key("/robot/joint_states"));
 }
+
+mod fuzz {
+    //! Every reader of recordings and caches on damaged input: a finding or an error, never
+    //! a panic, a hang or an allocation the input did not earn.
+    use super::*;
+    use proptest::prelude::*;
+    use std::sync::OnceLock;
+
+    /// A 1 s recording of es2-c2, made once.
+    fn trace() -> &'static [u8] {
+        static T: OnceLock<Vec<u8>> = OnceLock::new();
+        T.get_or_init(|| {
+            let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2.yaml");
+            let s = dyad_dsl::load_file(&p).unwrap().scenario;
+            let mut v = std::collections::BTreeMap::new();
+            v.insert("duration".to_string(), dyad_dsl::Value::Num(1.0));
+            record(&s.instantiate_with(s.seed, &v)).1
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+        #[test]
+        fn every_change_to_a_recording_is_reported_as_damage(
+            cut in any::<usize>(),
+            flips in proptest::collection::vec((any::<usize>(), any::<u8>()), 0..6),
+            junk in proptest::collection::vec(any::<u8>(), 0..64),
+            at in any::<usize>(),
+        ) {
+            let good = trace();
+            let mut b = good.to_vec();
+            for (i, x) in &flips {
+                let i = i % b.len();
+                b[i] ^= x.max(&1);
+            }
+            let i = at % (b.len() + 1);
+            b.splice(i..i, junk.iter().copied());
+            b.truncate(cut % (b.len() + 1) + 8);
+            let seen = inspect(&b);
+            let _ = dyad_engine::record::read::headers(&b);
+            let _ = signal_columns(&b);
+            let _ = dyad_engine::record::compare::first_record_difference(&b, good, true);
+            // Every byte is under a CRC, a checked count or the checked footer: a changed
+            // file is never whole.
+            if b.as_slice() != good {
+                prop_assert!(seen.error.is_some() && !seen.complete, "a changed recording passed as whole");
+            }
+        }
+
+        #[test]
+        fn cover_cache_text_is_decoded_or_refused(text in "[\\[\\]{}\":, 0-9a-z.eE+-]{0,200}") {
+            // Random text, and a valid entry with a piece of it spliced in.
+            let _ = dyad_engine::planning::cache::decode(&text, "k");
+            let good = dyad_engine::planning::cache::encode("k", &[]);
+            let mid = good.len() / 2;
+            let spliced = format!("{}{}{}", &good[..mid], text, &good[mid..]);
+            if let Some(balls) = dyad_engine::planning::cache::decode(&spliced, "k") {
+                prop_assert!(balls.iter().all(|b| b.r.is_finite() && b.r > 0.0 && b.c.iter().all(|x| x.is_finite())));
+            }
+        }
+    }
+}

@@ -68,3 +68,19 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #[test]
+    fn csv_text_is_read_or_refused(text in "[a-z0-9.,;\"\\n\\r eE+-]{0,400}", wide in 0usize..3000) {
+        // Random CSV-ish text, and a header of `wide` columns over one row: columns of
+        // equal length with a name each, or an error — never a panic.
+        let _ = dyad_properties::csv::CsvColumns::parse(&text);
+        let header: Vec<String> = (0..wide.max(1)).map(|i| format!("c{i}")).collect();
+        let row = vec!["1"; wide.max(1)].join(",");
+        let t = format!("{}\n{row}\n{text}", header.join(","));
+        if let Ok(c) = dyad_properties::csv::CsvColumns::parse(&t) {
+            prop_assert_eq!(c.names().len(), wide.max(1));
+        }
+    }
+}
