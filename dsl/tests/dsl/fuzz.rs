@@ -201,20 +201,17 @@ proptest! {
         ops in proptest::collection::vec((any::<usize>(), any::<u8>(), any::<u8>()), 1..8),
         depth in 0usize..200,
     ) {
-        // The shipped user URDF with XML-significant pieces spliced in, and some of them
-        // wrapped in `depth` unknown elements: a robot whose every number is finite, or an
-        // error — never a panic or a stack overflow.
+        // The shipped user URDF with `depth` unknown elements nested inside it: parsed up to
+        // the limit, refused past it, never a stack overflow.
         let base = std::fs::read_to_string(super::util::repo().join("scenarios/robots/elbow6.urdf")).unwrap();
-        let mut text = mutate_xml(&base, &ops);
-        if depth > 0 {
-            let at = text.find("</robot>").unwrap_or(text.len());
-            text.insert_str(at, &format!("{}{}", "<x>".repeat(depth), "</x>".repeat(depth)));
-        }
-        match dyad_dsl::urdf_file::parse(&text) {
-            Ok(r) => {
-                prop_assert!(depth <= dyad_dsl::urdf_file::MAX_XML_DEPTH);
-                prop_assert!(numbers(&r).iter().all(|x| x.is_finite()), "{:?}", numbers(&r));
-            }
+        let at = base.rfind("</robot>").unwrap();
+        let deep = format!("{}{}{}{}", &base[..at], "<x>".repeat(depth), "</x>".repeat(depth), &base[at..]);
+        // `<robot>` is one level: the elements reach depth + 1.
+        prop_assert_eq!(dyad_dsl::urdf_file::parse(&deep).is_ok(), depth < dyad_dsl::urdf_file::MAX_XML_DEPTH);
+        // With XML-significant pieces spliced in: a robot whose every number is finite, or
+        // an error.
+        match dyad_dsl::urdf_file::parse(&mutate_xml(&base, &ops)) {
+            Ok(r) => prop_assert!(numbers(&r).iter().all(|x| x.is_finite()), "{:?}", numbers(&r)),
             Err(e) => prop_assert!(!e.to_string().is_empty()),
         }
     }
