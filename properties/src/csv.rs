@@ -52,8 +52,10 @@ impl CsvColumns {
         if names.first().map(String::as_str) != Some("t") {
             return Err(err(1, "the first column must be `t` (seconds)"));
         }
+        // A set, not a scan of the names before each: 50,000 columns once took 11 s.
+        let mut seen = std::collections::BTreeSet::new();
         for (i, n) in names.iter().enumerate() {
-            if n.is_empty() || names[..i].contains(n) {
+            if n.is_empty() || !seen.insert(n.as_str()) {
                 return Err(err(1, format!("column {} has an empty or repeated name `{n}`", i + 1)));
             }
         }

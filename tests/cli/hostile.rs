@@ -141,6 +141,12 @@ fn generate(path: &Path, generator: &str, n: usize) {
             }
             s
         }
+        // `t` and n columns over two rows (column handling once grew with n²).
+        "csv-wide" => {
+            let header: Vec<String> = (0..n).map(|i| format!("c{i}")).collect();
+            let row = |t: &str| format!("{t},{}\n", vec!["1"; n].join(","));
+            format!("t,{}\n{}{}", header.join(","), row("0"), row("0.001"))
+        }
         // A valid one-link URDF padded with a comment to n bytes.
         "padded-urdf" => {
             let head = "<robot name=\"r\"><link name=\"a\"/><!-- ";

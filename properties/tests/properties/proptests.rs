@@ -73,14 +73,18 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
     #[test]
     fn csv_text_is_read_or_refused(text in "[a-z0-9.,;\"\\n\\r eE+-]{0,400}", wide in 0usize..3000) {
-        // Random CSV-ish text, and a header of `wide` columns over one row: columns of
-        // equal length with a name each, or an error — never a panic.
+        // Random CSV-ish text alone, and after a valid file of `t` and `wide` columns over
+        // two rows: columns of equal length with a name each, or an error naming a line —
+        // never a panic.
         let _ = dyad_properties::csv::CsvColumns::parse(&text);
-        let header: Vec<String> = (0..wide.max(1)).map(|i| format!("c{i}")).collect();
-        let row = vec!["1"; wide.max(1)].join(",");
-        let t = format!("{}\n{row}\n{text}", header.join(","));
-        if let Ok(c) = dyad_properties::csv::CsvColumns::parse(&t) {
-            prop_assert_eq!(c.names().len(), wide.max(1));
+        let header: Vec<String> = std::iter::once("t".to_string()).chain((0..wide).map(|i| format!("c{i}"))).collect();
+        let row = |t: &str| std::iter::once(t.to_string()).chain((0..wide).map(|_| "1".to_string())).collect::<Vec<_>>().join(",");
+        let valid = format!("{}\n{}\n{}\n", header.join(","), row("0"), row("0.001"));
+        let c = dyad_properties::csv::CsvColumns::parse(&valid).unwrap();
+        prop_assert_eq!(c.names().len(), wide + 1);
+        match dyad_properties::csv::CsvColumns::parse(&format!("{valid}{text}")) {
+            Ok(c) => prop_assert_eq!(c.names().len(), wide + 1),
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
         }
     }
 }
