@@ -433,11 +433,8 @@ fn the_run_and_the_tests_share_one_build() {
     );
 }
 
-#[test]
-fn every_file_is_read_through_the_bounded_reader() {
-    // The product's code (not its tests, benches or build script) opens files in one place,
-    // dyad_dsl::files::read_bounded, which refuses FIFOs, devices and folders and stops at a
-    // limit; a second way in would be a hole (`/dev/zero` as a URDF read 5 GB once).
+/// The product's Rust sources: every crate's `src/`, not tests, benches or build scripts.
+fn product_sources() -> Vec<PathBuf> {
     let mut files = Vec::new();
     for dir in [
         "src",
@@ -449,6 +446,15 @@ fn every_file_is_read_through_the_bounded_reader() {
     ] {
         rust_files(&repo().join(dir), &mut files);
     }
+    files
+}
+
+#[test]
+fn every_file_is_read_through_the_bounded_reader() {
+    // The product's code (not its tests, benches or build script) opens files in one place,
+    // dyad_dsl::files::read_bounded, which refuses FIFOs, devices and folders and stops at a
+    // limit; a second way in would be a hole (`/dev/zero` as a URDF read 5 GB once).
+    let files = product_sources();
     let reader = repo().join("dsl/src/files.rs");
     let ways_in = [
         "fs::read(",
@@ -479,17 +485,7 @@ fn every_file_is_read_through_the_bounded_reader() {
 fn every_urdf_is_parsed_by_the_checked_parser() {
     // urdf-rs recurses per element and trusts every number: only dyad_dsl::urdf_file calls
     // it, after bounding the XML's depth, and checks what it returns.
-    let mut files = Vec::new();
-    for dir in [
-        "src",
-        "dsl/src",
-        "engine/src",
-        "explore/src",
-        "properties/src",
-        "trace/src",
-    ] {
-        rust_files(&repo().join(dir), &mut files);
-    }
+    let files = product_sources();
     let parser = repo().join("dsl/src/urdf_file.rs");
     let found: Vec<String> = files
         .iter()

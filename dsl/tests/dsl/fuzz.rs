@@ -11,21 +11,27 @@ fn corpus() -> Vec<String> {
     v
 }
 
-/// A mutation: replace, insert or delete one byte-sized piece with YAML- and grammar-
-/// significant characters.
+/// A mutation with YAML- and grammar-significant pieces.
 fn mutate(text: &str, ops: &[(usize, u8, u8)]) -> String {
-    const PIECES: &[&str] = &[
-        ":", "-", " ", "\n", "\t", "[", "]", "{", "}", ",", "\"", "'", "&a", "*a", "#", "!", "|", ">", "(", ")", "N",
-        "m", "s", "1e999", "nan", "-1", "0", "uniform(", "choice(", "always", "->", "<=", "..", "\u{0}", "é", "~", "?",
-        "%", "@", "`",
-    ];
+    mutate_with(text, ops, YAML_PIECES)
+}
+
+/// YAML- and grammar-significant pieces.
+const YAML_PIECES: &[&str] = &[
+    ":", "-", " ", "\n", "\t", "[", "]", "{", "}", ",", "\"", "'", "&a", "*a", "#", "!", "|", ">", "(", ")", "N", "m",
+    "s", "1e999", "nan", "-1", "0", "uniform(", "choice(", "always", "->", "<=", "..", "\u{0}", "é", "~", "?", "%",
+    "@", "`",
+];
+
+/// Replaces, inserts or deletes one piece per op (position, operation, which piece).
+fn mutate_with(text: &str, ops: &[(usize, u8, u8)], pieces: &[&str]) -> String {
     let mut s = text.as_bytes().to_vec();
     for &(pos, op, piece) in ops {
         if s.is_empty() {
             break;
         }
         let p = pos % s.len();
-        let piece = PIECES[piece as usize % PIECES.len()].as_bytes();
+        let piece = pieces[piece as usize % pieces.len()].as_bytes();
         match op % 3 {
             0 => {
                 s.splice(p..(p + 1).min(s.len()), piece.iter().copied());
@@ -148,27 +154,7 @@ fn mutate_xml(text: &str, ops: &[(usize, u8, u8)]) -> String {
         "<robot>",
         "</robot>",
     ];
-    let mut s = text.as_bytes().to_vec();
-    for &(pos, op, piece) in ops {
-        if s.is_empty() {
-            break;
-        }
-        let p = pos % s.len();
-        let piece = PIECES[piece as usize % PIECES.len()].as_bytes();
-        match op % 3 {
-            0 => {
-                s.splice(p..(p + 1).min(s.len()), piece.iter().copied());
-            }
-            1 => {
-                s.splice(p..p, piece.iter().copied());
-            }
-            _ => {
-                let end = (p + 1 + piece.len()).min(s.len());
-                s.drain(p..end);
-            }
-        }
-    }
-    String::from_utf8_lossy(&s).into_owned()
+    mutate_with(text, ops, PIECES)
 }
 
 /// Every number urdf-rs gives for a robot, flattened.
