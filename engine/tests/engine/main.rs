@@ -13,4 +13,5 @@ mod robots;
 mod s0;
 mod scenarios;
 mod timeline;
+mod tpgmm;
 mod util;
