@@ -10,6 +10,7 @@ mod cli {
     pub mod tidy;
     pub mod trace;
     pub mod train;
+    pub mod transport;
     pub mod trials;
     pub mod util;
     pub mod validate;

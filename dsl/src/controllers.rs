@@ -159,6 +159,101 @@ block! {
     }
 }
 
+/// The covariance GMR reports (docs/algorithms.md §3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GmrCovariance {
+    /// S2 eq. 5: Σ̂ = Σ h_i² Σ_i^{y|t}.
+    #[default]
+    Seed,
+    /// Moment matching of the mixture.
+    Exact,
+}
+
+impl Word for GmrCovariance {
+    const WORDS: &'static [(&'static str, GmrCovariance)] =
+        &[("seed", GmrCovariance::Seed), ("exact", GmrCovariance::Exact)];
+    const WHAT: &'static str = "GMR covariance";
+    const DEFAULT: Option<GmrCovariance> = Some(GmrCovariance::Seed);
+    fn expected() -> String {
+        "seed (S2 eq. 5's Σ h² form) or exact (moment matching)".into()
+    }
+}
+
+word_param!(GmrCovariance);
+
+/// K^P, S2's attractor stiffness (per unit mass).
+const S2_STIFFNESS: Field = Field::num("the attractor stiffness K^P", Dim::STIFFNESS)
+    .default(500.0, "S2 §V-A")
+    .above(0.0)
+    .at_most(1e5);
+/// K^V, S2's attractor damping (per unit mass).
+const S2_DAMPING: Field = Field::num("the attractor damping K^V", Dim::DAMPING)
+    .default(60.0, "S2 §V-A")
+    .at_least(0.0)
+    .at_most(1e5);
+/// A frame's yaw about z.
+const FRAME_YAW: Field = Field::num("a frame's yaw", Dim::ANGLE)
+    .default(0.0, "the world's axes")
+    .at_least(-2.0 * PI)
+    .at_most(2.0 * PI)
+    .unless_default();
+
+block! {
+    /// S2's reproduction: GMR on time of a TP-GMM (docs/algorithms.md §3) for this run's
+    /// start and target frames gives the attractor ŷ, and the end effector follows
+    /// ẍ = K^P(ŷ − x) − K^V ẋ − F_e (S2 eq. 2) on the operational plant.
+    pub struct TpGmmParams / RawTpGmm {
+        /// The model file (`dyad train tp-gmm` writes one), relative to the scenario; an
+        /// instance pins it to its SHA-256.
+        model: Option<ModelFile> = Field::name("the TP-GMM model").required(),
+        /// The start frame's origin, a name from `environment.targets` (default: where the
+        /// object starts, so a family that moves the object moves the frame).
+        start: Option<Name> = Field::name("start frame").source("the object's starting position"),
+        /// The start frame's yaw.
+        start_yaw: Num = FRAME_YAW,
+        /// The target frame's origin.
+        target: Name = Field::name("target frame").required(),
+        /// The target frame's yaw.
+        target_yaw: Num = FRAME_YAW,
+        /// K^P.
+        stiffness: Num = S2_STIFFNESS,
+        /// K^V.
+        damping: Num = S2_DAMPING,
+        /// Which covariance `robot.tpgmm.spread` reports.
+        covariance: GmrCovariance = Field::name("the GMR covariance").unless_default().source("seed"),
+    }
+}
+
+block! {
+    /// S2 §V-A's teacher, simulated: the robot is guided (a unit mass moved by the teacher's
+    /// hand and the load) along a minimum-jerk path between the grasp's start and target
+    /// positions, lifted by `lift` at mid-way, while the teacher presses the load with
+    /// `squeeze` — a demonstration to record and learn from.
+    pub struct DemonstratorParams / RawDemonstrator {
+        /// Where the load starts, a name from `environment.targets` (default: where the
+        /// object starts).
+        start: Option<Name> = Field::name("start frame").source("the object's starting position"),
+        /// The start frame's yaw.
+        start_yaw: Num = FRAME_YAW,
+        /// Where the load goes.
+        target: Name = Field::name("target frame").required(),
+        /// The target frame's yaw.
+        target_yaw: Num = FRAME_YAW,
+        /// How long the carry takes.
+        duration: Num = Field::num("the carry's duration", Dim::TIME).default(8.0, "[DECISION] S2's demonstrations take seconds").above(0.0).at_most(3600.0),
+        /// How long it waits before setting off.
+        delay: Num = Field::num("the wait before the carry", Dim::TIME).default(1.0, "[DECISION] S2's partners first grasp the load").at_least(0.0).at_most(3600.0),
+        /// How hard the teacher presses the load toward its reference point.
+        squeeze: Num = Field::num("the teacher's squeeze force", Dim::FORCE).default(10.0, "[DECISION] a firm two-handed press").at_least(0.0).at_most(1000.0),
+        /// The path's rise at mid-way (its shape).
+        lift: Num = Field::num("the path's lift", Dim::LENGTH).default(0.0, "a straight carry").at_least(-1.0).at_most(1.0),
+        /// The teacher's hand stiffness on the path.
+        stiffness: Num = Field::num("the teacher's stiffness", Dim::STIFFNESS).default(500.0, "[DECISION] S2's K^P, so demonstrations and reproductions share a bandwidth").above(0.0).at_most(1e5),
+        /// The teacher's hand damping.
+        damping: Num = Field::num("the teacher's damping", Dim::DAMPING).default(60.0, "[DECISION] S2's K^V").at_least(0.0).at_most(1e5),
+    }
+}
+
 block_enum! {
     /// The controller under test, selected by `kind:`; parameters default to the seed
     /// papers' values.
@@ -179,10 +274,29 @@ block_enum! {
         Homotopy(FusionParams) = "homotopy",
         /// S0 e): MCDM fusion on the efficient frontier.
         Mcdm(FusionParams) = "mcdm",
+        /// S2: the TP-GMM attractor.
+        TpGmmAttractor(TpGmmParams) = "tp-gmm-attractor",
+        /// S2 §V-A: the simulated teacher of the demonstrations.
+        Demonstrator(DemonstratorParams) = "demonstrator",
     }
 }
 
 impl Controller {
+    /// The model file the controller runs, when it names one (a resolver's classifier, a
+    /// TP-GMM): an instance carries its bytes and a trace attaches them.
+    pub fn model_file(&self) -> Option<&ModelFile> {
+        match self {
+            Controller::ConflictResolver(p) => p.model.as_ref(),
+            Controller::TpGmmAttractor(p) => p.model.as_ref(),
+            _ => None,
+        }
+    }
+
+    /// Whether the kind is an S2 method (they default to the operational plant).
+    pub fn is_s2(&self) -> bool {
+        matches!(self, Controller::TpGmmAttractor(_) | Controller::Demonstrator(_))
+    }
+
     /// The kind as written in a scenario.
     pub fn kind(&self) -> &'static str {
         self.word()

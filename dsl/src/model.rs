@@ -219,6 +219,9 @@ block! {
         reaction_delay: Num = Field::num("the reaction delay", Dim::TIME).default(0.15, "simple visual reaction time").at_least(0.0).at_most(2.0),
         /// Saturation of the human force.
         max_force: Num = Field::num("the human's force limit", Dim::FORCE).default(50.0, "[DECISION]").above(0.0).at_most(1000.0),
+        /// How hard the human presses the object toward its reference point while holding it
+        /// (S2 §V: the load is carried by pressing its sides); `squeeze:` entries change it.
+        squeeze: Num = crate::timeline::SQUEEZE.default(0.0, "none (S3's and S0's partners carry without pressing)").unless_default(),
         /// Mean speed of the minimum-jerk reference.
         speed: Num = Field::num("the human's speed", Dim::VELOCITY).default(0.1, "[DECISION] S3's tasks take seconds").above(0.0).at_most(5.0),
         /// Force noise.
@@ -363,14 +366,24 @@ block! {
     }
 }
 
+block! {
+    /// S2's operational-space plant: the end effector is a unit mass whose acceleration the
+    /// controller commands (S2 eq. 1 under perfect dynamic decoupling); the human acts on it
+    /// only through the load, which the controller reads at the wrist.
+    pub struct OperationalParams / RawOperational {}
+}
+
 block_enum! {
     /// How the object and the robot move, selected by `mode:` (default from the controller:
-    /// S0's methods move the virtual plant, the others the admittance).
+    /// S0's methods move the virtual plant, S2's the operational one, the others the
+    /// admittance).
     pub enum Plant / RawPlant, tag = "mode" {
         /// S3: the end effector tracks Y(s) = K_A/(τ_A s + 1) of the force on it.
         Admittance(AdmittanceParams) = "admittance",
         /// S0: the object follows M ẍ + D ẋ = u_h + u_r.
         Virtual(VirtualParams) = "virtual",
+        /// S2: the end effector is a unit mass, ẍ = the controller's command.
+        Operational(OperationalParams) = "operational",
     }
 }
 

@@ -94,6 +94,7 @@ use SignalKind::*;
 const APF_USERS: &[&str] = &["apf", "conflict-resolver"];
 const SNG_USERS: &[&str] = &["sng", "plan-init", "homotopy", "mcdm"];
 const THMM_USERS: &[&str] = &["thmm", "plan-init", "homotopy", "mcdm"];
+const S2_USERS: &[&str] = &["tp-gmm-attractor", "demonstrator"];
 
 /// Every signal, in the order traces store them.
 pub const SIGNALS: &[SignalSpec] = &[
@@ -224,6 +225,27 @@ pub const SIGNALS: &[SignalSpec] = &[
         Dim::LENGTH,
         SNG_USERS,
         "smallest clearance along the plan's own path from the start (k(x), u_h = 0)",
+    ),
+    c(
+        "robot.load_force",
+        Scalar,
+        Dim::FORCE,
+        S2_USERS,
+        "the robot's press on the load: its wrist force along the grasp's inward direction (S2's force constraint)",
+    ),
+    c(
+        "robot.tpgmm.attractor",
+        Vector,
+        Dim::LENGTH,
+        &["tp-gmm-attractor"],
+        "the attractor ŷ that GMR on time gives for this run's frames (S2 eq. 5)",
+    ),
+    c(
+        "robot.tpgmm.spread",
+        Vector,
+        Dim::LENGTH,
+        &["tp-gmm-attractor"],
+        "the standard deviation per axis of GMR's covariance Σ̂ (seed or exact mode)",
     ),
     c(
         "robot.thmm.certainty",

@@ -38,7 +38,15 @@ pub enum Action {
     Release,
     /// Hold where it is.
     Hold,
+    /// Press the object toward its reference point with this force from now on (S2: the
+    /// partners squeeze the load's sides to carry it).
+    Squeeze(Num),
 }
+
+/// A squeeze force: what a hand can press with.
+pub const SQUEEZE: Field = Field::num("a squeeze force", crate::units::Dim::FORCE)
+    .at_least(0.0)
+    .at_most(1000.0);
 
 /// One intent entry.
 #[derive(Clone, Debug, PartialEq)]
@@ -76,6 +84,9 @@ pub struct RawIntent {
     /// Hold the object where it is.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hold: Option<bool>,
+    /// Press the object toward its reference point with this force from now on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub squeeze: Option<crate::params::kinds::Scalar>,
 }
 
 /// The intent timeline as a block's field: required and not empty (rule 8 of `crate::validate`).
@@ -105,6 +116,7 @@ impl Param for Vec<IntentEntry> {
             match &mut e.action {
                 Action::Goal(x) => f(&format!("{p}.goal"), Slot::Name(x)),
                 Action::Park(x) => f(&format!("{p}.park"), Slot::Name(x)),
+                Action::Squeeze(x) => f(&format!("{p}.squeeze"), Slot::Num(x)),
                 _ => {}
             }
         }
@@ -152,7 +164,8 @@ fn intent_entry(
     let actions = e.goal.is_some() as usize
         + e.park.is_some() as usize
         + e.release.is_some() as usize
-        + e.hold.is_some() as usize;
+        + e.hold.is_some() as usize
+        + e.squeeze.is_some() as usize;
     if triggers != 1 {
         cx.push(
             Diagnostic::new(
@@ -170,7 +183,7 @@ fn intent_entry(
                 span,
                 format!("an intent entry needs exactly one action, found {actions}"),
             )
-            .expected("one of goal: TARGET, park: TARGET, release: true, hold: true"),
+            .expected("one of goal: TARGET, park: TARGET, release: true, hold: true, squeeze: FORCE"),
         );
     }
     if triggers != 1 || actions != 1 {
@@ -225,6 +238,8 @@ fn intent_entry(
         Action::Goal(cx.name(&format!("{p}.goal"), g, targets, "goal"))
     } else if let Some(g) = &e.park {
         Action::Park(cx.name(&format!("{p}.park"), g, targets, "parking place"))
+    } else if let Some(f) = &e.squeeze {
+        Action::Squeeze(cx.num(&format!("{p}.squeeze"), Some(f), &SQUEEZE, "the squeeze force"))
     } else if let Some(v) = e.release {
         flag(cx, "release", v);
         Action::Release
@@ -245,6 +260,7 @@ fn raw_intent(e: &IntentEntry) -> RawIntent {
         park: None,
         release: None,
         hold: None,
+        squeeze: None,
     };
     match &e.trigger {
         Trigger::At(x) => r.at = Some(crate::params::kinds::scalar(x)),
@@ -256,6 +272,7 @@ fn raw_intent(e: &IntentEntry) -> RawIntent {
         Action::Park(n) => r.park = Some(n.value().to_string()),
         Action::Release => r.release = Some(true),
         Action::Hold => r.hold = Some(true),
+        Action::Squeeze(x) => r.squeeze = Some(crate::params::kinds::scalar(x)),
     }
     r
 }

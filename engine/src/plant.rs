@@ -15,6 +15,11 @@
 //!   angles' axes ([`crate::math::rpy_axes`]). In angles that is the rotational admittance
 //!   M a_r² θ̈ + D a_r² θ̇ = Aᵀτ [DECISION: S0 gives no rotational parameters; weighting by
 //!   a_r is the planner's own metric, so u_plan moves the object as it plans].
+//! - [`OperationalPlant`] (S2 eq. 1–2): the end effector is a unit mass in operational space
+//!   (S2's perfect dynamic decoupling), its acceleration the controller's command:
+//!   ẋ ← ẋ + T u, in three dimensions; the arm's motors realise it with their gravity and load
+//!   feedforward (`crate::robots::arm`), which is S2's torque interface with gravity
+//!   compensation.
 //!
 //! ```
 //! use dyad_engine::plant::Admittance;
@@ -286,5 +291,30 @@ mod tests {
         // here 0.05 % of the 0.4875 m travelled, well inside the 0.5 % bound.
         assert!(((x - ode) / ode).abs() < 5e-3, "{x} vs {ode}");
         assert!(((x - ode) / ode).abs() > 0.0);
+    }
+}
+
+/// S2's unit mass: ẋ ← ẋ + T u (the command u is an acceleration, m/s²).
+#[derive(Clone, Debug)]
+pub struct OperationalPlant {
+    dt: f64,
+    v: V3,
+}
+
+impl OperationalPlant {
+    /// Period T (s), at rest.
+    pub fn new(dt: f64) -> OperationalPlant {
+        OperationalPlant { dt, v: V3::ZERO }
+    }
+
+    /// One tick with acceleration `u`; returns the velocity the end effector tracks.
+    pub fn step(&mut self, u: V3) -> V3 {
+        self.v += u * self.dt;
+        self.v
+    }
+
+    /// Resets the velocity (after the robot stalls).
+    pub fn reset(&mut self, v: V3) {
+        self.v = v;
     }
 }

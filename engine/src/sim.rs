@@ -19,7 +19,7 @@ use crate::coupling::{BodyState, Coupling, Payload};
 use crate::humans::{Adaptation, Human};
 use crate::math::Pose;
 use crate::math::{V3, quat_from_rpy, rpy_from_quat, v3};
-use crate::plant::{Admittance, PoseAdmittance, VirtualAdmittance};
+use crate::plant::{Admittance, OperationalPlant, PoseAdmittance, VirtualAdmittance};
 use crate::robots::urdf::Chain;
 use crate::robots::{Arm, Cartesian, DiffDrive, DualArm, Robot};
 use crate::sensors::SampleHold;
@@ -209,6 +209,8 @@ enum PlantState {
     Virtual(VirtualAdmittance),
     /// The virtual plant on the whole pose, for a 6-D plan (`space: pose`).
     Pose(PoseAdmittance),
+    /// S2's unit mass in operational space.
+    Operational(OperationalPlant),
 }
 
 #[derive(Clone, Copy)]
@@ -410,6 +412,7 @@ impl Sim {
                     values(&inst.object.rotation),
                 ))
             }
+            Plant::Operational(_) => PlantState::Operational(OperationalPlant::new(dt)),
             Plant::Virtual(VirtualParams { mass, damping }) => PlantState::Virtual(VirtualAdmittance::new(
                 mass.value(),
                 damping.value(),
@@ -552,6 +555,7 @@ impl Sim {
                     PlantState::Admittance(a) => a.reset(vg),
                     PlantState::Virtual(v) => v.reset([held.x, held.y], [vg.x, vg.y]),
                     PlantState::Pose(p) => p.reset_rate(b.linvel(), b.angvel()),
+                    PlantState::Operational(o) => o.reset(vg),
                 }
             }
             // (2) state.
@@ -674,6 +678,9 @@ impl Sim {
             let total = [hr[0] + cmd.force.x, hr[1] + cmd.force.y, hr[2] + cmd.force.z];
             let v_ref = match &mut self.plant {
                 PlantState::Admittance(a) => v3(a.step(total)),
+                // S2: the command is the unit mass's acceleration; the human acts through the
+                // load, which the controller reads at the wrist.
+                PlantState::Operational(o) => o.step(cmd.force),
                 PlantState::Virtual(v) => {
                     let (_, vel) = v.step(total);
                     V3::new(vel[0], vel[1], 0.0)

@@ -39,6 +39,7 @@ pub mod check;
 pub mod cma;
 pub mod config;
 pub mod covers;
+pub mod demos;
 pub mod estimate;
 pub mod evaluation;
 pub mod explorer;

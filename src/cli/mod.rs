@@ -17,6 +17,7 @@ mod robot;
 mod run;
 mod schema;
 mod train;
+mod train_tpgmm;
 mod trials;
 mod validate;
 
@@ -176,4 +177,13 @@ pub fn context() -> dyad_explore::pipeline::Context {
 pub(crate) fn report_load_error(e: &dyad_dsl::Error) {
     use std::io::IsTerminal;
     err!("{}", e.render(std::io::stderr().is_terminal()));
+}
+
+/// The report beside a model: its name with `.report.json`.
+pub(crate) fn report_path(out: &std::path::Path) -> std::path::PathBuf {
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    out.with_file_name(format!("{stem}.report.json"))
 }

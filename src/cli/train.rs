@@ -9,7 +9,7 @@ use super::Outcome;
 use crate::cli::out::{err, errln, out, outln};
 use dyad_engine::controllers::resolver::train::{self, LABEL_NAMES, TrainConfig, TrainReport};
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `dyad train`.
 #[derive(clap::Args, Debug)]
@@ -24,6 +24,9 @@ pub struct Args {
 pub enum TrainCommand {
     /// S3's random-forest interaction classifier (WH / CD / CP) for `conflict-resolver`.
     ConflictClassifier(ClassifierArgs),
+    /// S2's task-parameterised GMM of the attractor path, from demonstrations, for
+    /// `tp-gmm-attractor`.
+    TpGmm(super::train_tpgmm::TpGmmArgs),
 }
 
 /// Options of `dyad train conflict-classifier`.
@@ -67,14 +70,6 @@ pub struct ClassifierArgs {
     pub json: bool,
 }
 
-fn report_path(out: &Path) -> PathBuf {
-    let stem = out
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_default();
-    out.with_file_name(format!("{stem}.report.json"))
-}
-
 /// The report as a Markdown table (the README shows this output).
 pub fn table(r: &TrainReport) -> String {
     let mut s = String::new();
@@ -106,7 +101,10 @@ pub fn table(r: &TrainReport) -> String {
 
 /// Runs `dyad train`.
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let TrainCommand::ConflictClassifier(a) = args.command;
+    let a = match args.command {
+        TrainCommand::ConflictClassifier(a) => a,
+        TrainCommand::TpGmm(a) => return super::train_tpgmm::run(a),
+    };
     let files = dyad_dsl::load::scenario_files(&a.scenarios);
     if files.is_empty() {
         errln!(
@@ -138,7 +136,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         return Ok(Outcome::Invalid);
     }
     // Both files are checked before the minute of training, not after.
-    let report_file = a.report.clone().unwrap_or_else(|| report_path(&a.out));
+    let report_file = a.report.clone().unwrap_or_else(|| super::report_path(&a.out));
     for (path, what) in [(&a.out, "a classifier model"), (&report_file, "a training report")] {
         if let Err(e) = dyad_dsl::files::writable(path, what) {
             errln!("error: {e}");

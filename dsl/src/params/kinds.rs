@@ -147,6 +147,30 @@ impl Param for Name {
     }
 }
 
+/// A target that may be absent (`None`: the field's stated fallback), written back only when
+/// given.
+impl Param for Option<Name> {
+    type Raw = String;
+
+    fn read(cx: &mut Cx, path: &str, raw: Option<&String>, spec: &Field, env: &Env) -> Option<Name> {
+        raw.map(|r| Name::read(cx, path, Some(r), spec, env))
+    }
+
+    fn write(&self, spec: &Field) -> Option<String> {
+        self.as_ref().and_then(|v| v.write(spec))
+    }
+
+    fn visit(&mut self, path: &str, f: &mut dyn FnMut(&str, Slot<'_>)) {
+        if let Some(v) = self {
+            v.visit(path, f);
+        }
+    }
+
+    fn kind(_spec: &Field) -> String {
+        "target name, optional".into()
+    }
+}
+
 /// A value from a fixed set of words.
 pub trait Word: Copy + PartialEq + Sized + 'static {
     /// The words and their values, the default first when there is one.
@@ -254,10 +278,17 @@ pub enum RawFile {
 impl Param for Option<ModelFile> {
     type Raw = RawFile;
 
-    fn read(cx: &mut Cx, path: &str, raw: Option<&RawFile>, _spec: &Field, env: &Env) -> Option<ModelFile> {
-        match raw? {
-            RawFile::Path(p) => classifier(cx, path, p, None, env.files),
-            RawFile::Pinned { file, sha256 } => classifier(cx, path, file, Some(sha256), env.files),
+    fn read(cx: &mut Cx, path: &str, raw: Option<&RawFile>, spec: &Field, env: &Env) -> Option<ModelFile> {
+        let train = trainer(spec);
+        let Some(raw) = raw else {
+            if spec.required {
+                crate::params::missing(cx, path, spec, &format!("a model file path (`{train}` writes one)"));
+            }
+            return None;
+        };
+        match raw {
+            RawFile::Path(p) => model_file(cx, path, p, None, env.files, train),
+            RawFile::Pinned { file, sha256 } => model_file(cx, path, file, Some(sha256), env.files, train),
         }
     }
 
@@ -273,15 +304,25 @@ impl Param for Option<ModelFile> {
     }
 }
 
-/// Reads the classifier model a resolver names (`controller.model`, at `at`), checks it
-/// against `sha256` when given; `None` after reporting a problem. Its contents are the
-/// engine's to check.
-fn classifier(
+/// The command that trains the model a field names.
+fn trainer(spec: &Field) -> &'static str {
+    if spec.label.contains("TP-GMM") {
+        "dyad train tp-gmm"
+    } else {
+        "dyad train conflict-classifier"
+    }
+}
+
+/// Reads the model a controller names (`controller.model`, at `at`: a resolver's classifier
+/// or a TP-GMM), checks it against `sha256` when given; `None` after reporting a problem. Its
+/// contents are the engine's to check.
+fn model_file(
     cx: &mut Cx,
     at: &str,
     written: &str,
     sha256: Option<&str>,
     files: &crate::files::Files,
+    train: &str,
 ) -> Option<ModelFile> {
     let span = cx.span(at);
     let p = Path::new(written);
@@ -295,7 +336,7 @@ fn classifier(
     let shown = path.display().to_string();
     let bytes: Vec<u8> = match files.classifier {
         Some(b) => b.to_vec(),
-        None => match crate::files::read_bounded(&path, crate::files::MAX_MODEL_BYTES, "a classifier model") {
+        None => match crate::files::read_bounded(&path, crate::files::MAX_MODEL_BYTES, "a model file") {
             Ok(b) => b,
             Err(
                 e @ crate::files::ReadError {
@@ -305,16 +346,14 @@ fn classifier(
             ) => {
                 cx.push(
                     Diagnostic::new(ErrorKind::Limit, span, e.to_string())
-                        .help("train a smaller forest with `dyad train conflict-classifier --trees N`"),
+                        .help(format!("train a smaller model with `{train}`")),
                 );
                 return None;
             }
             Err(e) => {
-                cx.push(
-                        Diagnostic::new(ErrorKind::Io, span, e.to_string()).help(format!(
-                            "the path is relative to the scenario file's folder; train one with `dyad train conflict-classifier --out {shown}`"
-                        )),
-                    );
+                cx.push(Diagnostic::new(ErrorKind::Io, span, e.to_string()).help(format!(
+                    "the path is relative to the scenario file's folder; train one with `{train} --out {shown}`"
+                )));
                 return None;
             }
         },

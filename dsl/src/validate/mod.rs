@@ -391,9 +391,12 @@ pub(crate) fn validate(
     };
     let rgrasp = Grasp::read(&mut cx, &format!("{rp}.grasp"), Some(&r.grasp), &ROBOT_GRASP, &env);
     let base = Vec3::read(&mut cx, &format!("{rp}.base"), r.base.as_ref(), &BASE, &env);
-    // Without `plant:`, S0's methods move the virtual plant and the others the admittance.
+    // Without `plant:`, S0's methods move the virtual plant, S2's the operational one and
+    // the others the admittance.
     let default_plant = if controller.is_s0() {
         raw::RawPlant::Virtual(Default::default())
+    } else if controller.is_s2() {
+        raw::RawPlant::Operational(Default::default())
     } else {
         raw::RawPlant::Admittance(Default::default())
     };

@@ -25,6 +25,11 @@ fn controller_block(kind: &str) -> String {
         "apf" => "kind: apf, target: B".into(),
         "sng" => "kind: sng, goal: B".into(),
         "plan-init" | "homotopy" | "mcdm" => format!("kind: {kind}, sng: {{ goal: B }}"),
+        "tp-gmm-attractor" => format!(
+            "kind: tp-gmm-attractor, model: {}/../scenarios/transport/s2.tpgmm, target: B",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+        "demonstrator" => "kind: demonstrator, target: B".into(),
         k => format!("kind: {k}"),
     }
 }

@@ -7,7 +7,8 @@
 //! admittance: u_r = F). Scripted `roles:` override the role the controller would choose.
 //!
 //! Registry (alphabetical): [`apf`] (S3 C2), [`resolver`] (`conflict-resolver`, S3 C3),
-//! [`passive`] (S3 C1), [`s0`] (`sng`, `thmm`, `plan-init`, `homotopy`, `mcdm`: S0 a–e).
+//! [`passive`] (S3 C1), [`fusion`] (`sng`, `thmm`, `plan-init`, `homotopy`, `mcdm`: S0 a–e),
+//! [`s2`] (`tp-gmm-attractor`, `demonstrator`: S2).
 //!
 //! A controller may learn: it starts a trial from a [`Memory`] and hands the updated one back
 //! at [`Controller::end_trial`], which is how a multi-trial scenario carries the learner from
@@ -17,6 +18,7 @@ pub mod apf;
 pub mod fusion;
 pub mod passive;
 pub mod resolver;
+pub mod s2;
 
 pub use fusion::Memory;
 
@@ -51,6 +53,8 @@ pub enum ControllerError {
     PlanInit(crate::learning::thmm::HmmError),
     /// The conflict resolver's classifier model is unusable.
     Classifier(resolver::forest::ModelError),
+    /// The TP-GMM model file is unusable.
+    TpGmm(crate::learning::tpgmm::file::ModelError),
     /// A count parameter is not a whole number ≥ 1.
     Count {
         /// The parameter's key.
@@ -73,6 +77,7 @@ impl std::fmt::Display for ControllerError {
             ControllerError::Plan(e) => write!(f, "{e}"),
             ControllerError::PlanInit(e) => write!(f, "the simulated plan cannot initialise the learner: {e}"),
             ControllerError::Classifier(e) => write!(f, "{e}"),
+            ControllerError::TpGmm(e) => write!(f, "{e}"),
             ControllerError::Count { key, value } => write!(
                 f,
                 "the conflict resolver's {key} must be a whole number ≥ 1, not {value}"
@@ -185,5 +190,7 @@ fn build_own(
         Spec::Sng(_) | Spec::Thmm(_) | Spec::PlanInit(_) | Spec::Homotopy(_) | Spec::Mcdm(_) => Ok(Box::new(
             fusion::Fusion::new(inst, layout, memory, assisted, resources)?,
         )),
+        Spec::TpGmmAttractor(p) => Ok(Box::new(s2::attractor::TpGmmAttractor::new(inst, p, layout)?)),
+        Spec::Demonstrator(p) => Ok(Box::new(s2::demonstrator::Demonstrator::new(inst, p, layout)?)),
     }
 }

@@ -50,6 +50,7 @@ enum Act {
     Goto { label: u32, at: V3, park: bool },
     Release,
     Hold,
+    Squeeze(f64),
 }
 
 /// What `person` adds to the timeline's execution (docs/human-models.md).
@@ -97,6 +98,8 @@ pub struct Human {
     noise: OrnsteinUhlenbeck,
     grasp: V3,
     hold: Quat,
+    /// How hard it presses the object toward its reference point (N).
+    squeeze: f64,
     person: Option<Box<Person>>,
 }
 
@@ -209,6 +212,7 @@ impl Human {
             noise: OrnsteinUhlenbeck::new(h.noise.force.value(), h.noise.time_constant.value(), dt),
             grasp: v3(values(&h.grasp.point)),
             hold: crate::math::quat_from_rpy(values(&inst.object.rotation)),
+            squeeze: h.squeeze.value(),
             person,
         })
     }
@@ -262,6 +266,7 @@ impl Human {
                     }
                     Act::Hold => self.reference = MinJerk::hold(pos, t),
                     Act::Release => self.grasping = false,
+                    Act::Squeeze(f) => self.squeeze = f,
                 }
                 if let Some(p) = &mut self.person {
                     p.react(&act);
@@ -275,11 +280,19 @@ impl Human {
         if !self.grasping {
             return HumanOutput { force: V3::ZERO, hand };
         }
+        // The press toward the object's reference point (S2's partners squeeze the load).
+        let inward = rot * -self.grasp;
+        let press = (self.squeeze > 0.0 && inward.length() > 0.0).then(|| inward * (self.squeeze / inward.length()));
         let (r, rv) = self.reference.at(t);
         let Some(p) = self.person.as_deref_mut() else {
             let r_hand = r + self.hold * self.grasp;
             let v_hand = body.point_velocity(hand);
-            let mut f = (r_hand - hand) * self.stiffness + (rv - v_hand) * self.damping + noise;
+            let mut f = (r_hand - hand) * self.stiffness + (rv - v_hand) * self.damping;
+            // Added only when pressing, so a run without a squeeze keeps its bytes.
+            if let Some(press) = press {
+                f += press;
+            }
+            f += noise;
             let n = f.length();
             if n > self.max_force {
                 f *= self.max_force / n;
@@ -322,6 +335,9 @@ impl Human {
             } else {
                 p.parked_since = None;
             }
+        }
+        if let Some(press) = press {
+            cmd += press;
         }
         let mut f = cmd + noise + p.sdn.step(rng, cmd.length());
         let n = f.length();
@@ -401,6 +417,7 @@ fn timeline(
             Action::Park(n) => goto(n.value(), true)?,
             Action::Release => Act::Release,
             Action::Hold => Act::Hold,
+            Action::Squeeze(f) => Act::Squeeze(f.value()),
         };
         entries.push((when, act));
     }
@@ -410,6 +427,11 @@ fn timeline(
 impl Person {
     /// A reaction took effect.
     fn react(&mut self, act: &Act) {
+        if let Act::Squeeze(_) = act {
+            // Pressing harder or softer is not a new intention: the goal and any parking
+            // stand.
+            return;
+        }
         self.stopped = false;
         self.parked_since = None;
         match act {
@@ -418,6 +440,7 @@ impl Person {
                 self.active = None;
                 self.effort.reset();
             }
+            Act::Squeeze(_) => {}
         }
     }
 }

@@ -8,7 +8,7 @@ mod adapt;
 mod impedance;
 mod insist;
 mod intent;
-mod minjerk;
+pub(crate) mod minjerk;
 mod noise;
 mod variability;
 

@@ -51,7 +51,8 @@ pub const LAYOUT_VERSION: &str = "dyad-trace/1";
 
 /// Attachment-name prefix of a user URDF's collision mesh (`robot.mesh:` + its filename).
 pub const MESH_PREFIX: &str = "robot.mesh:";
-/// Attachment name of the conflict resolver's own classifier model file.
+/// Attachment name of the controller's own model file (a conflict resolver's classifier, a
+/// `tp-gmm-attractor`'s TP-GMM).
 pub const CLASSIFIER: &str = "controller.model";
 /// Rate of `/tf` and `/scene` (Hz).
 pub const SCENE_RATE: f64 = 50.0;

@@ -109,12 +109,9 @@ impl<W: Write + Seek> Recorder<W> {
                 })?;
             }
         }
-        if let dyad_dsl::controllers::Controller::ConflictResolver(dyad_dsl::controllers::ResolverParams {
-            model: Some(m),
-            ..
-        }) = &inst.robot.controller
-        {
-            // The classifier the run used, byte for byte (the instance names its SHA-256).
+        if let Some(m) = inst.robot.controller.model_file() {
+            // The model the run used (a classifier, a TP-GMM), byte for byte (the instance
+            // names its SHA-256).
             writer.attach(&mcap::Attachment {
                 log_time: 0,
                 create_time: 0,

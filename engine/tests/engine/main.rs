@@ -11,6 +11,7 @@ mod record;
 mod resolver;
 mod robots;
 mod s0;
+mod s2;
 mod scenarios;
 mod timeline;
 mod tpgmm;

@@ -1,0 +1,38 @@
+# yaml-language-server: $schema=../../dyad.schema.json
+# expect: outcome=holds
+# why: the simulated teacher carries the load with the partner, both pressing 11 N: the press stays in the band and the arm clear of the table.
+# S2 §V-A, demonstration 4 of 5: the gravity-compensated WAM is guided by a teacher (the
+# `demonstrator`) from the start frame S to the target frame T while a partner carries the
+# other side; both press the load's sides. `dyad train tp-gmm --demos scenarios/transport`
+# learns from the five recordings (`dyad run … --trace`).
+scenario: s2-demo-4
+description: "S2 demonstration 4: a teacher guides the WAM from S to T, pressing 11 N, lifting 5 cm"
+seed: 4
+duration: 10 s
+rate: 1 kHz
+environment:
+  gravity: [0, 0, -9.81 m/s^2]
+  obstacles:
+    - { name: table, box: [0.8 m, 1.4 m, 0.05 m], at: [0.75 m, 0, -0.025 m] }
+  targets:
+    S: [0.45 m, -0.30 m, 0.25 m]
+    T: [0.45 m, 0.20 m, 0.25 m]
+object: { box: [0.30 m, 0.25 m, 0.10 m], mass: 1.0 kg, at: [0.45 m, -0.30 m, 0.25 m] }
+partners:
+  human:
+    model: intent-driven
+    grasp: [0.15 m, 0, 0]
+    squeeze: 11 N
+    speed: 0.0625 m/s
+    intent:
+      - { at: 1 s, goal: T }
+  robot:
+    model: wam
+    base: [-0.25 m, 0, 0]
+    grasp: [-0.15 m, 0, 0]
+    sensor_rate: 1 kHz
+    controller: { kind: demonstrator, start: S, target: T, duration: 8 s, squeeze: 11 N, lift: 5 cm }
+properties:
+  - { name: press-in-band, formula: "always[0.5 s, 10 s] (robot.load_force > 5 N and robot.load_force < 15 N)" }
+  - { name: bounded-force, formula: "always norm(robot.wrench.force) <= 40 N" }
+  - { name: arm-clear, formula: "always robot.clearance > 0 m" }

@@ -1,0 +1,40 @@
+# yaml-language-server: $schema=../../dyad.schema.json
+# expect: outcome=holds
+# why: the nominal instance (the middle of every range: start (0.45, -0.20) m, target (0.45, 0.175) m, a 10 N press) is a demonstrated carry; `dyad check` searches the family for where the press leaves the demonstrated band or the load misses T.
+# S2's reproduction as a family: the load starts anywhere in a 10 × 10 cm square around the
+# demonstrations' starts (the start frame is where it starts), the target frame anywhere in a
+# 10 × 15 cm patch around theirs, and the partner presses 5–15 N (the demonstrations: 9–12 N).
+# `dyad check scenarios/transport/s2-family.yaml` explores it.
+scenario: s2-family
+description: "S2 reproduction over start and target frames and the partner's press"
+seed: 14
+duration: 11 s
+rate: 1 kHz
+environment:
+  gravity: [0, 0, -9.81 m/s^2]
+  obstacles:
+    - { name: table, box: [0.8 m, 1.4 m, 0.05 m], at: [0.75 m, 0, -0.025 m] }
+  targets:
+    T: ["uniform(0.40 m, 0.50 m)", "uniform(0.10 m, 0.25 m)", 0.25 m]
+object: { box: [0.30 m, 0.25 m, 0.10 m], mass: 1.0 kg, at: ["uniform(0.40 m, 0.50 m)", "uniform(-0.25 m, -0.15 m)", 0.25 m] }
+partners:
+  human:
+    model: intent-driven
+    grasp: [0.15 m, 0, 0]
+    squeeze: uniform(5 N, 15 N)
+    speed: 0.05 m/s
+    intent:
+      - { at: 1 s, goal: T }
+  robot:
+    model: wam
+    base: [-0.25 m, 0, 0]
+    grasp: [-0.15 m, 0, 0]
+    sensor_rate: 1 kHz
+    controller: { kind: tp-gmm-attractor, model: s2.tpgmm, target: T }
+properties:
+  # The demonstrations pressed between 7.87 N and 13.08 N (measured on s2-demo-1 … 5 after
+  # their first 0.5 s; the README shows how).
+  - { name: press-in-band, formula: "always[0.5 s, 11 s] (robot.load_force > 7.8 N and robot.load_force < 13.1 N)" }
+  - { name: reaches-T, formula: "eventually[0 s, 10.5 s] (always[0 s, 0.5 s] dist(object, T) < 3 cm)" }
+  - { name: bounded-force, formula: "always norm(robot.wrench.force) <= 40 N" }
+  - { name: arm-clear, formula: "always robot.clearance > 0 m" }
