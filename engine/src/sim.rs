@@ -9,8 +9,9 @@
 //! motion, the human and coupling forces are applied and rapier steps. The last tick (k = N)
 //! is recorded without stepping, so a run of duration D at rate R has N + 1 = D·R + 1 samples.
 //!
-//! Divergence — a non-finite value anywhere in the row, the object faster than 50 m/s, or
-//! penetrating an obstacle by more than 5 cm — ends the run with [`RunEnd::Fault`] naming
+//! Divergence — a non-finite value anywhere in the row, the object faster than 50 m/s, an
+//! arm's joint faster than 50 rad/s (or m/s), or the object penetrating an obstacle by more
+//! than 5 cm — ends the run with [`RunEnd::Fault`] naming
 //! the signal, the tick and the time; the trace up to that tick is kept.
 
 use crate::Resources;
@@ -35,6 +36,9 @@ use rand_chacha::ChaCha8Rng;
 pub const MAX_SPEED: f64 = 50.0;
 /// Deepest penetration before the run is called diverged (m).
 pub const MAX_PENETRATION: f64 = 0.05;
+/// A joint turning faster than this (rad/s, or m/s for a prismatic one) means the arm's
+/// dynamics diverged: no arm the engine models is rated above a few rad/s.
+pub const MAX_JOINT_SPEED: f64 = 50.0;
 
 /// Which trial of a scenario a run is (1-based; `training` trials come first, unassisted).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -660,6 +664,21 @@ impl Sim {
                     format!(
                         "the object moves at {:.1} m/s (more than {MAX_SPEED} m/s)",
                         linvel.length()
+                    ),
+                );
+            }
+            if let Some((i, v)) = self
+                .robot
+                .joints()
+                .and_then(|j| j.qd.iter().enumerate().find(|(_, v)| v.abs() > MAX_JOINT_SPEED))
+            {
+                return self.fault(
+                    trace,
+                    k,
+                    t,
+                    format!(
+                        "joint j{} of the arm turns at {v:.0} (more than {MAX_JOINT_SPEED} rad/s or m/s): its dynamics diverged",
+                        i + 1
                     ),
                 );
             }

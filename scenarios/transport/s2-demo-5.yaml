@@ -3,8 +3,15 @@
 # why: the simulated teacher carries the load with the partner, both pressing 10 N: the press stays in the band and the arm clear of the table.
 # S2 §V-A, demonstration 5 of 5: the gravity-compensated WAM is guided by a teacher (the
 # `demonstrator`) from the start frame S to the target frame T while a partner carries the
-# other side; both press the load's sides. `dyad train tp-gmm --demos scenarios/transport`
-# learns from the five recordings (`dyad run … --trace`).
+# other side; both press the load's sides. `dyad train tp-gmm --demos DIR`
+# learns from the five recordings (record each with `dyad run FILE --record DIR/NAME.mcap`).
+# The layout [DECISION: S2 gives none]: the WAM's base frame (its J1 axis) at
+# (-0.25, 0, 0) m, 60 cm behind the table's near edge; the load, a 30 x 25 x 10 cm box of 1 kg (S2 gives no size or
+# mass; at 2 kg its weight's moment saturates the WAM's 5 N·m wrist joints), carried 25 cm
+# above the table between the robot's grasp (-x side) and the partner's (+x side), who press
+# along x; carries run along y. The F/T sensor reads at 1 kHz [DECISION: S2 names no rate; S2
+# eq. 2 reads F_e every tick of the 1 kHz loop; at S3's 125 Hz the nominal verdicts are the
+# same].
 scenario: s2-demo-5
 description: "S2 demonstration 5: a teacher guides the WAM from S to T, pressing 10 N, lifting 5.5 cm"
 seed: 5

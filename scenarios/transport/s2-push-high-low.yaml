@@ -8,6 +8,13 @@
 # gives the attractor ŷ for this run's frames S and T, and the arm follows
 # ẍ = K^P(ŷ − x) − K^V ẋ − F_e (S2 eq. 2). The partner carries the other side pressing as
 # in the demonstrations.
+# The layout [DECISION: S2 gives none]: the WAM's base frame (its J1 axis) at
+# (-0.25, 0, 0) m, 60 cm behind the table's near edge; the load, a 30 x 25 x 10 cm box of 1 kg (S2 gives no size or
+# mass; at 2 kg its weight's moment saturates the WAM's 5 N·m wrist joints), carried 25 cm
+# above the table between the robot's grasp (-x side) and the partner's (+x side), who press
+# along x; carries run along y. The F/T sensor reads at 1 kHz [DECISION: S2 names no rate; S2
+# eq. 2 reads F_e every tick of the 1 kHz loop; at S3's 125 Hz the nominal verdicts are the
+# same].
 scenario: s2-push-high-low
 description: "S2 test 2: the partner presses 30 N (harder than any demonstration), then 2 N, then 10 N as demonstrated"
 seed: 12

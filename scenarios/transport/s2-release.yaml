@@ -3,6 +3,13 @@
 # why: with the partner gone F_e falls to the load's own weight and inertia, so the end effector settles onto the attractor (moving in by the 2 cm the press had held it back) and follows the learned path to T instead of pushing on.
 # S2 §V-B, test 3: the partner lets go of the load mid-transport (at 5 s). Otherwise as
 # s2-reproduce.yaml.
+# The layout [DECISION: S2 gives none]: the WAM's base frame (its J1 axis) at
+# (-0.25, 0, 0) m, 60 cm behind the table's near edge; the load, a 30 x 25 x 10 cm box of 1 kg (S2 gives no size or
+# mass; at 2 kg its weight's moment saturates the WAM's 5 N·m wrist joints), carried 25 cm
+# above the table between the robot's grasp (-x side) and the partner's (+x side), who press
+# along x; carries run along y. The F/T sensor reads at 1 kHz [DECISION: S2 names no rate; S2
+# eq. 2 reads F_e every tick of the 1 kHz loop; at S3's 125 Hz the nominal verdicts are the
+# same].
 scenario: s2-release
 description: "S2 test 3: the partner lets go mid-transport"
 seed: 13

@@ -13,6 +13,7 @@ pub mod out;
 mod print;
 mod replay;
 mod report;
+mod report_transport;
 mod robot;
 mod run;
 mod schema;

@@ -1,7 +1,8 @@
 //! `dyad report conflict`: S3's evaluation (C1–C3 × ES1–ES3 × simulated subjects) as the
 //! table the README shows, with S3's summary percentages beside the simulated ones.
 //! `dyad report maze`: S0's study (conditions a–e × simulated participants × five assisted
-//! trials) as the README's table, per trial as S0's Figure 9 plots it.
+//! trials) as the README's table, per trial as S0's Figure 9 plots it. `dyad report
+//! transport` (S2) is `crate::cli::report_transport`.
 
 use super::Outcome;
 use crate::cli::out::{errln, out, outln};
@@ -25,6 +26,9 @@ pub enum ReportCommand {
     /// S0: the maze under conditions a)–e) (`sng`, `thmm`, `plan-init`, `homotopy`, `mcdm`
     /// .yaml) over simulated participants, per assisted trial.
     Maze(MazeArgs),
+    /// S2: the five demonstrations and the three reproduction tests (nominal, pushed high
+    /// then low, released), measured as S2 §V-B describes them, with Fig. 5's plot.
+    Transport(super::report_transport::TransportArgs),
 }
 
 /// Options of `dyad report maze`.
@@ -269,6 +273,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let a = match args.command {
         ReportCommand::Conflict(a) => a,
         ReportCommand::Maze(m) => return run_maze(m),
+        ReportCommand::Transport(t) => return super::report_transport::run(t),
     };
     let mut scenarios = Vec::new();
     for f in dyad_dsl::load::scenario_files(&a.dir) {

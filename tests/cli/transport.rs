@@ -210,3 +210,36 @@ fn a_reproduction_trace_carries_its_model_and_replays_bit_for_bit_without_it() {
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["status"], "identical");
 }
+
+#[test]
+fn report_transport_prints_the_readme_s_tables_and_draws_the_figure() {
+    let d = tmp("tpgmm-report");
+    let fig = d.join("fig.svg");
+    let r = dyad(&["report", "transport", "--plot", fig.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let readme = std::fs::read_to_string(repo().join("README.md")).unwrap();
+    let lines: Vec<&str> = r
+        .stdout
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with("figure "))
+        .collect();
+    assert!(lines.len() >= 20, "{}", r.stdout);
+    for l in lines {
+        assert!(
+            readme.contains(l),
+            "the README lacks\n{l}\n(re-run `dyad report transport`)"
+        );
+    }
+    // Every S2 claim holds in simulation, by its stated rule.
+    assert_eq!(r.stdout.matches("| holds |").count(), 4, "{}", r.stdout);
+    let svg = std::fs::read_to_string(&fig).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("press on the load"),
+        "{}",
+        &svg[..200.min(svg.len())]
+    );
+    // The folder must hold the study's files.
+    let r = dyad(&["report", "transport", "--dir", d.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("s2-demo-1.yaml"), "{}", r.stderr);
+}

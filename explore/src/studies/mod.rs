@@ -11,6 +11,7 @@
 pub mod claims;
 pub mod conflict;
 pub mod maze;
+pub mod transport;
 
 use dyad_dsl::controllers::Controller;
 use dyad_dsl::files::ModelFile;
