@@ -342,3 +342,34 @@ fn a_classifier_model_travels_with_its_trace() {
         r.stderr
     );
 }
+
+#[test]
+fn verdicts_in_the_trace_are_stamped_at_the_times_run_reports() {
+    let d = tmp("verdict-times");
+    let t = d.join("es2-c2-ur5.mcap");
+    let r = dyad(&[
+        "run",
+        "scenarios/conflict/es2-c2-ur5.yaml",
+        "--record",
+        t.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let run: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let i = dyad(&["inspect", t.to_str().unwrap(), "--json"]);
+    assert_eq!(i.code, 0, "{}", i.stderr);
+    let inspected: serde_json::Value = serde_json::from_str(&i.stdout).unwrap();
+    let verdicts = inspected["verdicts"].as_array().unwrap();
+    let props = run["properties"].as_array().unwrap();
+    assert_eq!(verdicts.len(), props.len());
+    let mut late = 0;
+    for p in props {
+        let v = verdicts.iter().find(|v| v["property"] == p["name"]).unwrap();
+        let ns = v["timestamp"]["sec"].as_u64().unwrap() * 1_000_000_000 + v["timestamp"]["nsec"].as_u64().unwrap();
+        let at = p["at_s"].as_f64().unwrap();
+        assert_eq!(ns, (at * 1e9).round() as u64, "{}", p["name"]);
+        late += (ns > 14_000_000_000) as usize;
+    }
+    // Not every verdict at the 15 s end, as before this layout.
+    assert!(late < props.len(), "{verdicts:?}");
+}

@@ -36,6 +36,7 @@
 pub mod compare;
 mod file;
 mod json;
+mod links;
 pub mod read;
 mod recorder;
 mod scene;

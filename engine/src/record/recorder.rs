@@ -38,6 +38,19 @@ pub struct Recorder<W: Write + Seek> {
     /// The previous tick's joint velocities (for the acceleration).
     pub(super) last_qd: Vec<f64>,
     pub(super) dt: f64,
+    /// The role and classifier label of the tick before (`usize::MAX` before the first), so a
+    /// switch and a new vote are logged on the tick they happen.
+    pub(super) last_labels: (usize, usize),
+    /// An articulated robot's links for `/tf` and `/scene` (`super::links`).
+    pub(super) links: Option<super::links::Links>,
+    /// Their `/scene` entities after the stamp.
+    pub(super) static_links: Vec<Vec<u8>>,
+    /// Role switches, intent changes and classifier votes as (time, level, line), written to
+    /// `/log` at the end in time order with the verdicts' lines, so every channel's log times
+    /// stay monotone in file order (docs/traces.md).
+    pub(super) events: Vec<(u64, u8, String)>,
+    /// `robot.tpgmm.attractor.x`, when the run has it.
+    pub(super) attractor_col: Option<usize>,
 }
 
 impl<W: Write + Seek> Recorder<W> {
@@ -121,6 +134,7 @@ impl<W: Write + Seek> Recorder<W> {
             })?;
         }
         let names: Vec<String> = crate::robots::joint_names(&inst.robot.model);
+        let links = super::links::Links::new(inst, layout);
         let joints = match (
             layout.get("robot.joints.q.j1"),
             layout.get("robot.joints.qd.j1"),
@@ -197,6 +211,11 @@ impl<W: Write + Seek> Recorder<W> {
             last_qd: vec![0.0; joints.as_ref().map_or(0, |(n, _)| n.len())],
             joints,
             dt: dt_ns as f64 * 1e-9,
+            last_labels: (usize::MAX, usize::MAX),
+            events: Vec::new(),
+            attractor_col: layout.get("robot.tpgmm.attractor.x"),
+            static_links: links.as_ref().map(|l| l.entities()).unwrap_or_default(),
+            links,
         })
     }
 
@@ -215,12 +234,41 @@ impl<W: Write + Seek> Recorder<W> {
 }
 
 impl<W: Write + Seek> Recorder<W> {
+    /// One `/log` line (foxglove.Log) at `ns`: level 1 debug … 5 fatal.
+    pub(super) fn log(&mut self, ns: u64, level: u8, message: &str) -> Result<(), RecordError> {
+        let mut j = Json::new(&mut self.buf);
+        j.open()
+            .time("timestamp", ns)
+            .int("level", level as u64)
+            .str("message", message)
+            .str("name", "dyad")
+            .str("file", "")
+            .int("line", 0)
+            .close();
+        self.emit(const { topic("/log") }, ns)
+    }
+
     /// Writes the verdicts, the log and `dyad.result`, then finishes the file.
     pub fn finish(mut self, summary: &RunSummary, verdicts: &[VerdictRecord], end_ns: u64) -> Result<W, RecordError> {
-        for v in verdicts {
+        // Each verdict at its own time — the first violation, or where a holding property
+        // came closest — so Foxglove's timeline shows it there; the run's end keeps the
+        // summary (`run ended`, `dyad.result`).
+        let at_ns = |at_s: f64| -> u64 {
+            if at_s.is_finite() && at_s > 0.0 {
+                ((at_s * 1e9).round() as u64).min(end_ns)
+            } else {
+                0
+            }
+        };
+        // In time order (stable: ties keep the file's order), so the channel's log times are
+        // monotone.
+        let mut order: Vec<&VerdictRecord> = verdicts.iter().collect();
+        order.sort_by_key(|v| at_ns(v.at_s));
+        for v in order {
+            let ns = at_ns(v.at_s);
             let mut j = Json::new(&mut self.buf);
             j.open()
-                .time("timestamp", end_ns)
+                .time("timestamp", ns)
                 .str("property", &v.name)
                 .str("kind", &v.kind)
                 .bool("holds", v.holds);
@@ -230,38 +278,26 @@ impl<W: Write + Seek> Recorder<W> {
                 j.str("robustness", if v.robustness > 0.0 { "inf" } else { "-inf" });
             }
             j.num("at_s", v.at_s).bool("window_cut", v.window_cut).close();
-            self.emit(const { topic("/verdicts") }, end_ns)?;
+            self.emit(const { topic("/verdicts") }, ns)?;
         }
-        let mut logs: Vec<(u64, u8, String)> = verdicts
-            .iter()
-            .filter(|v| !v.holds)
-            .map(|v| {
-                let at = (v.at_s * 1e9).round() as u64;
-                (
-                    at.min(end_ns),
-                    4,
-                    format!(
-                        "{} `{}` violated (robustness {}) at t = {} s",
-                        v.kind, v.name, v.robustness, v.at_s
-                    ),
-                )
-            })
-            .collect();
+        let mut logs: Vec<(u64, u8, String)> = std::mem::take(&mut self.events);
+        logs.extend(verdicts.iter().filter(|v| !v.holds).map(|v| {
+            (
+                at_ns(v.at_s),
+                4,
+                format!(
+                    "{} `{}` violated (robustness {}) at t = {} s",
+                    v.kind, v.name, v.robustness, v.at_s
+                ),
+            )
+        }));
         if summary.fault {
             logs.push((end_ns, 5, summary.outcome.clone()));
         }
         logs.push((end_ns, 2, format!("run ended: {}", summary.outcome)));
-        for (_, level, msg) in &logs {
-            let mut j = Json::new(&mut self.buf);
-            j.open()
-                .time("timestamp", end_ns)
-                .int("level", *level as u64)
-                .str("message", msg)
-                .str("name", "dyad")
-                .str("file", "")
-                .int("line", 0)
-                .close();
-            self.emit(const { topic("/log") }, end_ns)?;
+        logs.sort_by_key(|l| l.0);
+        for (ns, level, msg) in &logs {
+            self.log(*ns, *level, msg)?;
         }
         let mut meta = BTreeMap::new();
         meta.insert("outcome".to_string(), summary.outcome.clone());

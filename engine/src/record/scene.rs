@@ -1,5 +1,7 @@
-//! What Foxglove draws: `/tf` (the object, the gripper and the hand) and `/scene` (obstacles,
-//! the object, targets, force arrows, the role as text), at [`super::SCENE_RATE`].
+//! What Foxglove draws: `/tf` (the object, the gripper, the hand and an arm's links) and
+//! `/scene` (obstacles, the arm's links in their frames, the object, targets, force arrows,
+//! the partner's hand and forearm, S2's attractor, the role as text), at
+//! [`super::SCENE_RATE`].
 
 use super::json::{self, Json};
 use super::topics::topic;
@@ -8,30 +10,36 @@ use dyad_dsl::model::{Shape, values};
 use std::io::{Seek, Write};
 
 impl<W: Write + Seek> Recorder<W> {
+    #[allow(clippy::too_many_arguments)] // one tick's frames
     pub(super) fn tf(
         &mut self,
         ns: u64,
+        row: &[f64],
         pose: [f64; 3],
         q: [f64; 4],
         ee: [f64; 3],
         hand: [f64; 3],
     ) -> Result<(), RecordError> {
+        let links = self.links.take();
         let mut j = Json::new(&mut self.buf);
         j.open().open_array("transforms");
-        for (child, p, o) in [
-            ("object", pose, q),
-            ("robot_ee", ee, [0.0, 0.0, 0.0, 1.0]),
-            ("human_hand", hand, [0.0, 0.0, 0.0, 1.0]),
-        ] {
+        let fixed = [
+            ("world", "object", pose, q),
+            ("world", "robot_ee", ee, [0.0, 0.0, 0.0, 1.0]),
+            ("world", "human_hand", hand, [0.0, 0.0, 0.0, 1.0]),
+        ];
+        let arm = links.as_ref().map(|l| l.transforms(row)).unwrap_or_default();
+        for (parent, child, p, o) in fixed.into_iter().chain(arm) {
             j.open()
                 .time("timestamp", ns)
-                .str("parent_frame_id", "world")
+                .str("parent_frame_id", parent)
                 .str("child_frame_id", child)
                 .vec3("translation", p)
                 .quat("rotation", o)
                 .close();
         }
         j.close_array().close();
+        self.links = links;
         self.emit(const { topic("/tf") }, ns)
     }
 
@@ -46,10 +54,11 @@ impl<W: Write + Seek> Recorder<W> {
         ee: [f64; 3],
         wf: [f64; 3],
         role: &str,
+        attractor: Option<[f64; 3]>,
     ) -> Result<(), RecordError> {
         let mut j = Json::new(&mut self.buf);
         j.open().empty_array("deletions").open_array("entities");
-        for rest in &self.static_obstacles {
+        for rest in self.static_obstacles.iter().chain(&self.static_links) {
             j.stamped(ns, rest);
         }
         body_entity(&mut j, ns, "object", &self.object, pose, q, [0.95, 0.55, 0.75, 0.9]);
@@ -88,6 +97,62 @@ impl<W: Write + Seek> Recorder<W> {
                 .empty_array("cylinders");
             entity_close(&mut j);
         }
+        // The partner: a hand at the grasp and a forearm reaching away from the object.
+        {
+            entity_open(&mut j, ns, "human/arm");
+            let away = [hand[0] - pose[0], hand[1] - pose[1], 0.0];
+            let n = (away[0] * away[0] + away[1] * away[1]).sqrt();
+            let d = if n > 1e-9 {
+                [away[0] / n, away[1] / n, 0.0]
+            } else {
+                [1.0, 0.0, 0.0]
+            };
+            const FOREARM: f64 = 0.25;
+            let mid = [hand[0] + d[0] * FOREARM / 2.0, hand[1] + d[1] * FOREARM / 2.0, hand[2]];
+            // Foxglove's cylinder runs along z: turn z onto d (a quarter turn about z × d).
+            let axis = [-d[1], d[0], 0.0];
+            let h = std::f64::consts::FRAC_1_SQRT_2;
+            let o = [axis[0] * h, axis[1] * h, 0.0, h];
+            j.empty_array("arrows")
+                .empty_array("cubes")
+                .open_array("spheres")
+                .open();
+            j.open_key("pose")
+                .vec3("position", hand)
+                .quat("orientation", [0.0, 0.0, 0.0, 1.0])
+                .close();
+            j.vec3("size", [0.08; 3])
+                .color("color", HUMAN_COLOR)
+                .close()
+                .close_array();
+            j.open_array("cylinders").open();
+            j.open_key("pose").vec3("position", mid).quat("orientation", o).close();
+            j.vec3("size", [0.07, 0.07, FOREARM])
+                .num("bottom_scale", 1.0)
+                .num("top_scale", 1.0)
+                .color("color", HUMAN_COLOR)
+                .close()
+                .close_array();
+            entity_close(&mut j);
+        }
+        // S2's attractor, where a `tp-gmm-attractor` runs.
+        if let Some(a) = attractor {
+            entity_open(&mut j, ns, "robot/attractor");
+            j.empty_array("arrows")
+                .empty_array("cubes")
+                .open_array("spheres")
+                .open();
+            j.open_key("pose")
+                .vec3("position", a)
+                .quat("orientation", [0.0, 0.0, 0.0, 1.0])
+                .close();
+            j.vec3("size", [0.025; 3])
+                .color("color", [0.1, 0.1, 0.1, 0.9])
+                .close()
+                .close_array();
+            j.empty_array("cylinders");
+            entity_close(&mut j);
+        }
         {
             entity_open(&mut j, ns, "role");
             j.empty_array("arrows")
@@ -101,6 +166,9 @@ impl<W: Write + Seek> Recorder<W> {
         self.emit(const { topic("/scene") }, ns)
     }
 }
+
+/// The colour of the partner's avatar in `/scene`.
+pub(super) const HUMAN_COLOR: [f64; 4] = [0.95, 0.8, 0.65, 0.9];
 
 /// The colour of obstacles in `/scene`.
 pub(super) const OBSTACLE_COLOR: [f64; 4] = [0.6, 0.6, 0.6, 0.8];

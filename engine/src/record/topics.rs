@@ -102,10 +102,38 @@ impl<W: Write + Seek> Recorder<W> {
                 goals.get(gi).map_or("", String::as_str),
             ],
         );
+        // Events on the tick they happen (the run's first tick sets the state, it is no event).
+        let mut events: Vec<String> = Vec::new();
+        let (last_r, last_p) = self.last_labels;
+        if last_r != usize::MAX && ri != last_r {
+            events.push(format!(
+                "role: {} → {}",
+                roles.get(last_r).map_or("?", String::as_str),
+                roles.get(ri).map_or("?", String::as_str)
+            ));
+        }
+        if last_p != usize::MAX && pi != last_p && pi != 0 {
+            events.push(format!(
+                "classifier vote: {}",
+                predictions.get(pi).map_or("?", String::as_str)
+            ));
+        }
+        if row[self.cols.changed] == 1.0 {
+            let goal = goals.get(gi).map_or("", String::as_str);
+            events.push(if row[self.cols.grasping] == 1.0 {
+                format!("intent changed: goal {goal}")
+            } else {
+                format!("intent changed: goal {goal}, let go")
+            });
+        }
+        self.last_labels = (ri, pi);
         self.role_labels = roles;
         self.prediction_labels = predictions;
         self.goal_labels = goals;
-        r
+        r?;
+        // Kept for the end: `/log` is written in time order with the verdicts' lines.
+        self.events.extend(events.into_iter().map(|e| (ns, 2, e)));
+        Ok(())
     }
 
     #[allow(clippy::too_many_arguments)] // the tick's values, unpacked once
@@ -218,8 +246,9 @@ impl<W: Write + Seek> Recorder<W> {
             self.emit(const { topic("/robot/joint_states") }, ns)?;
         }
         if k.is_multiple_of(self.scene_every) {
-            self.tf(ns, pose, q, ee, hand)?;
-            self.scene(ns, pose, q, hand, hf, ee, wf, role)?;
+            self.tf(ns, row, pose, q, ee, hand)?;
+            let attractor = self.attractor_col.map(|a| [row[a], row[a + 1], row[a + 2]]);
+            self.scene(ns, pose, q, hand, hf, ee, wf, role, attractor)?;
         }
         if k > 0 && k.is_multiple_of(self.flush_every) {
             self.writer.flush()?;

@@ -365,3 +365,194 @@ mod fuzz {
         }
     }
 }
+
+/// A transform of `/tf` as (translation, rotation).
+fn iso(t: &serde_json::Value) -> nalgebra::Isometry3<f64> {
+    let v = |o: &serde_json::Value, k: &str| o[k].as_f64().unwrap();
+    let (p, r) = (&t["translation"], &t["rotation"]);
+    nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::new(v(p, "x"), v(p, "y"), v(p, "z")),
+        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            v(r, "w"),
+            v(r, "x"),
+            v(r, "y"),
+            v(r, "z"),
+        )),
+    )
+}
+
+#[test]
+fn an_arm_s_link_transforms_compose_to_where_the_physics_and_robot_fk_put_the_flange() {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2-ur5.yaml");
+    let s = dyad_dsl::load_file(&p).unwrap().scenario;
+    let mut v = std::collections::BTreeMap::new();
+    v.insert("duration".to_string(), dyad_dsl::Value::Num(2.0));
+    let inst = s.instantiate_with(s.seed, &v);
+    let (run, bytes) = record(&inst);
+    let i = inspect(&bytes);
+    let chain = dyad_engine::robots::urdf::Chain::builtin("ur5").unwrap().unwrap();
+    let base = dyad_dsl::model::values(&inst.robot.base);
+    let mut checked = 0;
+    for m in i.messages.iter().filter(|m| m.topic == "/tf") {
+        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let tfs = msg["transforms"].as_array().unwrap();
+        // Walk world → … → the end-effector link through parent/child frame ids.
+        let mut frame = "world".to_string();
+        let mut pose = nalgebra::Isometry3::identity();
+        while let Some(t) = tfs.iter().find(|t| {
+            t["parent_frame_id"] == frame.as_str()
+                && t["child_frame_id"] != "object"
+                && t["child_frame_id"] != "robot_ee"
+                && t["child_frame_id"] != "human_hand"
+        }) {
+            pose *= iso(t);
+            frame = t["child_frame_id"].as_str().unwrap().to_string();
+        }
+        assert_eq!(
+            frame, chain.ee_link,
+            "the chain of frames ends at the end-effector link"
+        );
+        let k = (m.log_time / inst.dt_ns()) as usize;
+        // The physics: rapier's flange body, recorded as robot.ee.pose.
+        let ee = run.trace.vector("robot.ee.pose", k).unwrap();
+        let at = pose.translation.vector;
+        for a in 0..3 {
+            assert!(
+                (at[a] - ee[a]).abs() < 1e-6,
+                "tick {k} axis {a}: /tf {} vs physics {}",
+                at[a],
+                ee[a]
+            );
+        }
+        // `dyad robot fk` for the recorded joint positions, placed at the base.
+        let q: Vec<f64> = (1..=6)
+            .map(|j| run.trace.value(&format!("robot.joints.q.j{j}"), k).unwrap())
+            .collect();
+        let fk = chain.fk(&q).unwrap();
+        for a in 0..3 {
+            assert!(
+                (at[a] - (fk.translation.vector[a] + base[a])).abs() < 1e-12,
+                "tick {k} axis {a}"
+            );
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, i.topics["/tf"].1 as usize);
+    assert!(checked >= 100);
+    // The links are drawn in their own frames.
+    let scene = i.messages.iter().find(|m| m.topic == "/scene").unwrap();
+    let msg: serde_json::Value = serde_json::from_slice(&scene.data).unwrap();
+    let links: Vec<&serde_json::Value> = msg["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["id"].as_str().unwrap().starts_with("robot/"))
+        .collect();
+    assert!(links.len() >= 5, "{}", links.len());
+    assert!(
+        links
+            .iter()
+            .all(|e| e["frame_locked"] == true && e["frame_id"] != "world")
+    );
+    // Both satisfy Foxglove's published schemas.
+    let all: serde_json::Value =
+        serde_json::from_str(include_str!("../../schemas/foxglove-schemas-2.1.0.json")).unwrap();
+    for topic in ["/scene", "/tf"] {
+        let m = i.messages.iter().find(|m| m.topic == topic).unwrap();
+        let v = jsonschema::validator_for(&all[&m.schema]).unwrap();
+        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let errors: Vec<String> = v.iter_errors(&msg).map(|e| e.to_string()).collect();
+        assert!(errors.is_empty(), "{topic}: {errors:?}");
+    }
+}
+
+#[test]
+fn verdicts_and_events_are_stamped_at_their_own_simulation_time() {
+    use dyad_engine::record::VerdictRecord;
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c3.yaml");
+    let s = dyad_dsl::load_file(&p).unwrap().scenario;
+    let inst = s.nominal();
+    let layout = Layout::for_instance(&inst);
+    let mut rec = Recorder::new(std::io::Cursor::new(Vec::new()), &inst, &layout, &build()).unwrap();
+    let r = Sim::new(&inst, res())
+        .unwrap()
+        .run_with(&mut |k, row| rec.tick(k, row).unwrap());
+    let end = (r.trace.len() as u64 - 1) * inst.dt_ns();
+    let verdicts = [
+        VerdictRecord {
+            name: "a".into(),
+            kind: "property".into(),
+            holds: false,
+            robustness: -1.0,
+            at_s: 3.25,
+            window_cut: false,
+        },
+        VerdictRecord {
+            name: "b".into(),
+            kind: "property".into(),
+            holds: true,
+            robustness: 2.0,
+            at_s: 0.0,
+            window_cut: false,
+        },
+    ];
+    let summary = RunSummary {
+        outcome: "violated".into(),
+        fault: false,
+        ticks: r.trace.len() as u64,
+        failed: vec!["a".into()],
+        first_failure_ns: Some(3_250_000_000),
+    };
+    let bytes = rec.finish(&summary, &verdicts, end).unwrap().into_inner();
+    let i = inspect(&bytes);
+    let times: Vec<(String, u64)> = i
+        .messages
+        .iter()
+        .filter(|m| m.topic == "/verdicts")
+        .map(|m| {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            (v["property"].as_str().unwrap().to_string(), m.log_time)
+        })
+        .collect();
+    // In time order: the holding property's tightest margin at 0 s, the violation at 3.25 s.
+    assert_eq!(times, vec![("b".to_string(), 0), ("a".to_string(), 3_250_000_000)]);
+    let logs: Vec<(String, u64)> = i
+        .messages
+        .iter()
+        .filter(|m| m.topic == "/log")
+        .map(|m| {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            (v["message"].as_str().unwrap().to_string(), m.log_time)
+        })
+        .collect();
+    // Every role switch is logged on the tick the role column changes, and nowhere else.
+    let role = r.trace.column("robot.role").unwrap();
+    let switches: Vec<u64> = (1..role.len())
+        .filter(|&k| role[k] != role[k - 1])
+        .map(|k| k as u64 * inst.dt_ns())
+        .collect();
+    let logged: Vec<u64> = logs
+        .iter()
+        .filter(|(m, _)| m.starts_with("role: "))
+        .map(|(_, t)| *t)
+        .collect();
+    assert!(!switches.is_empty());
+    assert_eq!(logged, switches);
+    // The intent change, where human.intent_changed is 1.
+    let changed = r.trace.column("human.intent_changed").unwrap();
+    let at: Vec<u64> = (0..changed.len())
+        .filter(|&k| changed[k] == 1.0)
+        .map(|k| k as u64 * inst.dt_ns())
+        .collect();
+    let logged: Vec<u64> = logs
+        .iter()
+        .filter(|(m, _)| m.starts_with("intent changed"))
+        .map(|(_, t)| *t)
+        .collect();
+    assert_eq!(logged, at);
+    assert!(
+        logs.iter()
+            .any(|(m, t)| m.starts_with("property `a` violated") && *t == 3_250_000_000)
+    );
+    assert!(logs.iter().any(|(m, t)| m.starts_with("run ended") && *t == end));
+}

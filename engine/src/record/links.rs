@@ -1,0 +1,179 @@
+//! An articulated robot in Foxglove: a transform per link on `/tf` — world → the chain's
+//! root at the robot's base, then each joint's parent link → child link (its origin times
+//! its motion at the recorded joint position) — and each link's collision primitives as
+//! `/scene` entities in that link's frame (`frame_locked`), so the arm moves in the 3-D panel
+//! with no URDF and no files beside the trace. Frame ids are the URDF's link names.
+//!
+//! Covered: the built-in single-chain arms and a user's URDF. Not yet: `mobile-2x7` (a
+//! branching tree), the telepresence base, and mesh collisions (their hull is measured, not
+//! drawn).
+
+use super::json::Json;
+use crate::robots::urdf::{Chain, Geometry, JointKind};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+
+/// One joint as `/tf` shows it.
+pub(super) struct LinkJoint {
+    parent: String,
+    child: String,
+    origin: Isometry3<f64>,
+    axis: nalgebra::Unit<nalgebra::Vector3<f64>>,
+    kind: JointKind,
+    /// Its column in the row (a movable joint's `robot.joints.q.jK`).
+    q: Option<usize>,
+}
+
+/// A link's collision primitives, each with its pose in the link's frame.
+type Shapes = Vec<(Geometry, Isometry3<f64>)>;
+
+/// The robot's links for `/tf` and `/scene`.
+pub(super) struct Links {
+    root: String,
+    base: [f64; 3],
+    joints: Vec<LinkJoint>,
+    /// Per link with primitives: (link, its shapes as (geometry, pose in the link)).
+    shapes: Vec<(String, Shapes)>,
+}
+
+/// The colour of the robot's links in `/scene`.
+pub(super) const LINK_COLOR: [f64; 4] = [0.85, 0.6, 0.2, 0.9];
+
+impl Links {
+    /// The links of an instance's articulated robot, or `None` (no chain, or no joint
+    /// columns to move it by).
+    pub(super) fn new(inst: &dyad_dsl::Instance, layout: &dyad_trace::Layout) -> Option<Links> {
+        if let dyad_dsl::model::RobotModel::Arm(name) = &inst.robot.model
+            && *name == crate::robots::dual::MODEL
+        {
+            return None;
+        }
+        let chain: Chain = Chain::for_model(&inst.robot.model)?.ok()?;
+        let mut joints = Vec::with_capacity(chain.joints.len());
+        let mut parent = chain.root.clone();
+        let mut k = 0;
+        for j in &chain.joints {
+            let q = if j.kind == JointKind::Fixed {
+                None
+            } else {
+                k += 1;
+                Some(layout.get(&format!("robot.joints.q.j{k}"))?)
+            };
+            joints.push(LinkJoint {
+                parent: parent.clone(),
+                child: j.child.clone(),
+                origin: j.origin,
+                axis: j.axis,
+                kind: j.kind,
+                q,
+            });
+            parent = j.child.clone();
+        }
+        let names = std::iter::once(chain.root.clone()).chain(chain.joints.iter().map(|j| j.child.clone()));
+        let shapes = names
+            .zip(&chain.collisions)
+            .filter(|(_, c)| !c.is_empty())
+            .map(|(n, c)| (n, c.iter().map(|c| (c.geometry.clone(), c.origin)).collect()))
+            .collect();
+        Some(Links {
+            root: chain.root.clone(),
+            base: dyad_dsl::model::values(&inst.robot.base),
+            joints,
+            shapes,
+        })
+    }
+
+    /// The transforms of this row, parent first: (parent frame, child frame, translation,
+    /// rotation as x, y, z, w).
+    pub(super) fn transforms(&self, row: &[f64]) -> Vec<(&str, &str, [f64; 3], [f64; 4])> {
+        let mut out = Vec::with_capacity(self.joints.len() + 1);
+        out.push(("world", self.root.as_str(), self.base, [0.0, 0.0, 0.0, 1.0]));
+        for j in &self.joints {
+            let mut t = j.origin;
+            match (j.kind, j.q) {
+                (JointKind::Revolute | JointKind::Continuous, Some(c)) => {
+                    t *= UnitQuaternion::from_axis_angle(&j.axis, row[c]);
+                }
+                (JointKind::Prismatic, Some(c)) => t *= Translation3::from(j.axis.into_inner() * row[c]),
+                _ => {}
+            }
+            let (p, r) = (t.translation.vector, t.rotation.into_inner());
+            out.push((
+                j.parent.as_str(),
+                j.child.as_str(),
+                [p.x, p.y, p.z],
+                [r.i, r.j, r.k, r.w],
+            ));
+        }
+        out
+    }
+
+    /// Each link with primitives as one `/scene` entity in its own frame: its JSON after the
+    /// stamp, as the scene's other static entities are kept.
+    pub(super) fn entities(&self) -> Vec<Vec<u8>> {
+        self.shapes
+            .iter()
+            .map(|(link, shapes)| super::scene::static_entity(|j| link_entity(j, 0, link, shapes)))
+            .collect()
+    }
+}
+
+fn pose(j: &mut Json, iso: &Isometry3<f64>, shift: [f64; 3]) {
+    let p = iso * nalgebra::Point3::new(shift[0], shift[1], shift[2]);
+    let r = iso.rotation.into_inner();
+    j.open_key("pose")
+        .vec3("position", [p.x, p.y, p.z])
+        .quat("orientation", [r.i, r.j, r.k, r.w])
+        .close();
+}
+
+/// A link's primitives: boxes as cubes, spheres, cylinders (URDF's along z, as Foxglove's),
+/// capsules as a cylinder and two spheres.
+fn link_entity(j: &mut Json, ns: u64, link: &str, shapes: &[(Geometry, Isometry3<f64>)]) {
+    j.open()
+        .time("timestamp", ns)
+        .str("frame_id", link)
+        .str("id", &format!("robot/{link}"));
+    j.open_key("lifetime").int("sec", 0).int("nsec", 0).close();
+    j.bool("frame_locked", true)
+        .empty_array("metadata")
+        .empty_array("arrows");
+    j.open_array("cubes");
+    for (g, o) in shapes {
+        if let Geometry::Box(s) = g {
+            j.open();
+            pose(j, o, [0.0; 3]);
+            j.vec3("size", *s).color("color", LINK_COLOR).close();
+        }
+    }
+    j.close_array().open_array("spheres");
+    for (g, o) in shapes {
+        let (r, ends) = match g {
+            Geometry::Sphere(r) => (*r, vec![0.0]),
+            Geometry::Capsule(r, l) => (*r, vec![-0.5 * l, 0.5 * l]),
+            _ => continue,
+        };
+        for z in ends {
+            j.open();
+            pose(j, o, [0.0, 0.0, z]);
+            j.vec3("size", [2.0 * r; 3]).color("color", LINK_COLOR).close();
+        }
+    }
+    j.close_array().open_array("cylinders");
+    for (g, o) in shapes {
+        if let Geometry::Cylinder(r, l) | Geometry::Capsule(r, l) = g {
+            j.open();
+            pose(j, o, [0.0; 3]);
+            j.vec3("size", [2.0 * r, 2.0 * r, *l])
+                .num("bottom_scale", 1.0)
+                .num("top_scale", 1.0)
+                .color("color", LINK_COLOR)
+                .close();
+        }
+    }
+    j.close_array()
+        .empty_array("lines")
+        .empty_array("triangles")
+        .empty_array("texts")
+        .empty_array("models")
+        .close();
+}
