@@ -27,7 +27,7 @@ pub struct Args {
     /// Seed of the explorer's random choices (instances always run with the file's seed).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Folder for counterexamples: DIR/<scenario>/<property>/{instance.yaml,trace.mcap,summary.json}.
+    /// Folder for counterexamples: DIR/<scenario>/<property>/{instance.yaml,trace.mcap,summary.json,plot.svg}.
     #[arg(long, value_name = "DIR", default_value = "counterexamples")]
     pub out: PathBuf,
     /// Print the result as JSON.
@@ -180,6 +180,25 @@ pub(crate) fn check_one(
     let mut reporter = Reporter::new(&scenario.id, cfg.budget, quiet);
     let checked = dyad_explore::check::check_family(scenario, file, cfg, out, cx, &mut |p| reporter.update(p));
     reporter.done();
+    if let Ok(r) = &checked {
+        // A picture beside each counterexample's trace: the property it breaks (a fault's:
+        // whatever the run violated), its bound and its robustness (`dyad plot`).
+        for c in &r.counterexamples {
+            let Some(trace) = c.trace.as_deref().map(Path::new) else {
+                continue;
+            };
+            let props = match c.kind {
+                dyad_explore::report::CounterexampleKind::Violation => vec![c.property.clone()],
+                _ => Vec::new(),
+            };
+            let figure = trace.with_file_name("plot.svg");
+            if let Err(e) = super::plot::draw(trace, &props, &[], &figure)
+                && !quiet
+            {
+                errln!("warning: no plot for {}: {e}", trace.display());
+            }
+        }
+    }
     checked
 }
 

@@ -6,10 +6,12 @@ use clap::{Parser, Subcommand};
 
 mod check;
 mod explain;
+mod figure;
 mod inspect;
 mod merge;
 mod monitor;
 pub mod out;
+mod plot;
 mod print;
 mod replay;
 mod report;
@@ -58,6 +60,9 @@ pub enum Command {
     Inspect(inspect::Args),
     /// Re-simulate a recorded run and compare it message by message.
     Replay(replay::Args),
+    /// Draw a recorded run's properties (what they compare, their bound, their robustness)
+    /// and chosen signals as an SVG figure.
+    Plot(plot::Args),
     /// Explore scenario families for counterexamples, shrink them, save them as files.
     Check(check::Args),
     /// Join the `--json` results of sharded `dyad check` runs.
@@ -80,6 +85,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Monitor(a) => monitor::run(a),
         Command::Inspect(a) => inspect::run(a),
         Command::Replay(a) => replay::run(a),
+        Command::Plot(a) => plot::run(a),
         Command::Check(a) => check::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Robot(a) => robot::run(a),

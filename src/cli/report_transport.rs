@@ -4,6 +4,7 @@
 //! over time, the end effector's and the attractor's path) as one SVG.
 
 use super::Outcome;
+use super::figure::{Line, PALETTE};
 use crate::cli::out::{errln, out, outln};
 use dyad_explore::studies::transport::{self, Series, Study};
 use plotters::prelude::*;
@@ -108,10 +109,7 @@ pub fn table(s: &Study) -> String {
 
 /// S2 Fig. 5 as three columns (the tests) of two panels: press over time, path in the plane.
 fn plot(s: &Study, path: &std::path::Path) -> anyhow::Result<()> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1200, 760)).into_drawing_area();
-        root.fill(&WHITE)?;
+    super::figure::write_svg(path, (1200, 760), |root| {
         let cols = root.split_evenly((2, 3));
         let titles = [
             "test 1: nominal",
@@ -119,44 +117,30 @@ fn plot(s: &Study, path: &std::path::Path) -> anyhow::Result<()> {
             "test 3: released",
         ];
         for (i, series) in s.series.iter().enumerate() {
-            press_panel(&cols[i], series, titles[i])?;
+            let line = |label: &str, v: &[f64], color| Line {
+                label: label.to_string(),
+                points: series.t.iter().copied().zip(v.iter().copied()).collect(),
+                color,
+            };
+            let lines = [
+                line("robot's press on the load", &series.press, PALETTE[0]),
+                line("partner's force", &series.partner, PALETTE[1]),
+            ];
+            super::figure::panel(
+                &cols[i],
+                titles[i],
+                ("t (s)", "press (N)"),
+                &lines,
+                &[(0.0, "0 N".into())],
+                &[],
+            )?;
             path_panel(&cols[3 + i], series)?;
         }
-        root.present()?;
-    }
-    dyad_dsl::files::write_atomic(path, svg.as_bytes(), "a figure")?;
-    Ok(())
+        Ok(())
+    })
 }
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
-
-fn press_panel(area: &Area, s: &Series, title: &str) -> anyhow::Result<()> {
-    let t_end = s.t.last().copied().unwrap_or(1.0);
-    let top = s.press.iter().chain(&s.partner).copied().fold(0.0, f64::max).max(1.0) * 1.1;
-    let mut c = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 16))
-        .margin(8)
-        .x_label_area_size(30)
-        .y_label_area_size(40)
-        .build_cartesian_2d(0.0..t_end, 0.0..top)?;
-    c.configure_mesh().x_desc("t (s)").y_desc("press (N)").draw()?;
-    c.draw_series(LineSeries::new(s.t.iter().copied().zip(s.press.iter().copied()), &BLUE))?
-        .label("robot's press on the load")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLUE));
-    c.draw_series(LineSeries::new(
-        s.t.iter().copied().zip(s.partner.iter().copied()),
-        &RED,
-    ))?
-    .label("partner's force")
-    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
-    c.configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
-    Ok(())
-}
-
-fn path_panel(area: &Area, s: &Series) -> anyhow::Result<()> {
+fn path_panel(area: &super::figure::Area, s: &Series) -> anyhow::Result<()> {
     let pts = s.ee.iter().chain(&s.attractor);
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for p in pts {

@@ -373,3 +373,65 @@ fn verdicts_in_the_trace_are_stamped_at_the_times_run_reports() {
     // Not every verdict at the 15 s end, as before this layout.
     assert!(late < props.len(), "{verdicts:?}");
 }
+
+#[test]
+fn plot_draws_the_violated_properties_and_refuses_unknown_names() {
+    let d = tmp("plot");
+    let t = d.join("es2-c2.mcap");
+    assert_eq!(
+        dyad(&["run", "scenarios/conflict/es2-c2.yaml", "--record", t.to_str().unwrap()]).code,
+        1
+    );
+    let r = dyad(&["plot", t.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let svg = std::fs::read_to_string(d.join("es2-c2.svg")).unwrap();
+    assert!(svg.starts_with("<svg"));
+    // ES2 under C2 breaks parks-at-E and conflict-latency; the bound of parks-at-E is 3 cm.
+    for text in [
+        "parks-at-E: violated",
+        "conflict-latency: violated",
+        "bound 0.03",
+        "violated at 1.705 s",
+    ] {
+        assert!(svg.contains(text), "no `{text}` in the figure");
+    }
+    assert!(
+        !svg.contains("bounded-force"),
+        "a holding property is drawn only when asked"
+    );
+    let out = d.join("force.svg");
+    let r = dyad(&[
+        "plot",
+        t.to_str().unwrap(),
+        "--property",
+        "bounded-force",
+        "--signal",
+        "robot.wrench.force",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.contains("bounded-force: holds") && svg.contains("bound 40") && svg.contains("robot.wrench.force.z"));
+    for bad in [["--property", "nope"], ["--signal", "nope"]] {
+        let r = dyad(&["plot", t.to_str().unwrap(), bad[0], bad[1]]);
+        assert_eq!(r.code, 2, "{bad:?}");
+        assert!(r.stderr.contains("nope"), "{}", r.stderr);
+    }
+    let not = d.join("not.mcap");
+    std::fs::write(&not, b"not a trace").unwrap();
+    assert_eq!(dyad(&["plot", not.to_str().unwrap()]).code, 2);
+    // `dyad check --out` draws each counterexample beside its trace.
+    let cx = d.join("cx");
+    let r = dyad(&[
+        "check",
+        "scenarios/explore/planted-apf-gain.yaml",
+        "--budget",
+        "8",
+        "--out",
+        cx.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let svg = std::fs::read_to_string(cx.join("planted-apf-gain/bounded-force/plot.svg")).unwrap();
+    assert!(svg.contains("bounded-force: violated") && svg.contains("bound 40"));
+}
