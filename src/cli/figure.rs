@@ -106,3 +106,80 @@ pub fn write_svg(
     dyad_dsl::files::write_atomic(path, svg.as_bytes(), "a figure")?;
     Ok(())
 }
+
+/// One series of a grouped bar chart: its label, colour and (mean, error) per group (NaN:
+/// no bar).
+pub struct Bars {
+    /// Legend text.
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// (mean, error half-width) per group.
+    pub values: Vec<(f64, f64)>,
+}
+
+/// A grouped bar chart with error bars (mean ± error), groups along x.
+pub fn bars(area: &Area, title: &str, y_desc: &str, groups: &[String], series: &[Bars]) -> anyhow::Result<()> {
+    let top = series
+        .iter()
+        .flat_map(|s| s.values.iter().map(|(m, e)| m + e))
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let bottom = series
+        .iter()
+        .flat_map(|s| s.values.iter().map(|(m, e)| m - e))
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::min);
+    let span = (top - bottom).max(1e-9);
+    let n = groups.len().max(1);
+    let mut c = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(50)
+        .build_cartesian_2d(-0.5..(n as f64 - 0.5), (bottom - 0.05 * span)..(top + 0.12 * span))?;
+    let labels: Vec<String> = groups.to_vec();
+    c.configure_mesh()
+        .disable_x_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 {
+                labels.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc(y_desc)
+        .draw()?;
+    let k = series.len().max(1) as f64;
+    let width = 0.8 / k;
+    for (si, s) in series.iter().enumerate() {
+        let color = s.color;
+        let offset = -0.4 + width * (si as f64 + 0.5);
+        let rects = s
+            .values
+            .iter()
+            .enumerate()
+            .filter(|(_, (m, _))| m.is_finite())
+            .map(move |(g, (m, _))| {
+                let x = g as f64 + offset;
+                Rectangle::new([(x - 0.45 * width, 0.0), (x + 0.45 * width, *m)], color.filled())
+            });
+        c.draw_series(rects)?
+            .label(s.label.as_str())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled()));
+        let errs = s
+            .values
+            .iter()
+            .enumerate()
+            .filter(|(_, (m, e))| m.is_finite() && e.is_finite())
+            .map(move |(g, (m, e))| ErrorBar::new_vertical(g as f64 + offset, m - e, *m, m + e, BLACK.filled(), 6));
+        c.draw_series(errs)?;
+    }
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}

@@ -52,6 +52,10 @@ pub struct MazeArgs {
     /// Print every trial as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Also draw the tables as bar charts (mean ± s.e.m. per assisted trial) in an SVG at this
+    /// path.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 /// S0's conditions in its order, with its letters.
@@ -151,6 +155,12 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
         errln!("error: --subjects must be at least 1");
         return Ok(Outcome::Invalid);
     }
+    if let Some(p) = &a.plot
+        && let Err(e) = dyad_dsl::files::writable(p, "a figure")
+    {
+        errln!("error: {e}");
+        return Ok(Outcome::Invalid);
+    }
     errln!(
         "simulating {} sessions ({} conditions × {} participants, {} trials each)…",
         scenarios.len() * a.subjects,
@@ -172,6 +182,9 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
             return Ok(Outcome::Fault);
         }
     };
+    if let Some(p) = &a.plot {
+        maze_plot(&trials, p)?;
+    }
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&trials)?);
     } else {
@@ -208,6 +221,9 @@ pub struct ConflictArgs {
     /// Print every trial as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Also draw the table as bar charts (mean ± s.e.m.) in an SVG at this path.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 /// Measure, column heading, decimals.
@@ -302,6 +318,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         errln!("error: --subjects and --repetitions must be at least 1");
         return Ok(Outcome::Invalid);
     }
+    if let Some(p) = &a.plot
+        && let Err(e) = dyad_dsl::files::writable(p, "a figure")
+    {
+        errln!("error: {e}");
+        return Ok(Outcome::Invalid);
+    }
     scenarios.sort_by(|x, y| x.id.cmp(&y.id));
     errln!(
         "simulating {} trials ({} files × {} subjects × {})…",
@@ -328,10 +350,13 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             });
         }
     };
+    let ids: Vec<String> = scenarios.iter().map(|s| s.id.clone()).collect();
+    if let Some(p) = &a.plot {
+        conflict_plot(&trials, &ids, p)?;
+    }
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&trials)?);
     } else {
-        let ids: Vec<String> = scenarios.iter().map(|s| s.id.clone()).collect();
         out!("{}", table(&trials, &ids, a.subjects, a.repetitions));
         let mut found = claims::conflict(&trials);
         found.extend(claims::shipped_classifier(
@@ -341,4 +366,76 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         out!("\nS3's claims against these numbers:\n\n{}", claims::table(&found));
     }
     Ok(Outcome::Holds)
+}
+
+/// S3's measures as bar charts: per measure, the scenarios ES1–ES3 along x, one bar per
+/// condition C1–C3 (mean ± s.e.m. over the trials).
+fn conflict_plot(trials: &[TrialResult], ids: &[String], path: &std::path::Path) -> anyhow::Result<()> {
+    let scenarios: Vec<String> = (1..=3).map(|k| format!("ES{k}")).collect();
+    super::figure::write_svg(path, (1100, 720), |root| {
+        let areas = root.split_evenly((2, 2));
+        for ((m, heading, _), area) in MEASURES.iter().zip(areas.iter()) {
+            let series: Vec<super::figure::Bars> = (1..=3)
+                .map(|j| super::figure::Bars {
+                    label: format!("C{j}"),
+                    color: super::figure::PALETTE[j - 1],
+                    values: (1..=3)
+                        .map(|k| {
+                            let id = format!("es{k}-c{j}");
+                            if !ids.contains(&id) {
+                                return (f64::NAN, f64::NAN);
+                            }
+                            mean_sem(&experiment::values(trials, |t| t.scenario == id, m))
+                        })
+                        .collect(),
+                })
+                .collect();
+            super::figure::bars(area, heading, heading, &scenarios, &series)?;
+        }
+        Ok(())
+    })
+}
+
+/// S0's measures as bar charts: per measure, the assisted trials along x, one bar per
+/// condition (mean ± s.e.m. over the participants; completion time over those who reached
+/// the goal).
+fn maze_plot(trials: &[maze::StudyTrial], path: &std::path::Path) -> anyhow::Result<()> {
+    let n = trials.iter().map(|t| t.trial).max().unwrap_or(0);
+    let groups: Vec<String> = (1..=n).map(|k| format!("trial {k}")).collect();
+    type Pick = fn(&maze::StudyTrial) -> Option<f64>;
+    let measures: [(&str, Pick); 3] = [
+        ("x_RMS (mm)", |t| Some(1000.0 * t.x_rms)),
+        ("u_D (N)", |t| Some(t.u_d)),
+        ("completion time (s)", |t| t.completion_s),
+    ];
+    super::figure::write_svg(path, (1100, 1000), |root| {
+        let areas = root.split_evenly((3, 1));
+        for ((heading, pick), area) in measures.iter().zip(areas.iter()) {
+            let series: Vec<super::figure::Bars> = CONDITIONS
+                .iter()
+                .enumerate()
+                .filter(|(_, (kind, _))| trials.iter().any(|t| t.condition == *kind))
+                .map(|(i, (kind, label))| super::figure::Bars {
+                    label: label.to_string(),
+                    color: super::figure::PALETTE[i % super::figure::PALETTE.len()],
+                    values: (1..=n)
+                        .map(|k| {
+                            let v: Vec<f64> = trials
+                                .iter()
+                                .filter(|t| t.condition == *kind && t.trial == k)
+                                .filter_map(pick)
+                                .collect();
+                            if v.is_empty() {
+                                (f64::NAN, f64::NAN)
+                            } else {
+                                mean_sem(&v)
+                            }
+                        })
+                        .collect(),
+                })
+                .collect();
+            super::figure::bars(area, heading, heading, &groups, &series)?;
+        }
+        Ok(())
+    })
 }

@@ -75,10 +75,25 @@ fn train_writes_a_model_that_a_scenario_can_name_and_report_prints_s3s_table() {
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(r.stderr.contains("nope.rf"), "{}", r.stderr);
 
-    let r = dyad(&["report", "conflict", "--subjects", "1", "--repetitions", "1"]);
+    let fig = d.join("conflict.svg");
+    let r = dyad(&[
+        "report",
+        "conflict",
+        "--subjects",
+        "1",
+        "--repetitions",
+        "1",
+        "--plot",
+        fig.to_str().unwrap(),
+    ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     for row in ["| ES1 | C1 |", "| ES2 | C3 |", "| ES3 | C2 |", "F_H_AVE: vs C1"] {
         assert!(r.stdout.contains(row), "{row}: {}", r.stdout);
+    }
+    // The table as bar charts: a panel per measure, ES1–ES3 along x, C1–C3 as bars.
+    let svg = std::fs::read_to_string(&fig).unwrap();
+    for text in ["V_AVE (m/s)", "TCT (s)", "ES3", "C3"] {
+        assert!(svg.contains(text), "no `{text}` in the figure");
     }
 }
 

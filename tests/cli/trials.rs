@@ -65,8 +65,14 @@ fn report_maze_measures_each_assisted_trial_of_each_condition() {
         "--subjects",
         "1",
         "--json",
+        "--plot",
+        d.join("maze.svg").to_str().unwrap(),
     ]);
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let svg = std::fs::read_to_string(d.join("maze.svg")).unwrap();
+    for text in ["x_RMS (mm)", "completion time (s)", "trial 2", "e) MCDM"] {
+        assert!(svg.contains(text), "no `{text}` in the figure");
+    }
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     let rows = v.as_array().unwrap();
     assert_eq!(rows.len(), 4, "2 conditions × 2 assisted trials: {}", r.stdout);
