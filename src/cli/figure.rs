@@ -90,6 +90,18 @@ pub fn panel(
     Ok(())
 }
 
+/// Whether a figure may be written at `path` (none asked for: yes), checked before the work
+/// that draws it; the reason is printed when not.
+pub fn can_write(path: Option<&std::path::Path>) -> bool {
+    match path.map(|p| dyad_dsl::files::writable(p, "a figure")) {
+        Some(Err(e)) => {
+            crate::cli::out::errln!("error: {e}");
+            false
+        }
+        _ => true,
+    }
+}
+
 /// Writes an SVG of `size` whose root area `draw` fills, through the bounded writer.
 pub fn write_svg(
     path: &std::path::Path,

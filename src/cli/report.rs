@@ -155,10 +155,7 @@ fn run_maze(a: MazeArgs) -> anyhow::Result<Outcome> {
         errln!("error: --subjects must be at least 1");
         return Ok(Outcome::Invalid);
     }
-    if let Some(p) = &a.plot
-        && let Err(e) = dyad_dsl::files::writable(p, "a figure")
-    {
-        errln!("error: {e}");
+    if !super::figure::can_write(a.plot.as_deref()) {
         return Ok(Outcome::Invalid);
     }
     errln!(
@@ -318,10 +315,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         errln!("error: --subjects and --repetitions must be at least 1");
         return Ok(Outcome::Invalid);
     }
-    if let Some(p) = &a.plot
-        && let Err(e) = dyad_dsl::files::writable(p, "a figure")
-    {
-        errln!("error: {e}");
+    if !super::figure::can_write(a.plot.as_deref()) {
         return Ok(Outcome::Invalid);
     }
     scenarios.sort_by(|x, y| x.id.cmp(&y.id));

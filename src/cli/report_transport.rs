@@ -174,10 +174,7 @@ fn path_panel(area: &super::figure::Area, s: &Series) -> anyhow::Result<()> {
 
 /// Runs `dyad report transport`.
 pub fn run(a: TransportArgs) -> anyhow::Result<Outcome> {
-    if let Some(p) = &a.plot
-        && let Err(e) = dyad_dsl::files::writable(p, "a figure")
-    {
-        errln!("error: {e}");
+    if !super::figure::can_write(a.plot.as_deref()) {
         return Ok(Outcome::Invalid);
     }
     let study = match transport::run(&a.dir, &super::context().resources) {
