@@ -32,7 +32,7 @@ pub fn check_family(
         let record = |inst: &dyad_dsl::Instance, path: &Path| -> Result<(), String> {
             record_counterexample(inst, path, cx).map_err(|e| e.to_string())
         };
-        files::write(out, &mut checked.result, &checked.instances, &record)?;
+        files::write(out, &mut checked.result, &checked.instances, &checked.found, &record)?;
     }
     // A shard sees part of the family: what it did not find, another shard may have.
     if cfg.shard == crate::config::Shard::ALL {

@@ -5,7 +5,9 @@ use crate::config::{Config, Method};
 use crate::evaluation::{Evaluation, Runner};
 use crate::explorer::{ExploreError, Explorer};
 use crate::random;
-use crate::report::{Counterexample, CounterexampleKind, Coverage, PropertyResult, ScenarioResult, finite};
+use crate::report::{
+    Bin, Counterexample, CounterexampleKind, Coverage, PropertyResult, ScenarioResult, Spread, finite,
+};
 use crate::shrink::{Shrunk, shrink};
 use crate::space::{Kind, Point, show};
 use crate::tally::Progress;
@@ -22,6 +24,8 @@ pub struct Checked {
     pub result: ScenarioResult,
     /// The shrunk instances.
     pub instances: Vec<Instance>,
+    /// Each counterexample's instance as first found, where shrinking changed it (same order).
+    pub found: Vec<Option<Instance>>,
 }
 
 /// What a counterexample must keep failing.
@@ -81,6 +85,8 @@ pub fn check(
     // Counterexamples: every violated property, then the first fault.
     let mut cexs = Vec::new();
     let mut instances = Vec::new();
+    let mut found_instances = Vec::new();
+    let nominal_values = values(&explorer, &nominal_point);
     let mut todo: Vec<(String, Failure, usize, Point)> = explorer
         .tally
         .properties
@@ -155,6 +161,7 @@ pub fn check(
             property: name,
             kind,
             found_at_run: run,
+            nominal_values: nominal_values.clone(),
             found_values: values(&explorer, &found),
             values: values(&explorer, &shrunk.point),
             dropped_switches: shrunk.dropped_switches.clone(),
@@ -165,7 +172,10 @@ pub fn check(
             instance_sha256: shrunk.instance.sha256(),
             instance: None,
             trace: None,
+            found_trace: None,
         });
+        let first = explorer.instance(&found);
+        found_instances.push((first.sha256() != shrunk.instance.sha256()).then_some(first));
         instances.push(shrunk.instance);
     }
     // An instance of the family that cannot be set up is a defect of the file: keep it.
@@ -184,6 +194,7 @@ pub fn check(
             property: "invalid-instance".into(),
             kind: CounterexampleKind::Invalid,
             found_at_run: run,
+            nominal_values: nominal_values.clone(),
             found_values: values(&explorer, &p),
             values: values(&explorer, &p),
             dropped_switches: vec![],
@@ -194,7 +205,9 @@ pub fn check(
             instance_sha256: inst.sha256(),
             instance: None,
             trace: None,
+            found_trace: None,
         });
+        found_instances.push(None);
         instances.push(inst);
     }
 
@@ -234,6 +247,35 @@ pub fn check(
             Kind::Continuous(_) => None,
         })
         .collect();
+    let spread = explorer
+        .space
+        .dims
+        .iter()
+        .enumerate()
+        .zip(&t.coverage)
+        .filter(|((_, d), _)| matches!(d.kind, Kind::Continuous(_)))
+        .map(|((i, d), counts)| {
+            let at = |k: usize| {
+                let u = -1.0 + 2.0 * k as f64 / crate::tally::SPREAD_BINS as f64;
+                match explorer.space.value(i, crate::space::Coord::U(u)) {
+                    dyad_dsl::Value::Num(v) => v,
+                    dyad_dsl::Value::Name(_) => f64::NAN,
+                }
+            };
+            Spread {
+                parameter: d.path.clone(),
+                bins: counts
+                    .iter()
+                    .enumerate()
+                    .map(|(k, n)| Bin {
+                        from: at(k),
+                        to: at(k + 1),
+                        runs: *n,
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
     let jobs = cfg.jobs.max(1);
     let result = ScenarioResult {
         scenario: scenario.id.clone(),
@@ -251,6 +293,7 @@ pub fn check(
         faults: t.faults,
         properties,
         coverage,
+        spread,
         counterexamples: cexs,
         wall_s: explore_wall,
         run_s: t.run_s,
@@ -265,5 +308,9 @@ pub fn check(
             0.0
         },
     };
-    Ok(Checked { result, instances })
+    Ok(Checked {
+        result,
+        instances,
+        found: found_instances,
+    })
 }

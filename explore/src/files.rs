@@ -1,6 +1,8 @@
 //! Counterexample files: `DIR/<scenario>/<property>/instance.yaml` (a concrete scenario
 //! that `dyad run` reproduces), `trace.mcap` (recorded by re-running that instance) and
-//! `summary.json` (the counterexample's entry of the result).
+//! `summary.json` (the counterexample's entry of the result); where shrinking changed the
+//! instance, also `found.yaml` and `found.mcap`, the instance as the exploration first found
+//! it, so a figure can show the two side by side.
 //!
 //! Recording is the caller's: this crate never writes traces itself, so the writer is
 //! handed in as `record`.
@@ -39,23 +41,25 @@ pub fn folder(dir: &Path, scenario: &str, property: &str) -> PathBuf {
     dir.join(component(scenario)).join(component(property))
 }
 
-/// Writes every counterexample of `result` (with its instance from `instances`, same
-/// order) under `dir`, filling in the `instance` and `trace` paths. `record(inst, path)`
-/// records a trace of `inst` at `path`.
+/// Writes every counterexample of `result` (with its shrunk instance from `instances` and
+/// its first-found one from `found`, same order) under `dir`, filling in the `instance`,
+/// `trace` and `found_trace` paths. `record(inst, path)` records a trace of `inst` at `path`.
 pub fn write(
     dir: &Path,
     result: &mut ScenarioResult,
     instances: &[Instance],
+    found: &[Option<Instance>],
     record: &dyn Fn(&Instance, &Path) -> Result<(), String>,
 ) -> Result<(), String> {
     let (method, seed) = (result.method.clone(), result.seed);
-    for (c, inst) in result.counterexamples.iter_mut().zip(instances) {
+    let found = found.iter().map(Option::as_ref).chain(std::iter::repeat(None));
+    for ((c, inst), first) in result.counterexamples.iter_mut().zip(instances).zip(found) {
         let place = folder(dir, &result.scenario, &c.property);
         let d = dyad_dsl::files::temporary_beside(&place);
         let parent = place.parent().unwrap_or(dir);
         std::fs::create_dir_all(parent).map_err(|e| format!("creating {}: {e}", parent.display()))?;
         std::fs::create_dir(&d).map_err(|e| format!("creating {}: {e}", d.display()))?;
-        let staged = write_one(&d, &place, c, inst, (&method, seed, &result.scenario), record);
+        let staged = write_one(&d, &place, c, (inst, first), (&method, seed, &result.scenario), record);
         if let Err(e) = staged.and_then(|()| swap_into_place(&d, &place)) {
             let _ = std::fs::remove_dir_all(&d);
             return Err(e);
@@ -126,13 +130,14 @@ pub fn clear_stale(dir: &Path, scenario: &str, keep: &[String]) -> Result<(), St
     Ok(())
 }
 
-/// Writes one counterexample's `instance.yaml`, trace and `summary.json` into the folder
-/// `d`, which will be renamed to `place` (the summary names the files there).
+/// Writes one counterexample's `instance.yaml`, trace, first-found instance and trace (when
+/// given) and `summary.json` into the folder `d`, which will be renamed to `place` (the
+/// summary names the files there).
 fn write_one(
     d: &Path,
     place: &Path,
     c: &mut crate::report::Counterexample,
-    inst: &Instance,
+    (inst, first): (&Instance, Option<&Instance>),
     (method, seed, scenario): (&str, u64, &str),
     record: &dyn Fn(&Instance, &Path) -> Result<(), String>,
 ) -> Result<(), String> {
@@ -148,6 +153,18 @@ fn write_one(
     if c.kind != crate::report::CounterexampleKind::Invalid {
         record(inst, &d.join("trace.mcap"))?;
         c.trace = Some(place.join("trace.mcap").display().to_string());
+        if let Some(first) = first {
+            let header = format!(
+                "# The instance of `{}` in scenario `{scenario}` as explored run {} found it, before shrinking\n\
+                 # (instance.yaml is the shrunk one). `dyad run` on this file reproduces it.\n",
+                c.property, c.found_at_run
+            );
+            let path = d.join("found.yaml");
+            std::fs::write(&path, format!("{header}{}", first.to_yaml()))
+                .map_err(|e| format!("writing {}: {e}", path.display()))?;
+            record(first, &d.join("found.mcap"))?;
+            c.found_trace = Some(place.join("found.mcap").display().to_string());
+        }
     }
     let summary = d.join("summary.json");
     let text = serde_json::to_string_pretty(&*c).map_err(|e| e.to_string())?;

@@ -45,6 +45,7 @@ pub mod evaluation;
 pub mod explorer;
 pub mod family;
 pub mod files;
+pub mod html;
 pub mod methods;
 pub mod model;
 pub mod pipeline;

@@ -55,6 +55,9 @@ pub struct ScenarioResult {
     pub properties: Vec<PropertyResult>,
     /// Runs per value of each discrete parameter.
     pub coverage: Vec<Coverage>,
+    /// Runs per tenth of each continuous parameter's range.
+    #[serde(default)]
+    pub spread: Vec<Spread>,
     /// The counterexamples found (shrunk).
     pub counterexamples: Vec<Counterexample>,
     /// Wall time of the exploration (s).
@@ -103,6 +106,37 @@ pub struct Coverage {
     pub values: BTreeMap<String, usize>,
 }
 
+/// Runs per tenth of a continuous parameter's range, in its quantile coordinate: tenths of
+/// the distribution's probability mass (of `uniform(lo, hi)`, tenths of the interval).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Spread {
+    /// The parameter's YAML path.
+    pub parameter: String,
+    /// The tenths, lowest first.
+    pub bins: Vec<Bin>,
+}
+
+/// One tenth of a continuous parameter's range and the runs that drew a value in it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Bin {
+    /// Lower end (SI).
+    pub from: f64,
+    /// Upper end (SI).
+    pub to: f64,
+    /// Runs.
+    pub runs: usize,
+}
+
+/// A number short enough for a table: four significant digits (`0.1`, not
+/// `0.10000000000000002`; `260.0` for 259.96).
+pub fn short(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.digits$}")
+}
+
 /// A shrunk counterexample.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Counterexample {
@@ -112,6 +146,9 @@ pub struct Counterexample {
     pub kind: CounterexampleKind,
     /// The explored run that found it.
     pub found_at_run: usize,
+    /// The parameter values of the family's nominal instance (the same keys).
+    #[serde(default)]
+    pub nominal_values: BTreeMap<String, String>,
     /// The parameter values as found.
     pub found_values: BTreeMap<String, String>,
     /// The parameter values after shrinking.
@@ -132,6 +169,10 @@ pub struct Counterexample {
     pub instance: Option<String>,
     /// `DIR/<scenario>/<property>/trace.mcap`, when recorded.
     pub trace: Option<String>,
+    /// `DIR/<scenario>/<property>/found.mcap`: the instance as first found, before
+    /// shrinking, when it differs from the shrunk one and was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub found_trace: Option<String>,
 }
 
 /// What a counterexample shows.
@@ -263,6 +304,16 @@ pub fn merge(results: &[CheckResult]) -> Result<CheckResult, MergeError> {
                     Some(d) => {
                         for (v, n) in &c.values {
                             *d.values.entry(v.clone()).or_insert(0) += n;
+                        }
+                    }
+                }
+            }
+            for c in &s.spread {
+                match m.spread.iter_mut().find(|d| d.parameter == c.parameter) {
+                    None => m.spread.push(c.clone()),
+                    Some(d) => {
+                        for (b, n) in d.bins.iter_mut().zip(&c.bins) {
+                            b.runs += n.runs;
                         }
                     }
                 }

@@ -71,10 +71,24 @@ pub struct Tally {
     pub first_invalid: Option<Finding>,
     /// Per property.
     pub properties: Vec<PropertyStats>,
-    /// Runs per value of each discrete dimension: `coverage[dim][index]`.
+    /// Runs per value of each discrete dimension, and per tenth of each continuous one's
+    /// coordinate ([`SPREAD_BINS`] bins of u ∈ [−1, 1]): `coverage[dim][index]`.
     pub coverage: Vec<Vec<usize>>,
     /// Sum of the runs' own wall times (s).
     pub run_s: f64,
+}
+
+/// Bins of a continuous dimension's coverage.
+pub const SPREAD_BINS: usize = 10;
+
+/// The bin of coordinate `u` ∈ [−1, 1] (u = 1 in the last).
+pub fn spread_bin(u: f64) -> usize {
+    let b = ((u + 1.0) / 2.0 * SPREAD_BINS as f64).floor();
+    if b.is_nan() {
+        0
+    } else {
+        (b.max(0.0) as usize).min(SPREAD_BINS - 1)
+    }
 }
 
 impl Tally {
@@ -107,7 +121,7 @@ impl Tally {
                 .iter()
                 .map(|d| match &d.kind {
                     space::Kind::Discrete(v) => vec![0; v.len()],
-                    space::Kind::Continuous(_) => vec![],
+                    space::Kind::Continuous(_) => vec![0; SPREAD_BINS],
                 })
                 .collect(),
             run_s: 0.0,
@@ -119,10 +133,12 @@ impl Tally {
         let run = self.runs;
         self.run_s += e.run_s;
         for (d, c) in point.iter().enumerate() {
-            if let space::Coord::I(i) = c
-                && let Some(slot) = self.coverage.get_mut(d).and_then(|v| v.get_mut(*i))
-            {
-                *slot += 1;
+            let slot = match *c {
+                space::Coord::I(i) => i,
+                space::Coord::U(u) => spread_bin(u),
+            };
+            if let Some(n) = self.coverage.get_mut(d).and_then(|v| v.get_mut(slot)) {
+                *n += 1;
             }
         }
         let finding = || Finding {

@@ -27,7 +27,8 @@ pub struct Args {
     /// Seed of the explorer's random choices (instances always run with the file's seed).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Folder for counterexamples: DIR/<scenario>/<property>/{instance.yaml,trace.mcap,summary.json,plot.svg}.
+    /// Folder for counterexamples, DIR/<scenario>/<property>/{instance.yaml,trace.mcap,summary.json,plot.svg}
+    /// (and found.{yaml,mcap}, the instance before shrinking), and the report page DIR/index.html.
     #[arg(long, value_name = "DIR", default_value = "counterexamples")]
     pub out: PathBuf,
     /// Print the result as JSON.
@@ -182,7 +183,8 @@ pub(crate) fn check_one(
     reporter.done();
     if let Ok(r) = &checked {
         // A picture beside each counterexample's trace: the property it breaks (a fault's:
-        // whatever the run violated), its bound and its robustness (`dyad plot`).
+        // whatever the run violated), its bound and its robustness (`dyad plot`), the run
+        // that first found it dashed beside the shrunk one.
         for c in &r.counterexamples {
             let Some(trace) = c.trace.as_deref().map(Path::new) else {
                 continue;
@@ -192,7 +194,8 @@ pub(crate) fn check_one(
                 _ => Vec::new(),
             };
             let figure = trace.with_file_name("plot.svg");
-            if let Err(e) = super::plot::draw(trace, &props, &[], &figure)
+            let found = c.found_trace.as_deref().map(|f| (Path::new(f), ["shrunk", "found"]));
+            if let Err(e) = super::plot::draw(trace, found, &props, &[], &figure)
                 && !quiet
             {
                 errln!("warning: no plot for {}: {e}", trace.display());
@@ -377,7 +380,25 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         let xml = dyad_explore::report::junit(&result, &unchecked);
         dyad_dsl::files::write_atomic(path, xml.as_bytes(), "a JUnit report")?;
     }
+    write_html(&args.out, &result, &unchecked)?;
     Ok(outcome)
+}
+
+/// Most bytes of a counterexample's figure the HTML report embeds.
+const MAX_FIGURE_BYTES: u64 = 16 << 20;
+
+/// Writes `DIR/index.html`, the check's report page (`dyad_explore::html`), embedding each
+/// counterexample's `plot.svg`.
+fn write_html(dir: &Path, result: &CheckResult, unchecked: &[dyad_explore::report::Unchecked]) -> anyhow::Result<()> {
+    let command: Vec<String> = std::env::args().collect();
+    let figure = |c: &dyad_explore::report::Counterexample| {
+        let plot = Path::new(c.trace.as_deref()?).with_file_name("plot.svg");
+        dyad_dsl::files::read_bounded(&plot, MAX_FIGURE_BYTES, "a figure").ok()
+    };
+    let page = dyad_explore::html::page(result, unchecked, &command.join(" "), &figure);
+    std::fs::create_dir_all(dir)?;
+    dyad_dsl::files::write_atomic(&dir.join("index.html"), page.as_bytes(), "the HTML report")?;
+    Ok(())
 }
 
 fn rob(x: Option<f64>) -> String {
@@ -436,6 +457,20 @@ pub(crate) fn print_table(r: &ScenarioResult) {
         let vals: Vec<String> = c.values.iter().map(|(v, n)| format!("{v}: {n}")).collect();
         outln!("  coverage {}: {}", c.parameter, vals.join(", "));
     }
+    for c in &r.spread {
+        let runs: Vec<String> = c.bins.iter().map(|b| b.runs.to_string()).collect();
+        let (lo, hi) = (
+            c.bins.first().map_or(0.0, |b| b.from),
+            c.bins.last().map_or(0.0, |b| b.to),
+        );
+        outln!(
+            "  coverage {} ({} … {}, runs per tenth): {}",
+            c.parameter,
+            dyad_explore::report::short(lo),
+            dyad_explore::report::short(hi),
+            runs.join(" ")
+        );
+    }
     for c in &r.counterexamples {
         let what = match (&c.detail, c.robustness) {
             (Some(d), _) => d.clone(),
@@ -462,6 +497,9 @@ pub(crate) fn print_table(r: &ScenarioResult) {
         }
         if let Some(t) = &c.trace {
             outln!("  trace    {t}");
+        }
+        if let Some(t) = &c.found_trace {
+            outln!("  found    {t} (before shrinking)");
         }
     }
     outln!("outcome   {}", r.outcome);

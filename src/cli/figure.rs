@@ -15,6 +15,8 @@ pub struct Line {
     pub points: Vec<(f64, f64)>,
     /// Colour.
     pub color: RGBColor,
+    /// Drawn dashed (a second run beside the first).
+    pub dashed: bool,
 }
 
 /// The palette lines take in order.
@@ -67,7 +69,12 @@ pub fn panel(
     c.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw()?;
     for l in lines {
         let color = l.color;
-        c.draw_series(LineSeries::new(l.points.iter().copied(), color))?
+        let drawn = if l.dashed {
+            c.draw_series(DashedLineSeries::new(l.points.iter().copied(), 5, 3, color.into()))?
+        } else {
+            c.draw_series(LineSeries::new(l.points.iter().copied(), color))?
+        };
+        drawn
             .label(l.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
     }
@@ -102,12 +109,13 @@ pub fn can_write(path: Option<&std::path::Path>) -> bool {
     }
 }
 
-/// Writes an SVG of `size` whose root area `draw` fills, through the bounded writer.
+/// Writes an SVG of `size` whose root area `draw` fills, through the bounded writer, and
+/// returns its text.
 pub fn write_svg(
     path: &std::path::Path,
     size: (u32, u32),
     draw: impl FnOnce(&Area) -> anyhow::Result<()>,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<String> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -116,7 +124,7 @@ pub fn write_svg(
         root.present()?;
     }
     dyad_dsl::files::write_atomic(path, svg.as_bytes(), "a figure")?;
-    Ok(())
+    Ok(svg)
 }
 
 /// One series of a grouped bar chart: its label, colour and (mean, error) per group (NaN:

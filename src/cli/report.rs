@@ -388,6 +388,7 @@ fn conflict_plot(trials: &[TrialResult], ids: &[String], path: &std::path::Path)
         }
         Ok(())
     })
+    .map(drop)
 }
 
 /// S0's measures as bar charts: per measure, the assisted trials along x, one bar per
@@ -432,4 +433,5 @@ fn maze_plot(trials: &[maze::StudyTrial], path: &std::path::Path) -> anyhow::Res
         }
         Ok(())
     })
+    .map(drop)
 }

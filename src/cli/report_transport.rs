@@ -121,6 +121,7 @@ fn plot(s: &Study, path: &std::path::Path) -> anyhow::Result<()> {
                 label: label.to_string(),
                 points: series.t.iter().copied().zip(v.iter().copied()).collect(),
                 color,
+                dashed: false,
             };
             let lines = [
                 line("robot's press on the load", &series.press, PALETTE[0]),
@@ -138,6 +139,7 @@ fn plot(s: &Study, path: &std::path::Path) -> anyhow::Result<()> {
         }
         Ok(())
     })
+    .map(drop)
 }
 
 fn path_panel(area: &super::figure::Area, s: &Series) -> anyhow::Result<()> {

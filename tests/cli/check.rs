@@ -106,6 +106,85 @@ fn a_counterexample_is_found_shrunk_saved_reproduced_and_replayed() {
     let free = x.find("name=\"collision-free\"").unwrap();
     let end = free + x[free..].find("</testcase>").unwrap();
     assert!(!x[free..end].contains("<failure"), "{}", &x[free..end]);
+    // The instance as first found, before shrinking, is kept beside the shrunk one: it
+    // violates the property too, with the parameter values the result reports as found.
+    let found = out.join("planted-apf-gain/bounded-force/found.yaml");
+    let found_text = std::fs::read_to_string(&found).unwrap();
+    let gain = c["found_values"]["partners.robot.controller.gain"].as_str().unwrap();
+    assert_ne!(gain, c["values"]["partners.robot.controller.gain"].as_str().unwrap());
+    assert!(found_text.contains(gain), "{found_text}");
+    let fr = json(&dyad(&["run", found.to_str().unwrap(), "--json"]).stdout);
+    let holds = |r: &Value| {
+        r["properties"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == "bounded-force")
+            .unwrap()["holds"]
+            .clone()
+    };
+    assert_eq!(holds(&fr), false);
+    assert_eq!(
+        c["found_trace"].as_str().unwrap(),
+        out.join("planted-apf-gain/bounded-force/found.mcap").to_str().unwrap()
+    );
+    // The figure draws the shrunk run against the found one, and the report page embeds it.
+    let svg = std::fs::read(out.join("planted-apf-gain/bounded-force/plot.svg")).unwrap();
+    let svg_text = String::from_utf8_lossy(&svg);
+    for label in [
+        "shrunk: compared value",
+        "found: compared value",
+        "bound 40",
+        "shrunk: violated at",
+    ] {
+        assert!(svg_text.contains(label), "the figure has no `{label}`");
+    }
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    use base64::Engine;
+    let b64 = base64::engine::general_purpose::STANDARD.encode(&svg);
+    assert!(page.contains(&format!("src=\"data:image/svg+xml;base64,{b64}\"")));
+    assert!(page.contains("<h1 class=\"violated\" id=\"outcome\">dyad check: violated</h1>"));
+    assert!(page.contains(&format!("dyad replay {trace}")), "{page}");
+    for (k, v) in c["nominal_values"].as_object().unwrap() {
+        assert!(
+            page.contains(k.as_str()) && page.contains(&format!(">{}<", v.as_str().unwrap())),
+            "{k} = {v}"
+        );
+    }
+    // Self-contained: nothing but itself and data: images (no http, no stylesheet or script).
+    for bad in ["http://", "https://", "<script", "<link", "src=\"/", "url("] {
+        assert!(!page.contains(bad), "the page holds `{bad}`");
+    }
+    // Coverage: every run drew each continuous parameter once, in tenths of its range
+    // (the gain's widened uniform(50, 280) N/m: 23 N/m each).
+    for sp in s["spread"].as_array().unwrap() {
+        let bins = sp["bins"].as_array().unwrap();
+        assert_eq!(bins.len(), 10);
+        let total: u64 = bins.iter().map(|b| b["runs"].as_u64().unwrap()).sum();
+        assert_eq!(total, 48, "{sp}");
+        if sp["parameter"] == "partners.robot.controller.gain" {
+            for (k, b) in bins.iter().enumerate() {
+                let lo = 50.0 + 23.0 * k as f64;
+                assert!((b["from"].as_f64().unwrap() - lo).abs() < 1e-9, "{b}");
+                assert!((b["to"].as_f64().unwrap() - (lo + 23.0)).abs() < 1e-9, "{b}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_family_that_holds_gets_a_green_report_page() {
+    let d = tmp("check-html-holds");
+    let out = d.join("cx");
+    let r = dyad(&["check", "--budget", "4", "--out", out.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(page.contains("<h1 class=\"holds\" id=\"outcome\">dyad check: holds</h1>"));
+    assert!(!page.contains("Counterexample:"));
+    assert!(
+        page.contains("runs per tenth of"),
+        "no coverage of the default family's parameters"
+    );
 }
 
 #[test]
@@ -173,6 +252,10 @@ fn shards_merge_into_the_unsharded_result() {
             w["properties"][i]["min_robustness"]
         );
     }
+    assert_eq!(
+        s["spread"], w["spread"],
+        "the shards' coverage adds up to the whole run's"
+    );
     assert_eq!(m.code, if w["outcome"] == "violated" { 1 } else { 0 });
     // The same shard twice is refused.
     let twice = dyad(&["merge", &paths[0], &paths[0]]);
@@ -254,6 +337,18 @@ fn shipped_families_report_their_nominal_violations_as_counterexamples() {
             assert_eq!(s["outcome"], "violated", "{file}");
         }
     }
+    // A figure beside every recorded counterexample, each embedded in the report page.
+    let page = std::fs::read_to_string(d.join("index.html")).unwrap();
+    let mut figures = 0;
+    for c in scenarios.iter().flat_map(|s| s["counterexamples"].as_array().unwrap()) {
+        if let Some(trace) = c["trace"].as_str() {
+            let plot = std::path::Path::new(trace).with_file_name("plot.svg");
+            assert!(plot.is_file(), "no figure beside {trace}");
+            figures += 1;
+        }
+    }
+    assert!(figures > 0);
+    assert_eq!(page.matches("src=\"data:image/svg+xml;base64,").count(), figures);
 }
 
 #[test]

@@ -421,6 +421,30 @@ fn plot_draws_the_violated_properties_and_refuses_unknown_names() {
     let not = d.join("not.mcap");
     std::fs::write(&not, b"not a trace").unwrap();
     assert_eq!(dyad(&["plot", not.to_str().unwrap()]).code, 2);
+    // A second run is drawn only when it is of the same scenario.
+    let other = d.join("es2-c3.mcap");
+    dyad(&[
+        "run",
+        "scenarios/conflict/es2-c3.yaml",
+        "--record",
+        other.to_str().unwrap(),
+    ]);
+    let r = dyad(&["plot", t.to_str().unwrap(), "--compare", other.to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("compare runs of one scenario"), "{}", r.stderr);
+    let r = dyad(&[
+        "plot",
+        t.to_str().unwrap(),
+        "--compare",
+        t.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        svg.contains("parks-at-E: first: violated, second: violated") && svg.contains("second: violated at 1.705 s")
+    );
     // `dyad check --out` draws each counterexample beside its trace.
     let cx = d.join("cx");
     let r = dyad(&[
@@ -433,5 +457,5 @@ fn plot_draws_the_violated_properties_and_refuses_unknown_names() {
     ]);
     assert_eq!(r.code, 1, "{}", r.stderr);
     let svg = std::fs::read_to_string(cx.join("planted-apf-gain/bounded-force/plot.svg")).unwrap();
-    assert!(svg.contains("bounded-force: violated") && svg.contains("bound 40"));
+    assert!(svg.contains("bounded-force: shrunk: violated, found: violated") && svg.contains("bound 40"));
 }

@@ -288,3 +288,14 @@ fn cma_finds_an_interior_corner_and_a_slanted_band_no_later_than_random() {
         );
     }
 }
+
+#[test]
+fn table_numbers_keep_four_significant_digits() {
+    use dyad_explore::report::short;
+    assert_eq!(short(0.1 + 2e-17), "0.1000");
+    assert_eq!(short(0.123456), "0.1235");
+    assert_eq!(short(259.9609375), "260.0");
+    assert_eq!(short(12345.6), "12346");
+    assert_eq!(short(-0.5209), "-0.5209");
+    assert_eq!(short(0.0), "0");
+}
