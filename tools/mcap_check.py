@@ -30,6 +30,7 @@ EXPECTED = {
     "/scene": "foxglove.SceneUpdate",
     "/verdicts": "dyad.Verdict",
     "/log": "foxglove.Log",
+    "/robustness": "dyad.Robustness",
     "/robot/joint_states": "foxglove.JointStates",
 }
 
@@ -43,6 +44,7 @@ def main():
         stats = summary.statistics
         counts = defaultdict(int)
         last = {}
+        verdicts, judged = set(), set()
         for schema, channel, message in reader.iter_messages(log_time_order=False):
             topic = channel.topic
             counts[channel.id] += 1
@@ -61,9 +63,16 @@ def main():
                 set(j) != {"name", "position", "velocity", "acceleration", "effort"} for j in payload["joints"]
             ):
                 failures.append(f"{topic}: joint fields {sorted(payload['joints'][0])}")
+            if topic == "/verdicts":
+                verdicts.add(payload["property"])
+            if topic == "/robustness":
+                judged.add(payload["property"])
             stamp = payload.get("timestamp")
             if stamp is not None and stamp["sec"] * 1_000_000_000 + stamp["nsec"] != message.log_time:
                 failures.append(f"{topic}: payload timestamp {stamp} != log_time {message.log_time}")
+        # Every robustness series is of a property the trace has a verdict on.
+        if judged - verdicts:
+            failures.append(f"/robustness of {sorted(judged - verdicts)}, which have no verdict")
         for cid, n in counts.items():
             if stats.channel_message_counts.get(cid) != n:
                 failures.append(f"channel {cid}: {n} messages, statistics say {stats.channel_message_counts.get(cid)}")

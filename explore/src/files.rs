@@ -153,6 +153,9 @@ fn write_one(
     if c.kind != crate::report::CounterexampleKind::Invalid {
         record(inst, &d.join("trace.mcap"))?;
         c.trace = Some(place.join("trace.mcap").display().to_string());
+        let layout = d.join("foxglove-layout.json");
+        std::fs::write(&layout, dyad_engine::record::layout::for_instance(inst))
+            .map_err(|e| format!("writing {}: {e}", layout.display()))?;
         if let Some(first) = first {
             let header = format!(
                 "# The instance of `{}` in scenario `{scenario}` as explored run {} found it, before shrinking\n\

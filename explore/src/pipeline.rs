@@ -72,6 +72,7 @@ fn summarize(result: &RunResult, report: &Report) -> (RunSummary, Vec<VerdictRec
             robustness: v.robustness,
             at_s: v.at_s,
             window_cut: v.window_cut,
+            body: Vec::new(),
         })
         .collect();
     let failed: Vec<&dyad_properties::Verdict> = report.properties.iter().filter(|v| !v.holds).collect();
@@ -162,6 +163,33 @@ pub fn execute(inst: &Instance, run: Run<'_>, sink: &mut dyn FnMut(u64, &[f64]))
     })
 }
 
+/// The verdicts with each formula's body robustness over the run (the trace's
+/// `/robustness` channel): computed only for a recording, not for every explored run. A
+/// body that cannot be evaluated (a faulted run's non-finite last sample) is left empty.
+pub fn with_bodies(inst: &Instance, result: &RunResult, verdicts: &[VerdictRecord]) -> Vec<VerdictRecord> {
+    let formulas = inst.assume.iter().chain(&inst.properties);
+    let prefix;
+    let trace = match result.trace.len() {
+        n if !result.end.is_completed() && n > 1 => {
+            prefix = result.trace.prefix(n - 1);
+            &prefix
+        }
+        _ => &result.trace,
+    };
+    verdicts
+        .iter()
+        .map(|v| {
+            let body = formulas
+                .clone()
+                .find(|p| p.name == v.name)
+                .and_then(|p| dyad_properties::stl::robustness::robustness_and_body(&p.formula, trace).ok())
+                .map(|(_, b)| b)
+                .unwrap_or_default();
+            VerdictRecord { body, ..v.clone() }
+        })
+        .collect()
+}
+
 /// The end time of a run (ns), where verdicts and logs are stamped.
 pub fn end_ns(inst: &Instance, result: &RunResult) -> u64 {
     result.trace.len().saturating_sub(1) as u64 * inst.dt_ns()
@@ -201,8 +229,9 @@ pub fn record_in_memory(inst: &Instance, trial: u32, cx: &Context) -> Result<(Ex
     if let Some(e) = err {
         return Err(PipelineError::Record(e));
     }
+    let verdicts = with_bodies(inst, &ex.result, &ex.verdicts);
     let bytes = rec
-        .finish(&ex.summary, &ex.verdicts, end_ns(inst, &ex.result))
+        .finish(&ex.summary, &verdicts, end_ns(inst, &ex.result))
         .map_err(|e| PipelineError::Record(e.to_string()))?
         .into_inner();
     Ok((ex, bytes))
@@ -222,7 +251,11 @@ pub fn record_file(
     let recorded = dyad_engine::record::record_trial_to_file(path, inst, &layout, build, trial, |sink| {
         match execute(inst, run, sink) {
             Ok(ex) => {
-                let r = (ex.summary.clone(), ex.verdicts.clone(), end_ns(inst, &ex.result));
+                let r = (
+                    ex.summary.clone(),
+                    with_bodies(inst, &ex.result, &ex.verdicts),
+                    end_ns(inst, &ex.result),
+                );
                 out = Some(Ok(ex));
                 r
             }

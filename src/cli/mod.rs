@@ -8,6 +8,7 @@ mod check;
 mod explain;
 mod figure;
 mod inspect;
+mod layout;
 mod merge;
 mod monitor;
 pub mod out;
@@ -63,6 +64,8 @@ pub enum Command {
     /// Draw a recorded run's properties (what they compare, their bound, their robustness)
     /// and chosen signals as an SVG figure.
     Plot(plot::Args),
+    /// Print the Foxglove layout for a scenario's traces (scene, forces, robustness, role, log).
+    Layout(layout::Args),
     /// Explore scenario families for counterexamples, shrink them, save them as files.
     Check(check::Args),
     /// Join the `--json` results of sharded `dyad check` runs.
@@ -86,6 +89,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Inspect(a) => inspect::run(a),
         Command::Replay(a) => replay::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Layout(a) => layout::run(a),
         Command::Check(a) => check::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Robot(a) => robot::run(a),

@@ -1,6 +1,7 @@
 //! `dyad run --record`, `dyad inspect`, `dyad replay`, `dyad monitor --mcap`.
 
-use super::util::{dyad, shipped, tmp};
+use super::util::{dyad, repo, shipped, tmp};
+use serde_json::Value;
 
 fn record(file: &str, out: &std::path::Path) -> super::util::Run {
     dyad(&["run", file, "--record", out.to_str().unwrap()])
@@ -458,4 +459,138 @@ fn plot_draws_the_violated_properties_and_refuses_unknown_names() {
     assert_eq!(r.code, 1, "{}", r.stderr);
     let svg = std::fs::read_to_string(cx.join("planted-apf-gain/bounded-force/plot.svg")).unwrap();
     assert!(svg.contains("bounded-force: shrunk: violated, found: violated") && svg.contains("bound 40"));
+}
+
+/// Follows a Foxglove message path's field part (`.force.x`) into a decoded message.
+fn field<'a>(msg: &'a Value, fields: &str) -> Option<&'a Value> {
+    fields
+        .split('.')
+        .filter(|f| !f.is_empty())
+        .try_fold(msg, |v, f| v.get(f))
+}
+
+#[test]
+fn robustness_is_recorded_over_time_and_the_layout_names_only_what_the_trace_holds() {
+    let d = tmp("layout");
+    let t = d.join("es2-c2.mcap");
+    let file = "scenarios/conflict/es2-c2.yaml";
+    let run = dyad(&["run", file, "--record", t.to_str().unwrap(), "--json"]);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    let verdicts: Value = serde_json::from_str(&run.stdout).unwrap();
+    let bytes = std::fs::read(&t).unwrap();
+    let rec = dyad_engine::record::read::inspect(&bytes);
+    let (names, columns, period) = dyad_engine::record::read::signal_columns(&bytes).unwrap();
+    let col = |n: &str| &columns[names.iter().position(|c| c == n).unwrap()];
+    let (fx, fy, fz) = (
+        col("robot.wrench.force.x"),
+        col("robot.wrench.force.y"),
+        col("robot.wrench.force.z"),
+    );
+    // `always norm(robot.wrench.force) <= 40 N`: its body's robustness is 40 − |F| at each
+    // sample, computed here from the recorded force.
+    let mut samples = 0;
+    let mut least = f64::INFINITY;
+    for m in rec.messages.iter().filter(|m| m.topic == "/robustness") {
+        let v: Value = serde_json::from_slice(&m.data).unwrap();
+        if v["property"] != "bounded-force" {
+            continue;
+        }
+        let k = (m.log_time as f64 * 1e-9 / period).round() as usize;
+        let want = 40.0 - (fx[k] * fx[k] + fy[k] * fy[k] + fz[k] * fz[k]).sqrt();
+        let got = v["robustness"].as_f64().unwrap();
+        assert!(
+            (got - want).abs() < 1e-9,
+            "at {} ns: {got} against 40 − |F| = {want}",
+            m.log_time
+        );
+        least = least.min(got);
+        samples += 1;
+    }
+    // At the scene rate (50 Hz) over the 15 s run.
+    assert_eq!(samples, 751);
+    let bf = verdicts["properties"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == "bounded-force")
+        .unwrap()["robustness"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        least >= bf - 1e-9 && least - bf < 0.5,
+        "sampled least {least}, verdict {bf}"
+    );
+
+    // The layout for this scenario: every panel placed once, every message path on a topic
+    // the trace holds, with a field its messages have, a robustness filter per property.
+    let r = dyad(&["layout", file]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let layout: Value = serde_json::from_str(&r.stdout).unwrap();
+    let config = layout["configById"].as_object().unwrap();
+    fn leaves(v: &Value, out: &mut Vec<String>) {
+        match v {
+            Value::String(s) => out.push(s.clone()),
+            Value::Object(o) => {
+                assert!(matches!(o["direction"].as_str(), Some("row" | "column")), "{v}");
+                leaves(&o["first"], out);
+                leaves(&o["second"], out);
+            }
+            _ => panic!("not a layout tree: {v}"),
+        }
+    }
+    let mut placed = Vec::new();
+    leaves(&layout["layout"], &mut placed);
+    placed.sort();
+    let mut ids: Vec<String> = config.keys().cloned().collect();
+    ids.sort();
+    assert_eq!(placed, ids);
+    let mut plotted = Vec::new();
+    for (id, cfg) in config {
+        for p in cfg["paths"].as_array().into_iter().flatten() {
+            let path = p["value"].as_str().unwrap();
+            let (topic, rest) = path.split_at(path[1..].find(['.', '{']).unwrap() + 1);
+            let (filter, fields) = match rest.strip_prefix('{') {
+                Some(r) => {
+                    let (f, fields) = r.split_once('}').unwrap();
+                    (Some(f), fields)
+                }
+                None => (None, rest),
+            };
+            let msgs: Vec<Value> = rec
+                .messages
+                .iter()
+                .filter(|m| m.topic == topic)
+                .map(|m| serde_json::from_slice(&m.data).unwrap())
+                .filter(|v: &Value| match filter {
+                    Some(f) => {
+                        let (k, want) = f.split_once("==").unwrap();
+                        v[k] == want.trim_matches('"')
+                    }
+                    None => true,
+                })
+                .collect();
+            assert!(!msgs.is_empty(), "{id}: `{path}` selects no message of the trace");
+            for v in &msgs {
+                let x = field(v, fields).unwrap_or_else(|| panic!("{id}: `{path}`: no field in {v}"));
+                assert!(x.is_number() || x.is_string(), "{id}: `{path}` is {x}");
+            }
+            if let Some(f) = filter {
+                plotted.push(f.to_string());
+            }
+        }
+    }
+    for p in verdicts["properties"].as_array().unwrap() {
+        let name = p["name"].as_str().unwrap();
+        assert!(
+            plotted.contains(&format!("property==\"{name}\"")),
+            "no robustness plot of {name}"
+        );
+    }
+    // The shipped layout is the one for the embedded default scenario.
+    let shipped = std::fs::read_to_string(repo().join("docs/foxglove-layout.json")).unwrap();
+    assert_eq!(
+        shipped,
+        dyad(&["layout"]).stdout,
+        "regenerate with `dyad layout --out docs/foxglove-layout.json`"
+    );
 }

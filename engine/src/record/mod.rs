@@ -36,6 +36,7 @@
 pub mod compare;
 mod file;
 mod json;
+pub mod layout;
 mod links;
 pub mod read;
 mod recorder;
@@ -97,6 +98,10 @@ pub struct VerdictRecord {
     pub at_s: f64,
     /// Whether a window was cut.
     pub window_cut: bool,
+    /// The robustness of the formula's body at every tick (what the formula's leading
+    /// temporal operator quantifies over; the `/robustness` channel at the scene rate), or
+    /// empty when not computed. Non-finite samples are not written.
+    pub body: Vec<f64>,
 }
 
 /// Why recording failed.

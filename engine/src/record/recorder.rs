@@ -248,7 +248,8 @@ impl<W: Write + Seek> Recorder<W> {
         self.emit(const { topic("/log") }, ns)
     }
 
-    /// Writes the verdicts, the log and `dyad.result`, then finishes the file.
+    /// Writes the verdicts, the bodies' robustness, the log and `dyad.result`, then finishes
+    /// the file.
     pub fn finish(mut self, summary: &RunSummary, verdicts: &[VerdictRecord], end_ns: u64) -> Result<W, RecordError> {
         // Each verdict at its own time — the first violation, or where a holding property
         // came closest — so Foxglove's timeline shows it there; the run's end keeps the
@@ -279,6 +280,27 @@ impl<W: Write + Seek> Recorder<W> {
             }
             j.num("at_s", v.at_s).bool("window_cut", v.window_cut).close();
             self.emit(const { topic("/verdicts") }, ns)?;
+        }
+        // Each body's robustness at the scene rate, in time order, so a plot shows it cross
+        // zero where the verdict says.
+        let ticks = verdicts.iter().map(|v| v.body.len()).max().unwrap_or(0);
+        for k in (0..ticks).step_by(self.scene_every as usize) {
+            let ns = k as u64 * self.dt_ns;
+            if ns > end_ns {
+                break;
+            }
+            for v in verdicts {
+                if let Some(r) = v.body.get(k).filter(|r| r.is_finite()) {
+                    let mut j = Json::new(&mut self.buf);
+                    j.open()
+                        .time("timestamp", ns)
+                        .str("property", &v.name)
+                        .str("kind", &v.kind)
+                        .num("robustness", *r)
+                        .close();
+                    self.emit(const { topic("/robustness") }, ns)?;
+                }
+            }
         }
         let mut logs: Vec<(u64, u8, String)> = std::mem::take(&mut self.events);
         logs.extend(verdicts.iter().filter(|v| !v.holds).map(|v| {

@@ -40,6 +40,13 @@ fn dyad(name: &str) -> String {
             format!(r#""timestamp":{TIME},"frame_id":{{"type":"string"}},"vector":{VEC3}"#),
             r#"["timestamp","frame_id","vector"]"#,
         ),
+        "dyad.Robustness" => (
+            "The robustness of a property's or assumption's body at this time: how far the condition its leading always/eventually quantifies over is from failing (negative: failing), in the units of its comparison",
+            format!(
+                r#""timestamp":{TIME},"property":{{"type":"string"}},"kind":{{"type":"string"}},"robustness":{{"type":"number"}}"#
+            ),
+            r#"["timestamp","property","kind","robustness"]"#,
+        ),
         _ => (
             "The verdict on a property or assumption",
             format!(
@@ -81,6 +88,7 @@ pub fn names() -> &'static [&'static str] {
         "dyad.Intent",
         "dyad.Vector3Stamped",
         "dyad.Verdict",
+        "dyad.Robustness",
         "foxglove.PoseInFrame",
         "foxglove.FrameTransforms",
         "foxglove.SceneUpdate",

@@ -44,6 +44,7 @@ pub(super) const TOPICS: &[(&str, &str)] = &[
     ("/scene", "foxglove.SceneUpdate"),
     ("/verdicts", "dyad.Verdict"),
     ("/log", "foxglove.Log"),
+    ("/robustness", "dyad.Robustness"),
     // Last, and only for articulated robots, so every other topic keeps its channel id.
     ("/robot/joint_states", "foxglove.JointStates"),
 ];

@@ -486,6 +486,7 @@ fn verdicts_and_events_are_stamped_at_their_own_simulation_time() {
             robustness: -1.0,
             at_s: 3.25,
             window_cut: false,
+            body: vec![],
         },
         VerdictRecord {
             name: "b".into(),
@@ -494,6 +495,7 @@ fn verdicts_and_events_are_stamped_at_their_own_simulation_time() {
             robustness: 2.0,
             at_s: 0.0,
             window_cut: false,
+            body: vec![],
         },
     ];
     let summary = RunSummary {
