@@ -3,6 +3,7 @@
 mod cli {
     pub mod check;
     pub mod hostile;
+    pub mod live;
     pub mod monitor;
     pub mod robot;
     pub mod run;

@@ -34,6 +34,9 @@ pub struct Args {
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Serving the first counterexample live once it is written (Foxglove WebSocket).
+    #[command(flatten)]
+    pub live: super::live::Args,
     /// Also write the result as JUnit XML.
     #[arg(long, value_name = "FILE")]
     pub junit: Option<PathBuf>,
@@ -381,6 +384,25 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         dyad_dsl::files::write_atomic(path, xml.as_bytes(), "a JUnit report")?;
     }
     write_html(&args.out, &result, &unchecked)?;
+    if args.live.live {
+        let first = result
+            .scenarios
+            .iter()
+            .flat_map(|s| &s.counterexamples)
+            .find_map(|c| c.trace.as_deref());
+        match first {
+            None => errln!("live: no counterexample to serve"),
+            Some(t) => {
+                errln!("live: serving the counterexample {t}");
+                let served =
+                    super::inspect::read(Path::new(t)).and_then(|b| super::live::serve(&b, "dyad check", &args.live));
+                if let Err(e) = served {
+                    errln!("error: {e}");
+                    return Ok(Outcome::Invalid);
+                }
+            }
+        }
+    }
     Ok(outcome)
 }
 

@@ -9,6 +9,7 @@ mod explain;
 mod figure;
 mod inspect;
 mod layout;
+mod live;
 mod merge;
 mod monitor;
 pub mod out;

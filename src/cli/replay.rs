@@ -1,5 +1,6 @@
-//! `dyad replay TRACE.mcap [--json]`: re-simulate the attached instance and compare every
-//! message with the recording. Exit 0 identical, 1 divergence, 2 bad file.
+//! `dyad replay TRACE.mcap [--json] [--live [--port P] [--speed S]]`: re-simulate the attached
+//! instance and compare every message with the recording (exit 0 identical, 1 divergence, 2 bad
+//! file), and optionally serve the recording live to Foxglove (`super::live`).
 
 use super::Outcome;
 use crate::cli::out::{errln, outln};
@@ -13,6 +14,9 @@ pub struct Args {
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Serving the trace live.
+    #[command(flatten)]
+    pub live: super::live::Args,
 }
 
 fn bad(json: bool, msg: String) -> anyhow::Result<Outcome> {
@@ -75,6 +79,14 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 d.replayed
             ),
         }
+    }
+    // The recorded run, served as recorded (after the comparison says whether it still
+    // re-simulates to the same bytes).
+    if args.live.live
+        && let Err(e) = super::live::serve(&bytes, "dyad replay", &args.live)
+    {
+        errln!("error: {e}");
+        return Ok(Outcome::Invalid);
     }
     Ok(if diff.is_none() {
         Outcome::Holds

@@ -1,5 +1,6 @@
-//! `dyad run FILE [--seed N] [--json] [--record OUT.mcap]`: simulate one instance, check its
-//! assumptions and properties, print its metrics and verdicts, optionally record it.
+//! `dyad run FILE [--seed N] [--json] [--record OUT.mcap] [--live [--port P] [--speed S]]`:
+//! simulate one instance, check its assumptions and properties, print its metrics and
+//! verdicts, optionally record it and serve it live to Foxglove (`super::live`).
 
 use super::print::{num, robustness, unit, verdict_json, verdicts};
 use super::{Outcome, load, report_load_error, report_setup_error};
@@ -22,6 +23,9 @@ pub struct Args {
     /// Record the run as an MCAP trace at this path.
     #[arg(long, value_name = "OUT.mcap")]
     pub record: Option<PathBuf>,
+    /// Serving the run live.
+    #[command(flatten)]
+    pub live: super::live::Args,
 }
 
 /// Runs `dyad run`.
@@ -60,12 +64,30 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     if inst.trials.is_multi() {
         drop(sim);
+        if args.live.live {
+            errln!(
+                "error: --live serves one run, and `{}` is a session of {} trials: record them with --record DIR, then serve one with `dyad replay TRACE --live`",
+                inst.id,
+                inst.trials.total()
+            );
+            return Ok(Outcome::Invalid);
+        }
         return super::trials::run(args.record.as_deref(), args.json, &inst, &cx);
     }
     let start = Instant::now();
-    let executed: Result<Executed, PipelineError> = match &args.record {
-        None => pipeline::execute(&inst, pipeline::single(sim), &mut |_, _| {}),
-        Some(path) => pipeline::record_file(&inst, pipeline::single(sim), path, 1, &cx.build),
+    let mut live_bytes = None;
+    let executed: Result<Executed, PipelineError> = match (&args.record, args.live.live) {
+        (None, false) => pipeline::execute(&inst, pipeline::single(sim), &mut |_, _| {}),
+        (Some(path), _) => pipeline::record_file(&inst, pipeline::single(sim), path, 1, &cx.build),
+        // Served live: recorded in memory (the simulation runs faster than real time, then
+        // the recording is played out at its own times).
+        (None, true) => {
+            drop(sim);
+            pipeline::record_in_memory(&inst, 1, &cx).map(|(ex, bytes)| {
+                live_bytes = Some(bytes);
+                ex
+            })
+        }
     };
     let ex = match executed {
         Ok(ex) => ex,
@@ -142,6 +164,23 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                 v.at_s,
                 note.trim_end_matches("; ")
             );
+        }
+    }
+    if args.live.live {
+        let bytes = match (live_bytes, &args.record) {
+            (Some(b), _) => b,
+            (None, Some(path)) => match super::inspect::read(path) {
+                Ok(b) => b,
+                Err(e) => {
+                    errln!("error: {e}");
+                    return Ok(Outcome::Invalid);
+                }
+            },
+            (None, None) => Vec::new(),
+        };
+        if let Err(e) = super::live::serve(&bytes, "dyad run", &args.live) {
+            errln!("error: {e}");
+            return Ok(Outcome::Invalid);
         }
     }
     Ok(outcome)
