@@ -5,10 +5,11 @@ monotone and equal each payload's timestamp, sequences are contiguous per channe
 names and encodings are the documented ones, `dyad.run` and `dyad.result` are present, and
 the attachment's SHA-256 is the one `dyad.run` records (and a `robot.urdf` attachment's
 and each `robot.mesh:FILENAME` attachment's the ones the instance names, with every
-collision mesh of the URDF attached).
+collision mesh of the URDF attached and drawn once, its bytes embedded, on `/robot/meshes`).
 
 Usage: tools/mcap_check.py TRACE.mcap   (needs `pip install mcap==1.6.0`)
 """
+import base64
 import hashlib
 import json
 import sys
@@ -32,6 +33,7 @@ EXPECTED = {
     "/log": "foxglove.Log",
     "/robustness": "dyad.Robustness",
     "/robot/joint_states": "foxglove.JointStates",
+    "/robot/meshes": "foxglove.SceneUpdate",
 }
 
 
@@ -44,7 +46,7 @@ def main():
         stats = summary.statistics
         counts = defaultdict(int)
         last = {}
-        verdicts, judged = set(), set()
+        verdicts, judged, meshes = set(), set(), []
         for schema, channel, message in reader.iter_messages(log_time_order=False):
             topic = channel.topic
             counts[channel.id] += 1
@@ -65,6 +67,10 @@ def main():
                 failures.append(f"{topic}: joint fields {sorted(payload['joints'][0])}")
             if topic == "/verdicts":
                 verdicts.add(payload["property"])
+            if topic == "/robot/meshes":
+                meshes.extend(payload["entities"])
+                if message.log_time != 0:
+                    failures.append(f"/robot/meshes at {message.log_time} ns, not once at 0")
             if topic == "/robustness":
                 judged.add(payload["property"])
             stamp = payload.get("timestamp")
@@ -102,6 +108,15 @@ def main():
                     mesh_sha = hashlib.sha256(data).hexdigest()
                     if f"{uri}: {mesh_sha}" not in atts["instance.yaml"].decode():
                         failures.append(f"{name} SHA-256 {mesh_sha} is not the instance's")
+            # Each mesh is drawn once: its bytes embedded as a model on /robot/meshes at t = 0.
+            drawn = [
+                base64.b64decode(model["data"])
+                for e in meshes
+                for model in e["models"]
+            ]
+            for name, data in atts.items():
+                if name.startswith("robot.mesh:") and drawn.count(data) < 1:
+                    failures.append(f"{name} is not drawn on /robot/meshes")
             for part in urdf.split("<collision")[1:]:
                 part = part.split("</collision>")[0]
                 if 'filename="' in part:

@@ -4,9 +4,10 @@
 //! `/scene` entities in that link's frame (`frame_locked`), so the arm moves in the 3-D panel
 //! with no URDF and no files beside the trace. Frame ids are the URDF's link names.
 //!
-//! Covered: the built-in single-chain arms and a user's URDF. Not yet: `mobile-2x7` (a
-//! branching tree), the telepresence base, and mesh collisions (their hull is measured, not
-//! drawn).
+//! Covered: the built-in single-chain arms, a user's URDF with its collision meshes (STL and
+//! OBJ files embedded as model primitives, once, on `/robot/meshes`), and `mobile-2x7`'s tree
+//! (its base's planar joints, the chassis and both arms). Not yet: the telepresence base
+//! (its pose is not a signal of the run).
 
 use super::json::Json;
 use crate::robots::urdf::{Chain, Geometry, JointKind};
@@ -33,6 +34,29 @@ pub(super) struct Links {
     joints: Vec<LinkJoint>,
     /// Per link with primitives: (link, its shapes as (geometry, pose in the link)).
     shapes: Vec<(String, Shapes)>,
+    /// The collision meshes, with the bytes of their files.
+    meshes: Vec<MeshModel>,
+}
+
+/// A collision mesh as a model primitive: its link, pose in the link, scale, media type and
+/// the file's bytes (as the trace attaches them).
+struct MeshModel {
+    link: String,
+    origin: Isometry3<f64>,
+    scale: [f64; 3],
+    media_type: &'static str,
+    bytes: std::sync::Arc<[u8]>,
+}
+
+/// The media type Foxglove reads a mesh file as, by its extension (the formats the language
+/// reads: STL and OBJ).
+fn media_type(uri: &str) -> Option<&'static str> {
+    let ext = uri.rsplit('.').next()?.to_ascii_lowercase();
+    match ext.as_str() {
+        "stl" => Some("model/stl"),
+        "obj" => Some("model/obj"),
+        _ => None,
+    }
 }
 
 /// The colour of the robot's links in `/scene`.
@@ -42,44 +66,130 @@ impl Links {
     /// The links of an instance's articulated robot, or `None` (no chain, or no joint
     /// columns to move it by).
     pub(super) fn new(inst: &dyad_dsl::Instance, layout: &dyad_trace::Layout) -> Option<Links> {
-        if let dyad_dsl::model::RobotModel::Arm(name) = &inst.robot.model
-            && *name == crate::robots::dual::MODEL
-        {
-            return None;
+        // A tree is walked as its chains from the root to each end effector (`mobile-2x7`:
+        // the base and chassis, then each arm), each joint once; a joint moves by its own
+        // column, found by name in the robot's joint order.
+        let chains: Vec<Chain> = match &inst.robot.model {
+            dyad_dsl::model::RobotModel::Arm(name) if *name == crate::robots::dual::MODEL => {
+                let (_, text) = crate::robots::urdf::BUILTIN.iter().find(|(n, _)| n == name)?;
+                crate::robots::dual::HANDS
+                    .iter()
+                    .map(|h| Chain::from_urdf(text, Some(h)).ok())
+                    .collect::<Option<_>>()?
+            }
+            model => vec![Chain::for_model(model)?.ok()?],
+        };
+        let names = crate::robots::joint_names(&inst.robot.model);
+        let root = chains.first()?.root.clone();
+        let mut joints: Vec<LinkJoint> = Vec::new();
+        let mut shapes: Vec<(String, Shapes)> = Vec::new();
+        let files = match &inst.robot.model {
+            dyad_dsl::model::RobotModel::Urdf(u) => u.meshes.as_slice(),
+            _ => &[],
+        };
+        let mut meshes: Vec<MeshModel> = Vec::new();
+        for chain in &chains {
+            if chain.root != root {
+                return None;
+            }
+            let links = std::iter::once(&chain.root).chain(chain.joints.iter().map(|j| &j.child));
+            for (link, c) in links.zip(&chain.collisions) {
+                if !c.is_empty() && !shapes.iter().any(|(n, _)| n == link) {
+                    shapes.push((link.clone(), c.iter().map(|c| (c.geometry.clone(), c.origin)).collect()));
+                    for c in c {
+                        if let Geometry::Mesh { uri, scale, .. } = &c.geometry
+                            && let (Some(media_type), Some(file)) =
+                                (media_type(uri), files.iter().find(|m| m.uri == *uri))
+                        {
+                            meshes.push(MeshModel {
+                                link: link.clone(),
+                                origin: c.origin,
+                                scale: *scale,
+                                media_type,
+                                bytes: file.bytes.clone(),
+                            });
+                        }
+                    }
+                }
+            }
+            let mut parent = chain.root.clone();
+            for j in &chain.joints {
+                if !joints.iter().any(|seen| seen.child == j.child) {
+                    let q = if j.kind == JointKind::Fixed {
+                        None
+                    } else {
+                        let k = names.iter().position(|n| *n == j.name)? + 1;
+                        Some(layout.get(&format!("robot.joints.q.j{k}"))?)
+                    };
+                    joints.push(LinkJoint {
+                        parent: parent.clone(),
+                        child: j.child.clone(),
+                        origin: j.origin,
+                        axis: j.axis,
+                        kind: j.kind,
+                        q,
+                    });
+                }
+                parent = j.child.clone();
+            }
         }
-        let chain: Chain = Chain::for_model(&inst.robot.model)?.ok()?;
-        let mut joints = Vec::with_capacity(chain.joints.len());
-        let mut parent = chain.root.clone();
-        let mut k = 0;
-        for j in &chain.joints {
-            let q = if j.kind == JointKind::Fixed {
-                None
-            } else {
-                k += 1;
-                Some(layout.get(&format!("robot.joints.q.j{k}"))?)
-            };
-            joints.push(LinkJoint {
-                parent: parent.clone(),
-                child: j.child.clone(),
-                origin: j.origin,
-                axis: j.axis,
-                kind: j.kind,
-                q,
-            });
-            parent = j.child.clone();
-        }
-        let names = std::iter::once(chain.root.clone()).chain(chain.joints.iter().map(|j| j.child.clone()));
-        let shapes = names
-            .zip(&chain.collisions)
-            .filter(|(_, c)| !c.is_empty())
-            .map(|(n, c)| (n, c.iter().map(|c| (c.geometry.clone(), c.origin)).collect()))
-            .collect();
         Some(Links {
-            root: chain.root.clone(),
+            root,
             base: dyad_dsl::model::values(&inst.robot.base),
             joints,
             shapes,
+            meshes,
         })
+    }
+
+    /// The `/robot/meshes` message (a `foxglove.SceneUpdate` at t = 0): each link's
+    /// collision meshes as model primitives in its frame, the file's bytes embedded (base64,
+    /// as Foxglove's JSON encoding writes `bytes`); `None` when the robot has none.
+    pub(super) fn meshes(&self) -> Option<Vec<u8>> {
+        if self.meshes.is_empty() {
+            return None;
+        }
+        use base64::Engine;
+        let mut buf = super::json::Buffer::default();
+        let mut j = Json::new(&mut buf);
+        j.open().empty_array("deletions").open_array("entities");
+        let mut links: Vec<&str> = self.meshes.iter().map(|m| m.link.as_str()).collect();
+        links.dedup();
+        for link in links {
+            j.open()
+                .time("timestamp", 0)
+                .str("frame_id", link)
+                .str("id", &format!("robot/mesh/{link}"));
+            j.open_key("lifetime").int("sec", 0).int("nsec", 0).close();
+            j.bool("frame_locked", true);
+            for k in [
+                "metadata",
+                "arrows",
+                "cubes",
+                "spheres",
+                "cylinders",
+                "lines",
+                "triangles",
+                "texts",
+            ] {
+                j.empty_array(k);
+            }
+            j.open_array("models");
+            for m in self.meshes.iter().filter(|m| m.link == link) {
+                j.open();
+                pose(&mut j, &m.origin, [0.0; 3]);
+                j.vec3("scale", m.scale)
+                    .color("color", LINK_COLOR)
+                    .bool("override_color", true)
+                    .str("url", "")
+                    .str("media_type", m.media_type)
+                    .str("data", &base64::engine::general_purpose::STANDARD.encode(&m.bytes))
+                    .close();
+            }
+            j.close_array().close();
+        }
+        j.close_array().close();
+        Some(buf.text)
     }
 
     /// The transforms of this row, parent first: (parent frame, child frame, translation,

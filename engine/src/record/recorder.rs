@@ -19,7 +19,7 @@ use std::io::{Seek, Write};
 /// Records one run into an MCAP writer.
 pub struct Recorder<W: Write + Seek> {
     pub(super) writer: mcap::Writer<W>,
-    pub(super) channels: Vec<Channel>,
+    pub(super) channels: Vec<Option<Channel>>,
     pub(super) cols: Cols,
     pub(super) dt_ns: u64,
     pub(super) scene_every: u64,
@@ -143,9 +143,11 @@ impl<W: Write + Seek> Recorder<W> {
             (Some(q), Some(qd), Some(tau)) if names.len() == inst.robot.model.joints() => Some((names, [q, qd, tau])),
             _ => None,
         };
+        let meshes = links.as_ref().and_then(|l| l.meshes());
         let mut channels = Vec::new();
         for (t, schema) in TOPICS {
-            if *t == "/robot/joint_states" && joints.is_none() {
+            if (*t == "/robot/joint_states" && joints.is_none()) || (*t == "/robot/meshes" && meshes.is_none()) {
+                channels.push(None);
                 continue;
             }
             let sid = writer.add_schema(schema, "jsonschema", schemas::schema(schema).as_bytes())?;
@@ -155,7 +157,7 @@ impl<W: Write + Seek> Recorder<W> {
                 cm.insert("columns".to_string(), layout.names().join(";"));
             }
             let id = writer.add_channel(sid, t, "json", &cm)?;
-            channels.push(Channel { id, seq: 0 });
+            channels.push(Some(Channel { id, seq: 0 }));
         }
         let g = |n: &str| layout.get(n).unwrap_or(0);
         let cols = Cols {
@@ -179,7 +181,7 @@ impl<W: Write + Seek> Recorder<W> {
             let q = quat_from_rpy(rpy);
             [q.x, q.y, q.z, q.w]
         };
-        Ok(Recorder {
+        let mut recorder = Recorder {
             writer,
             channels,
             cols,
@@ -216,11 +218,19 @@ impl<W: Write + Seek> Recorder<W> {
             attractor_col: layout.get("robot.tpgmm.attractor.x"),
             static_links: links.as_ref().map(|l| l.entities()).unwrap_or_default(),
             links,
-        })
+        };
+        // The collision meshes, once, at t = 0.
+        if let Some(m) = meshes {
+            recorder.buf.text = m;
+            recorder.emit(const { topic("/robot/meshes") }, 0)?;
+        }
+        Ok(recorder)
     }
 
     pub(super) fn emit(&mut self, topic: usize, ns: u64) -> Result<(), RecordError> {
-        let ch = &mut self.channels[topic];
+        let Some(ch) = self.channels.get_mut(topic).and_then(Option::as_mut) else {
+            return Ok(());
+        };
         let header = MessageHeader {
             channel_id: ch.id,
             sequence: ch.seq,

@@ -6,6 +6,8 @@ use super::{RecordError, Recorder};
 use crate::math::quat_from_rpy;
 use std::io::{Seek, Write};
 
+/// A topic's channel in the file (`None` in the recorder's list: the topic does not apply to
+/// this run and has no channel).
 pub(super) struct Channel {
     pub(super) id: u16,
     pub(super) seq: u32,
@@ -45,8 +47,12 @@ pub(super) const TOPICS: &[(&str, &str)] = &[
     ("/verdicts", "dyad.Verdict"),
     ("/log", "foxglove.Log"),
     ("/robustness", "dyad.Robustness"),
-    // Last, and only for articulated robots, so every other topic keeps its channel id.
+    // Last, and only where they apply, so every other topic keeps its channel id: an
+    // articulated robot's joints, and the collision meshes of a robot that has them (one
+    // message at t = 0: Foxglove keeps entities of lifetime 0, and a seek reads the topic's
+    // last message before it).
     ("/robot/joint_states", "foxglove.JointStates"),
+    ("/robot/meshes", "foxglove.SceneUpdate"),
 ];
 
 /// The index of `name` in [`TOPICS`]. Called in `const` blocks, so the tick does no string

@@ -132,6 +132,8 @@ pub enum Geometry {
     Mesh {
         /// The `filename` the URDF writes.
         uri: String,
+        /// The URDF's `<mesh scale>` (1 where it writes none).
+        scale: [f64; 3],
         /// How many distinct vertices the mesh has.
         vertices: usize,
         /// The measured hull's vertices in the collision origin's frame, scaled (m): the
@@ -465,6 +467,7 @@ fn hull(link: &str, uri: &str, scale: [f64; 3], meshes: &[UrdfMesh]) -> Result<G
     match super::hull::measure(mesh, scale) {
         Ok(m) => Ok(Geometry::Mesh {
             uri,
+            scale,
             vertices: m.distinct,
             hull: m.hull,
             margin: m.margin,

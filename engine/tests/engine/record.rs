@@ -558,3 +558,165 @@ fn verdicts_and_events_are_stamped_at_their_own_simulation_time() {
     );
     assert!(logs.iter().any(|(m, t)| m.starts_with("run ended") && *t == end));
 }
+
+#[test]
+fn the_mobile_manipulator_s_tree_composes_to_each_hand_s_forward_kinematics() {
+    use dyad_engine::robots::{dual, urdf::Chain};
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2-mobile.yaml");
+    let s = dyad_dsl::load_file(&p).unwrap().scenario;
+    let mut v = std::collections::BTreeMap::new();
+    v.insert("duration".to_string(), dyad_dsl::Value::Num(1.0));
+    let inst = s.instantiate_with(s.seed, &v);
+    let (run, bytes) = record(&inst);
+    let i = inspect(&bytes);
+    let text = dyad_engine::robots::urdf::BUILTIN
+        .iter()
+        .find(|(n, _)| *n == dual::MODEL)
+        .unwrap()
+        .1;
+    let names = dual::joint_names();
+    let base = dyad_dsl::model::values(&inst.robot.base);
+    let mut checked = 0;
+    for m in i.messages.iter().filter(|m| m.topic == "/tf") {
+        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let tfs = msg["transforms"].as_array().unwrap();
+        let k = (m.log_time / inst.dt_ns()) as usize;
+        let mut hands = Vec::new();
+        for hand in dual::HANDS {
+            // From the hand back to the world through each frame's one parent.
+            let mut frame = hand.to_string();
+            let mut pose = nalgebra::Isometry3::identity();
+            while frame != "world" {
+                let ups: Vec<&serde_json::Value> =
+                    tfs.iter().filter(|t| t["child_frame_id"] == frame.as_str()).collect();
+                assert_eq!(ups.len(), 1, "{frame} has one parent");
+                pose = iso(ups[0]) * pose;
+                frame = ups[0]["parent_frame_id"].as_str().unwrap().to_string();
+            }
+            // The hand's own chain's forward kinematics at the recorded joint positions.
+            let chain = Chain::from_urdf(text, Some(hand)).unwrap();
+            let q: Vec<f64> = chain
+                .movable()
+                .map(|j| {
+                    let idx = names.iter().position(|n| *n == j.name).unwrap() + 1;
+                    run.trace.value(&format!("robot.joints.q.j{idx}"), k).unwrap()
+                })
+                .collect();
+            let fk = chain.fk(&q).unwrap();
+            for a in 0..3 {
+                let (got, want) = (pose.translation.vector[a], fk.translation.vector[a] + base[a]);
+                assert!(
+                    (got - want).abs() < 1e-12,
+                    "{hand} tick {k} axis {a}: /tf {got}, fk {want}"
+                );
+            }
+            hands.push(pose.translation.vector);
+        }
+        // The physics: the grasp bar the two hands hold is the robot's grasp, between them.
+        let ee = run.trace.vector("robot.ee.pose", k).unwrap();
+        let mid = (hands[0] + hands[1]) / 2.0;
+        for a in 0..3 {
+            assert!(
+                (mid[a] - ee[a]).abs() < 0.01,
+                "tick {k} axis {a}: hands' midpoint {} vs grasp {}",
+                mid[a],
+                ee[a]
+            );
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 51);
+    // Both arms' and the chassis' links are drawn.
+    let scene = i.messages.iter().find(|m| m.topic == "/scene").unwrap();
+    let msg: serde_json::Value = serde_json::from_slice(&scene.data).unwrap();
+    let links: Vec<&str> = msg["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|e| e["id"].as_str().and_then(|id| id.strip_prefix("robot/")))
+        .collect();
+    assert!(
+        links.iter().any(|l| l.starts_with("left")) && links.iter().any(|l| l.starts_with("right")),
+        "{links:?}"
+    );
+}
+
+#[test]
+fn a_user_urdf_s_collision_meshes_are_drawn_once_with_their_files_bytes() {
+    use base64::Engine;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let s = dyad_dsl::load_file(&root.join("scenarios/conflict/es2-c2-elbow6-mesh.yaml"))
+        .unwrap()
+        .scenario;
+    let mut v = std::collections::BTreeMap::new();
+    v.insert("duration".to_string(), dyad_dsl::Value::Num(0.5));
+    let inst = s.instantiate_with(s.seed, &v);
+    let (_, bytes) = record(&inst);
+    let i = inspect(&bytes);
+    let meshes: Vec<_> = i.messages.iter().filter(|m| m.topic == "/robot/meshes").collect();
+    assert_eq!(meshes.len(), 1, "once");
+    assert_eq!(meshes[0].log_time, 0);
+    let msg: serde_json::Value = serde_json::from_slice(&meshes[0].data).unwrap();
+    let all: serde_json::Value =
+        serde_json::from_str(include_str!("../../schemas/foxglove-schemas-2.1.0.json")).unwrap();
+    let schema = jsonschema::validator_for(&all["foxglove.SceneUpdate"]).unwrap();
+    let errors: Vec<String> = schema.iter_errors(&msg).map(|e| e.to_string()).collect();
+    assert!(errors.is_empty(), "{errors:?}");
+    // The URDF's collision meshes (its text, read here), each drawn in its link's frame,
+    // offset by its collision origin, with the file's bytes from the disk.
+    let dir = root.join("scenarios/robots/elbow6_description");
+    let urdf = std::fs::read_to_string(dir.join("urdf/elbow6.urdf")).unwrap();
+    let tf: serde_json::Value =
+        serde_json::from_slice(&i.messages.iter().find(|m| m.topic == "/tf").unwrap().data).unwrap();
+    let mut drawn = 0;
+    for link in urdf.split("<link name=\"").skip(1) {
+        let name = &link[..link.find('"').unwrap()];
+        let Some(c) = link.split("<collision>").nth(1) else {
+            continue;
+        };
+        let Some(f) = c.split("filename=\"package://elbow6_description/").nth(1) else {
+            continue;
+        };
+        let file = &f[..f.find('"').unwrap()];
+        let z: f64 = c
+            .split("xyz=\"0 0 ")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        let e = msg["entities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["frame_id"] == name)
+            .unwrap_or_else(|| panic!("no mesh entity for {name}"));
+        assert_eq!(e["frame_locked"], true);
+        let m = &e["models"][0];
+        let data = base64::engine::general_purpose::STANDARD
+            .decode(m["data"].as_str().unwrap())
+            .unwrap();
+        assert!(data == std::fs::read(dir.join(file)).unwrap(), "{file}");
+        let ext = if file.ends_with(".obj") {
+            "model/obj"
+        } else {
+            "model/stl"
+        };
+        assert_eq!(m["media_type"], ext);
+        assert_eq!(m["pose"]["position"]["z"].as_f64().unwrap(), z);
+        assert_eq!(m["scale"], serde_json::json!({"x": 1.0, "y": 1.0, "z": 1.0}));
+        // Its frame is on /tf.
+        assert!(
+            tf["transforms"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|t| t["child_frame_id"] == name),
+            "{name}"
+        );
+        drawn += 1;
+    }
+    assert_eq!(drawn, 5);
+}
