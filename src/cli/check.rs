@@ -411,7 +411,11 @@ const MAX_FIGURE_BYTES: u64 = 16 << 20;
 
 /// Writes `DIR/index.html`, the check's report page (`dyad_explore::html`), embedding each
 /// counterexample's `plot.svg`.
-fn write_html(dir: &Path, result: &CheckResult, unchecked: &[dyad_explore::report::Unchecked]) -> anyhow::Result<()> {
+pub(crate) fn write_html(
+    dir: &Path,
+    result: &CheckResult,
+    unchecked: &[dyad_explore::report::Unchecked],
+) -> anyhow::Result<()> {
     let command: Vec<String> = std::env::args().collect();
     let figure = |c: &dyad_explore::report::Counterexample| {
         let plot = Path::new(c.trace.as_deref()?).with_file_name("plot.svg");

@@ -1,4 +1,5 @@
-//! `dyad merge RESULTS…`: join the `--json` results of `dyad check --shard K/N` runs.
+//! `dyad merge RESULTS… [--json] [--out DIR]`: join the `--json` results of `dyad check --shard
+//! K/N` runs, and optionally write the merged report page `DIR/index.html`.
 
 use super::Outcome;
 use super::check::print_table;
@@ -15,6 +16,10 @@ pub struct Args {
     /// Print the merged result as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Write the merged result's report page as DIR/index.html (DIR: the shards' shared
+    /// `dyad check --out` folder, whose counterexample figures it embeds).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 /// Runs `dyad merge`.
@@ -48,6 +53,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             return Ok(Outcome::Invalid);
         }
     };
+    if let Some(dir) = &args.out {
+        super::check::write_html(dir, &merged, &[])?;
+    }
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&merged)?);
     } else {

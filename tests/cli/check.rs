@@ -240,7 +240,7 @@ fn shards_merge_into_the_unsharded_result() {
         std::fs::write(&p, &r.stdout).unwrap();
         paths.push(p.display().to_string());
     }
-    let m = dyad(&["merge", &paths[0], &paths[1], "--json"]);
+    let m = dyad(&["merge", &paths[0], &paths[1], "--json", "--out", out.to_str().unwrap()]);
     let mj = json(&m.stdout);
     let (w, s) = (&whole["scenarios"][0], &mj["scenarios"][0]);
     assert_eq!(s["runs"], 24);

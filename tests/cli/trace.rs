@@ -3,6 +3,14 @@
 use super::util::{dyad, repo, shipped, tmp};
 use serde_json::Value;
 
+/// The robustness `dyad run --json` reports for property `name`.
+fn robustness_of(run: &Value, name: &str) -> f64 {
+    let props = run["properties"].as_array().unwrap();
+    props.iter().find(|p| p["name"] == name).unwrap()["robustness"]
+        .as_f64()
+        .unwrap()
+}
+
 fn record(file: &str, out: &std::path::Path) -> super::util::Run {
     dyad(&["run", file, "--record", out.to_str().unwrap()])
 }
@@ -82,14 +90,7 @@ fn inspect_reports_topics_and_verdicts_and_monitor_reads_the_trace() {
     // The monitor on the trace agrees with the run's own verdict.
     let run = dyad(&["run", "scenarios/conflict/es1-c1.yaml", "--json"]);
     let j: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
-    let want = j["properties"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|p| p["name"] == "bounded-force")
-        .unwrap()["robustness"]
-        .as_f64()
-        .unwrap();
+    let want = robustness_of(&j, "bounded-force");
     let m = dyad(&[
         "monitor",
         "--mcap",
@@ -508,14 +509,7 @@ fn robustness_is_recorded_over_time_and_the_layout_names_only_what_the_trace_hol
     }
     // At the scene rate (50 Hz) over the 15 s run.
     assert_eq!(samples, 751);
-    let bf = verdicts["properties"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|p| p["name"] == "bounded-force")
-        .unwrap()["robustness"]
-        .as_f64()
-        .unwrap();
+    let bf = robustness_of(&verdicts, "bounded-force");
     assert!(
         least >= bf - 1e-9 && least - bf < 0.5,
         "sampled least {least}, verdict {bf}"

@@ -8,10 +8,15 @@ use dyad_engine::record::{Build, Recorder, RunSummary, record_to_file};
 use dyad_trace::Layout;
 
 fn instance() -> dyad_dsl::Instance {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2.yaml");
+    shortened("es2-c2", 3.0)
+}
+
+/// The nominal instance of `scenarios/conflict/FILE.yaml` cut to `duration` seconds.
+fn shortened(file: &str, duration: f64) -> dyad_dsl::Instance {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../scenarios/conflict/{file}.yaml"));
     let s = dyad_dsl::load_file(&p).unwrap().scenario;
     let mut v = std::collections::BTreeMap::new();
-    v.insert("duration".to_string(), dyad_dsl::Value::Num(3.0));
+    v.insert("duration".to_string(), dyad_dsl::Value::Num(duration));
     s.instantiate_with(s.seed, &v)
 }
 
@@ -264,11 +269,7 @@ fn recording_the_same_instance_twice_gives_the_same_bytes() {
 /// columns bit for bit; a cartesian recording has no such channel.
 #[test]
 fn an_arm_records_its_joint_states() {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2-ur5.yaml");
-    let s = dyad_dsl::load_file(&p).unwrap().scenario;
-    let mut v = std::collections::BTreeMap::new();
-    v.insert("duration".to_string(), dyad_dsl::Value::Num(1.0));
-    let inst = s.instantiate_with(s.seed, &v);
+    let inst = shortened("es2-c2-ur5", 1.0);
     let (run, bytes) = record(&inst);
     let i = inspect(&bytes);
     assert!(i.complete && i.error.is_none(), "{:?}", i.error);
@@ -383,11 +384,7 @@ fn iso(t: &serde_json::Value) -> nalgebra::Isometry3<f64> {
 
 #[test]
 fn an_arm_s_link_transforms_compose_to_where_the_physics_and_robot_fk_put_the_flange() {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2-ur5.yaml");
-    let s = dyad_dsl::load_file(&p).unwrap().scenario;
-    let mut v = std::collections::BTreeMap::new();
-    v.insert("duration".to_string(), dyad_dsl::Value::Num(2.0));
-    let inst = s.instantiate_with(s.seed, &v);
+    let inst = shortened("es2-c2-ur5", 2.0);
     let (run, bytes) = record(&inst);
     let i = inspect(&bytes);
     let chain = dyad_engine::robots::urdf::Chain::builtin("ur5").unwrap().unwrap();
@@ -562,11 +559,7 @@ fn verdicts_and_events_are_stamped_at_their_own_simulation_time() {
 #[test]
 fn the_mobile_manipulator_s_tree_composes_to_each_hand_s_forward_kinematics() {
     use dyad_engine::robots::{dual, urdf::Chain};
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/conflict/es2-c2-mobile.yaml");
-    let s = dyad_dsl::load_file(&p).unwrap().scenario;
-    let mut v = std::collections::BTreeMap::new();
-    v.insert("duration".to_string(), dyad_dsl::Value::Num(1.0));
-    let inst = s.instantiate_with(s.seed, &v);
+    let inst = shortened("es2-c2-mobile", 1.0);
     let (run, bytes) = record(&inst);
     let i = inspect(&bytes);
     let text = dyad_engine::robots::urdf::BUILTIN
@@ -645,12 +638,7 @@ fn the_mobile_manipulator_s_tree_composes_to_each_hand_s_forward_kinematics() {
 fn a_user_urdf_s_collision_meshes_are_drawn_once_with_their_files_bytes() {
     use base64::Engine;
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let s = dyad_dsl::load_file(&root.join("scenarios/conflict/es2-c2-elbow6-mesh.yaml"))
-        .unwrap()
-        .scenario;
-    let mut v = std::collections::BTreeMap::new();
-    v.insert("duration".to_string(), dyad_dsl::Value::Num(0.5));
-    let inst = s.instantiate_with(s.seed, &v);
+    let inst = shortened("es2-c2-elbow6-mesh", 0.5);
     let (_, bytes) = record(&inst);
     let i = inspect(&bytes);
     let meshes: Vec<_> = i.messages.iter().filter(|m| m.topic == "/robot/meshes").collect();
