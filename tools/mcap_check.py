@@ -2,20 +2,26 @@
 """Reads a dyad MCAP trace with Python's `mcap` package — an independent reader — and
 checks what docs/traces.md promises: message counts equal the summary statistics, log times are
 monotone and equal each payload's timestamp, sequences are contiguous per channel, schema
-names and encodings are the documented ones, `dyad.run` and `dyad.result` are present, and
+names and encodings are the documented ones (protobuf), every message decodes through the
+descriptor its channel carries (Foxglove's `mcap-protobuf-support` decoder), every message on a
+well-known channel also decodes through Foxglove's published classes (`foxglove-schemas-protobuf`),
+which re-encode it to the same bytes, and the file's descriptor of each well-known message declares
+the fields the published one does, `dyad.run` and `dyad.result` are present, and
 the attachment's SHA-256 is the one `dyad.run` records (and a `robot.urdf` attachment's
 and each `robot.mesh:FILENAME` attachment's the ones the instance names, with every
 collision mesh of the URDF attached and drawn once, its bytes embedded, on `/robot/meshes`).
 
-Usage: tools/mcap_check.py TRACE.mcap   (needs `pip install mcap==1.6.0`)
+Usage: tools/mcap_check.py TRACE.mcap
+(needs `pip install mcap==1.6.0 mcap-protobuf-support==0.6.0 foxglove-schemas-protobuf==0.4.0`)
 """
-import base64
 import hashlib
-import json
+import importlib
 import sys
 from collections import defaultdict
 
+from google.protobuf import descriptor_pb2
 from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
 
 EXPECTED = {
     "/signals": "dyad.Signals",
@@ -37,45 +43,81 @@ EXPECTED = {
 }
 
 
+def published(name):
+    """Foxglove's published class for a well-known schema (`foxglove.PoseInFrame`)."""
+    short = name.split(".")[1]
+    return getattr(importlib.import_module(f"foxglove_schemas_protobuf.{short}_pb2"), short)
+
+
+def fields(d):
+    """A message descriptor's fields as (name, number, type, label, type name)."""
+    return sorted((f.name, f.number, f.type, f.label, f.type_name.lstrip(".")) for f in d.field)
+
+
+def descriptor_differences(name, data):
+    """How the file's descriptor of `name` differs from the published one (none: [])."""
+    fds = descriptor_pb2.FileDescriptorSet.FromString(data)
+    short = name.split(".")[1]
+    mine = [m for f in fds.file if f.package == "foxglove" for m in f.message_type if m.name == short]
+    theirs = descriptor_pb2.FileDescriptorProto()
+    published(name).DESCRIPTOR.file.CopyToProto(theirs)
+    want = [m for m in theirs.message_type if m.name == short]
+    if len(mine) != 1 or len(want) != 1:
+        return [f"{name}: {len(mine)} definitions in the file, {len(want)} published"]
+    return [] if fields(mine[0]) == fields(want[0]) else [f"{name}: fields {fields(mine[0])} != {fields(want[0])}"]
+
+
 def main():
     path = sys.argv[1]
     failures = []
     with open(path, "rb") as f:
-        reader = make_reader(f, validate_crcs=True)
+        reader = make_reader(f, validate_crcs=True, decoder_factories=[DecoderFactory()])
         summary = reader.get_summary()
         stats = summary.statistics
         counts = defaultdict(int)
         last = {}
         verdicts, judged, meshes = set(), set(), []
-        for schema, channel, message in reader.iter_messages(log_time_order=False):
+        described = set()
+        for schema, channel, message, payload in reader.iter_decoded_messages(log_time_order=False):
             topic = channel.topic
             counts[channel.id] += 1
             if EXPECTED.get(topic) != schema.name:
                 failures.append(f"{topic}: schema {schema.name}")
-            if schema.encoding != "jsonschema" or channel.message_encoding != "json":
+            if schema.encoding != "protobuf" or channel.message_encoding != "protobuf":
                 failures.append(f"{topic}: encodings {schema.encoding}/{channel.message_encoding}")
+            if schema.name.startswith("foxglove."):
+                # Foxglove's own classes read it, and write it back byte for byte.
+                theirs = published(schema.name).FromString(message.data)
+                if theirs.SerializeToString(deterministic=True) != message.data:
+                    failures.append(f"{topic}: {schema.name} does not re-encode to its bytes")
+                if schema.name not in described:
+                    described.add(schema.name)
+                    failures.extend(descriptor_differences(schema.name, schema.data))
             if message.log_time != message.publish_time:
                 failures.append(f"{topic}: log_time != publish_time")
             seq, t = last.get(topic, (-1, -1))
             if message.sequence != seq + 1 or message.log_time < t:
                 failures.append(f"{topic}: sequence {message.sequence} after {seq}, time {message.log_time} after {t}")
             last[topic] = (message.sequence, message.log_time)
-            payload = json.loads(message.data)
-            if topic == "/robot/joint_states" and any(
-                set(j) != {"name", "position", "velocity", "acceleration", "effort"} for j in payload["joints"]
+            if topic == "/robot/joint_states" and not all(
+                j.name and all(j.HasField(k) for k in ("position", "velocity", "acceleration", "effort"))
+                for j in payload.joints
             ):
-                failures.append(f"{topic}: joint fields {sorted(payload['joints'][0])}")
+                failures.append(f"{topic}: a joint without its name, position, velocity, acceleration or effort")
             if topic == "/verdicts":
-                verdicts.add(payload["property"])
+                verdicts.add(payload.property)
             if topic == "/robot/meshes":
-                meshes.extend(payload["entities"])
+                meshes.extend(payload.entities)
                 if message.log_time != 0:
                     failures.append(f"/robot/meshes at {message.log_time} ns, not once at 0")
             if topic == "/robustness":
-                judged.add(payload["property"])
-            stamp = payload.get("timestamp")
-            if stamp is not None and stamp["sec"] * 1_000_000_000 + stamp["nsec"] != message.log_time:
-                failures.append(f"{topic}: payload timestamp {stamp} != log_time {message.log_time}")
+                judged.add(payload.property)
+            stamps = [payload.timestamp] if "timestamp" in payload.DESCRIPTOR.fields_by_name else []
+            stamps += [t.timestamp for t in getattr(payload, "transforms", [])]
+            stamps += [e.timestamp for e in getattr(payload, "entities", [])]
+            for stamp in stamps:
+                if stamp.seconds * 1_000_000_000 + stamp.nanos != message.log_time:
+                    failures.append(f"{topic}: payload timestamp {stamp} != log_time {message.log_time}")
         # Every robustness series is of a property the trace has a verdict on.
         if judged - verdicts:
             failures.append(f"/robustness of {sorted(judged - verdicts)}, which have no verdict")
@@ -109,11 +151,7 @@ def main():
                     if f"{uri}: {mesh_sha}" not in atts["instance.yaml"].decode():
                         failures.append(f"{name} SHA-256 {mesh_sha} is not the instance's")
             # Each mesh is drawn once: its bytes embedded as a model on /robot/meshes at t = 0.
-            drawn = [
-                base64.b64decode(model["data"])
-                for e in meshes
-                for model in e["models"]
-            ]
+            drawn = [model.data for e in meshes for model in e.models]
             for name, data in atts.items():
                 if name.startswith("robot.mesh:") and drawn.count(data) < 1:
                     failures.append(f"{name} is not drawn on /robot/meshes")

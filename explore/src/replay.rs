@@ -24,6 +24,9 @@ pub struct Replayed {
     pub warnings: Vec<String>,
     /// The instance's control period (ns), for ticks.
     pub dt_ns: u64,
+    /// Whether the recording has another trace layout than this build writes (a
+    /// `dyad-trace/1` JSON trace): its messages were compared by value, not by bytes.
+    pub by_value: bool,
 }
 
 /// Why a trace cannot be replayed: a message for the user.
@@ -78,6 +81,15 @@ pub fn replay(name: &str, bytes: &[u8], cx: &Context) -> Result<Replayed, BadTra
             build.version, build.commit
         ));
     }
+    let layout = run.get("layout").map_or("", String::as_str);
+    let same_layout = layout == dyad_engine::record::LAYOUT_VERSION;
+    if !same_layout {
+        warnings.push(format!(
+            "recorded in trace layout `{layout}`, replayed in `{}`: messages are compared by value, not by bytes, \
+             and the schemas' and channels' encodings are not compared",
+            dyad_engine::record::LAYOUT_VERSION
+        ));
+    }
     let trial: u32 = match run.get("trial").map(|t| t.parse::<u32>()) {
         None => 1,
         Some(Ok(k)) if k >= 1 && k <= inst.trials.total() => k,
@@ -112,7 +124,7 @@ pub fn replay(name: &str, bytes: &[u8], cx: &Context) -> Result<Replayed, BadTra
             Some(d) => Some(d),
             // Same messages: the rest must be the same too (metadata, attachments, schemas,
             // channels, statistics), or the file says something the run did not.
-            None => match first_record_difference(bytes, &replayed, same_build) {
+            None => match first_record_difference(bytes, &replayed, same_build, same_layout) {
                 Ok(d) => d,
                 Err(e) => return bad(format!("{name} is damaged: {e}")),
             },
@@ -125,6 +137,7 @@ pub fn replay(name: &str, bytes: &[u8], cx: &Context) -> Result<Replayed, BadTra
         verdicts,
         warnings,
         dt_ns: inst.dt_ns().max(1),
+        by_value: !same_layout,
     })
 }
 

@@ -26,7 +26,7 @@ fn verdicts(i: &Inspection) -> Vec<serde_json::Value> {
     i.messages
         .iter()
         .filter(|m| m.topic == "/verdicts")
-        .filter_map(|m| serde_json::from_slice(&m.data).ok())
+        .filter_map(|m| m.json().ok())
         .collect()
 }
 

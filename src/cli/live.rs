@@ -80,11 +80,11 @@ pub fn serve(bytes: &[u8], name: &str, a: &Args) -> Result<(), String> {
     let ctx = Context::new();
     let mut channels = BTreeMap::new();
     for (topic, (schema, _)) in &rec.topics {
-        let text = dyad_engine::record::schemas::schema(schema);
+        let (encoding, schema_encoding, data) = rec.encodings.get(topic).cloned().unwrap_or_default();
         let ch = ChannelBuilder::new(topic.as_str())
             .context(&ctx)
-            .message_encoding("json")
-            .schema(Schema::new(schema.as_str(), "jsonschema", text.into_bytes()))
+            .message_encoding(&encoding)
+            .schema(Schema::new(schema.as_str(), schema_encoding, data))
             .build_raw()
             .map_err(|e| format!("channel {topic}: {e}"))?;
         channels.insert(topic.clone(), ch);

@@ -149,7 +149,7 @@ impl Run {
         let t: Vec<f64> = (0..trace.len()).map(|k| k as f64 * period).collect();
         let mut verdicts = std::collections::BTreeMap::new();
         for m in rec.messages.iter().filter(|m| m.topic == "/verdicts") {
-            if let Ok(v) = serde_json::from_slice::<serde_json::Value>(&m.data)
+            if let Ok(v) = m.json()
                 && let (Some(n), Some(h), Some(at)) = (v["property"].as_str(), v["holds"].as_bool(), v["at_s"].as_f64())
             {
                 verdicts.insert(n.to_string(), (h, at));

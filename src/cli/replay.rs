@@ -42,6 +42,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     if args.json {
         let j = serde_json::json!({
             "status": if diff.is_none() { "identical" } else { "diverged" },
+            "compared": if r.by_value { "values" } else { "bytes" },
             "messages": total,
             "verdicts_confirmed": if diff.is_none() { verdicts } else { 0 },
             "warnings": r.warnings,
@@ -57,6 +58,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             errln!("warning: {w}");
         }
         match diff {
+            None if r.by_value => outln!(
+                "identical: {total} messages re-simulated, equal value for value (another trace layout); \
+                 {verdicts} recorded verdicts confirmed"
+            ),
             None => {
                 outln!("identical: {total} messages re-simulated bit for bit; {verdicts} recorded verdicts confirmed")
             }

@@ -74,7 +74,13 @@ fn watch(url: &str, topics: &[&str], want: usize) -> (Vec<Received>, Vec<(String
                         channels.push((
                             c["id"].as_u64().unwrap(),
                             c["topic"].as_str().unwrap().to_string(),
-                            c["schemaName"].as_str().unwrap().to_string(),
+                            // Name, message encoding and schema encoding, as advertised.
+                            format!(
+                                "{} {} {}",
+                                c["schemaName"].as_str().unwrap(),
+                                c["encoding"].as_str().unwrap(),
+                                c["schemaEncoding"].as_str().unwrap()
+                            ),
                         ));
                     }
                     let mut subs = Vec::new();
@@ -133,7 +139,7 @@ fn a_replayed_trace_is_served_live_message_for_message() {
     // Every topic of the trace is advertised with its schema.
     for (topic, (schema, _)) in &rec.topics {
         assert!(
-            schemas.contains(&(topic.clone(), schema.clone())),
+            schemas.contains(&(topic.clone(), format!("{schema} protobuf protobuf"))),
             "{topic} ({schema}) not advertised"
         );
     }
@@ -164,7 +170,7 @@ fn a_run_is_served_live_and_bad_live_options_are_refused() {
     let (got, _) = watch(&url, &["/tf"], 751);
     assert_eq!(got[0].1, 0);
     assert_eq!(got[750].1, 15_000_000_000);
-    let v: Value = serde_json::from_slice(&got[0].2).unwrap();
+    let v: Value = dyad_engine::record::proto::to_json("foxglove.FrameTransforms", "protobuf", &got[0].2).unwrap();
     assert!(
         v["transforms"]
             .as_array()

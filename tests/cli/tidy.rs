@@ -76,10 +76,20 @@ fn the_readme_starts_with_the_two_commands_and_ci_runs_the_test_one() {
     );
 }
 
-/// The packages in a workspace crate's tree of normal dependencies (`cargo tree -e normal`).
+/// The packages linked into a workspace crate (`cargo tree -e normal,no-proc-macro`: a derive macro's own
+/// dependencies run at build time only, and prost-derive's use of anyhow says nothing of the crate's errors).
 fn dependency_tree(krate: &str) -> Vec<String> {
     let out = std::process::Command::new(env!("CARGO"))
-        .args(["tree", "-p", krate, "-e", "normal", "--prefix", "none", "--offline"])
+        .args([
+            "tree",
+            "-p",
+            krate,
+            "-e",
+            "normal,no-proc-macro",
+            "--prefix",
+            "none",
+            "--offline",
+        ])
         .current_dir(repo())
         .output()
         .unwrap();

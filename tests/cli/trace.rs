@@ -492,7 +492,7 @@ fn robustness_is_recorded_over_time_and_the_layout_names_only_what_the_trace_hol
     let mut samples = 0;
     let mut least = f64::INFINITY;
     for m in rec.messages.iter().filter(|m| m.topic == "/robustness") {
-        let v: Value = serde_json::from_slice(&m.data).unwrap();
+        let v: Value = m.json().unwrap();
         if v["property"] != "bounded-force" {
             continue;
         }
@@ -554,7 +554,7 @@ fn robustness_is_recorded_over_time_and_the_layout_names_only_what_the_trace_hol
                 .messages
                 .iter()
                 .filter(|m| m.topic == topic)
-                .map(|m| serde_json::from_slice(&m.data).unwrap())
+                .map(|m| m.json().unwrap())
                 .filter(|v: &Value| match filter {
                     Some(f) => {
                         let (k, want) = f.split_once("==").unwrap();
@@ -586,5 +586,59 @@ fn robustness_is_recorded_over_time_and_the_layout_names_only_what_the_trace_hol
         shipped,
         dyad(&["layout"]).stdout,
         "regenerate with `dyad layout --out docs/foxglove-layout.json`"
+    );
+}
+
+/// A trace of the first layout, `dyad-trace/1` (JSON messages with JSON Schemas), recorded by
+/// dyad at b2d32e6 before the protobuf layout (`tests/traces/dyad-trace-1-ur5.mcap`: 2 s of
+/// `es2-c2-ur5` without `parks-at-E`, whose window is longer than the run), is still read:
+/// `inspect` lists it and its verdicts, `monitor --mcap` evaluates a property on its
+/// `/signals` to the robustness that build recorded, and `replay` re-simulates it and finds
+/// every message equal value for value, saying so.
+#[test]
+fn a_trace_of_the_json_layout_is_still_inspected_monitored_and_replayed() {
+    let t = repo().join("tests/traces/dyad-trace-1-ur5.mcap");
+    let t = t.to_str().unwrap();
+    let r = dyad(&["inspect", t, "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let i: Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(i["run"]["layout"], "dyad-trace/1");
+    assert_eq!(i["messages"], 21030);
+    let recorded = i["verdicts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|v| v["property"] == "bounded-force")
+        .unwrap()["robustness"]
+        .as_f64()
+        .unwrap();
+    let r = dyad(&[
+        "monitor",
+        "--mcap",
+        t,
+        "--formula",
+        "always norm(robot.wrench.force) <= 40 N",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let monitored: f64 = r.stdout.trim().parse().unwrap();
+    assert_eq!(
+        monitored.to_bits(),
+        recorded.to_bits(),
+        "{monitored} against {recorded}"
+    );
+    let r = dyad(&["replay", t, "--json"]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let j: Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(j["status"], "identical");
+    assert_eq!(j["compared"], "values");
+    assert_eq!(j["messages"], 21030);
+    assert_eq!(j["verdicts_confirmed"], 8);
+    assert!(
+        j["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("`dyad-trace/1`")),
+        "{j}"
     );
 }

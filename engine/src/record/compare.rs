@@ -8,7 +8,10 @@
 //! indexes, summary offsets, the footer, the data end) are left out: another build may
 //! compress differently and place things elsewhere, and their CRCs are `dyad inspect`'s
 //! (`super::verify`). Across builds, the build's own identity (`dyad.run`'s version and
-//! commit) is left out too; replay warns about it instead. The header's library string names
+//! commit) is left out too; replay warns about it instead. Across layouts (a `dyad-trace/1`
+//! JSON recording replayed by a protobuf build), the encoding is what changed: schemas'
+//! encodings and bytes, channels' message encodings and `dyad.run`'s `layout` are left out,
+//! the messages having been compared by value. The header's library string names
 //! the tool that wrote the file, not the run, and is never compared.
 
 use super::read::Difference;
@@ -30,7 +33,7 @@ fn digest(data: &[u8]) -> String {
 
 /// The compared records of a recording, in file order (chunks flattened), or why it
 /// cannot be read.
-fn reduced(bytes: &[u8], same_build: bool) -> Result<Vec<Reduced>, String> {
+fn reduced(bytes: &[u8], same_build: bool, same_layout: bool) -> Result<Vec<Reduced>, String> {
     use mcap::read::Options;
     let reader =
         mcap::read::ChunkFlattener::new_with_options(bytes, Options::IgnoreEndMagic | Options::ValidateChunkCrcs)
@@ -42,12 +45,16 @@ fn reduced(bytes: &[u8], same_build: bool) -> Result<Vec<Reduced>, String> {
         out.push(match r {
             // The library string names the writing tool, not the run.
             Record::Header(h) => ("the header".to_string(), f(vec![("profile", h.profile)])),
+            Record::Schema { header, .. } if !same_layout => (
+                format!("schema `{}`", header.name),
+                f(vec![("id", header.id.to_string())]),
+            ),
             Record::Schema { header, data } => (
                 format!("schema `{}`", header.name),
                 f(vec![
                     ("id", header.id.to_string()),
                     ("encoding", header.encoding),
-                    ("data", String::from_utf8_lossy(&data).into_owned()),
+                    ("data", digest(&data)),
                 ]),
             ),
             Record::Channel(c) => {
@@ -58,7 +65,9 @@ fn reduced(bytes: &[u8], same_build: bool) -> Result<Vec<Reduced>, String> {
                     .collect();
                 fields.insert("id".into(), c.id.to_string());
                 fields.insert("schema_id".into(), c.schema_id.to_string());
-                fields.insert("message_encoding".into(), c.message_encoding);
+                if same_layout {
+                    fields.insert("message_encoding".into(), c.message_encoding);
+                }
                 (format!("channel `{}`", c.topic), fields)
             }
             Record::Attachment { header, data, crc } => (
@@ -76,6 +85,9 @@ fn reduced(bytes: &[u8], same_build: bool) -> Result<Vec<Reduced>, String> {
                 if !same_build && m.name == "dyad.run" {
                     fields.remove("dyad_version");
                     fields.remove("git_commit");
+                }
+                if !same_layout && m.name == "dyad.run" {
+                    fields.remove("layout");
                 }
                 (format!("metadata `{}`", m.name), fields)
             }
@@ -118,13 +130,18 @@ fn reduced(bytes: &[u8], same_build: bool) -> Result<Vec<Reduced>, String> {
 }
 
 /// The first record other than a message in which a recording and its re-recording differ
-/// (`same_build`: whether one build wrote both). `Err` when either cannot be read.
+/// (`same_build`: whether one build wrote both; `same_layout`: whether both have one trace
+/// layout). `Err` when either cannot be read.
 pub fn first_record_difference(
     recorded: &[u8],
     replayed: &[u8],
     same_build: bool,
+    same_layout: bool,
 ) -> Result<Option<Difference>, String> {
-    let (a, b) = (reduced(recorded, same_build)?, reduced(replayed, same_build)?);
+    let (a, b) = (
+        reduced(recorded, same_build, same_layout)?,
+        reduced(replayed, same_build, same_layout)?,
+    );
     let d = |index: usize, topic: String, field: String, x: String, y: String| Difference {
         index,
         topic,

@@ -9,8 +9,10 @@
 //! (its base's planar joints, the chassis and both arms). Not yet: the telepresence base
 //! (its pose is not a signal of the run).
 
-use super::json::Json;
+use super::proto::{color_of, pose_of, v3};
+use super::scene::entity;
 use crate::robots::urdf::{Chain, Geometry, JointKind};
+use foxglove::messages::{CubePrimitive, CylinderPrimitive, ModelPrimitive, SceneEntity, SceneUpdate, SpherePrimitive};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 /// One joint as `/tf` shows it.
@@ -143,53 +145,40 @@ impl Links {
     }
 
     /// The `/robot/meshes` message (a `foxglove.SceneUpdate` at t = 0): each link's
-    /// collision meshes as model primitives in its frame, the file's bytes embedded (base64,
-    /// as Foxglove's JSON encoding writes `bytes`); `None` when the robot has none.
-    pub(super) fn meshes(&self) -> Option<Vec<u8>> {
+    /// collision meshes as model primitives in its frame, the file's bytes embedded; `None`
+    /// when the robot has none.
+    pub(super) fn meshes(&self) -> Option<SceneUpdate> {
         if self.meshes.is_empty() {
             return None;
         }
-        use base64::Engine;
-        let mut buf = super::json::Buffer::default();
-        let mut j = Json::new(&mut buf);
-        j.open().empty_array("deletions").open_array("entities");
         let mut links: Vec<&str> = self.meshes.iter().map(|m| m.link.as_str()).collect();
         links.dedup();
-        for link in links {
-            j.open()
-                .time("timestamp", 0)
-                .str("frame_id", link)
-                .str("id", &format!("robot/mesh/{link}"));
-            j.open_key("lifetime").int("sec", 0).int("nsec", 0).close();
-            j.bool("frame_locked", true);
-            for k in [
-                "metadata",
-                "arrows",
-                "cubes",
-                "spheres",
-                "cylinders",
-                "lines",
-                "triangles",
-                "texts",
-            ] {
-                j.empty_array(k);
-            }
-            j.open_array("models");
-            for m in self.meshes.iter().filter(|m| m.link == link) {
-                j.open();
-                pose(&mut j, &m.origin, [0.0; 3]);
-                j.vec3("scale", m.scale)
-                    .color("color", LINK_COLOR)
-                    .bool("override_color", true)
-                    .str("url", "")
-                    .str("media_type", m.media_type)
-                    .str("data", &base64::engine::general_purpose::STANDARD.encode(&m.bytes))
-                    .close();
-            }
-            j.close_array().close();
-        }
-        j.close_array().close();
-        Some(buf.text)
+        let entities = links
+            .into_iter()
+            .map(|link| {
+                let mut e = entity(0, link, &format!("robot/mesh/{link}"));
+                e.frame_locked = true;
+                e.models = self
+                    .meshes
+                    .iter()
+                    .filter(|m| m.link == link)
+                    .map(|m| ModelPrimitive {
+                        pose: pose(&m.origin, [0.0; 3]),
+                        scale: v3(m.scale),
+                        color: color_of(LINK_COLOR),
+                        override_color: true,
+                        url: String::new(),
+                        media_type: m.media_type.into(),
+                        data: foxglove::bytes::Bytes::copy_from_slice(&m.bytes),
+                    })
+                    .collect();
+                e
+            })
+            .collect();
+        Some(SceneUpdate {
+            deletions: Vec::new(),
+            entities,
+        })
     }
 
     /// The transforms of this row, parent first: (parent frame, child frame, translation,
@@ -217,45 +206,36 @@ impl Links {
         out
     }
 
-    /// Each link with primitives as one `/scene` entity in its own frame: its JSON after the
-    /// stamp, as the scene's other static entities are kept.
-    pub(super) fn entities(&self) -> Vec<Vec<u8>> {
+    /// Each link with primitives as one `/scene` entity in its own frame (stamped at 0; the
+    /// scene restamps it), as the scene's other static entities are kept.
+    pub(super) fn entities(&self) -> Vec<SceneEntity> {
         self.shapes
             .iter()
-            .map(|(link, shapes)| super::scene::static_entity(|j| link_entity(j, 0, link, shapes)))
+            .map(|(link, shapes)| link_entity(link, shapes))
             .collect()
     }
 }
 
-fn pose(j: &mut Json, iso: &Isometry3<f64>, shift: [f64; 3]) {
+fn pose(iso: &Isometry3<f64>, shift: [f64; 3]) -> Option<foxglove::messages::Pose> {
     let p = iso * nalgebra::Point3::new(shift[0], shift[1], shift[2]);
     let r = iso.rotation.into_inner();
-    j.open_key("pose")
-        .vec3("position", [p.x, p.y, p.z])
-        .quat("orientation", [r.i, r.j, r.k, r.w])
-        .close();
+    pose_of([p.x, p.y, p.z], [r.i, r.j, r.k, r.w])
 }
 
 /// A link's primitives: boxes as cubes, spheres, cylinders (URDF's along z, as Foxglove's),
 /// capsules as a cylinder and two spheres.
-fn link_entity(j: &mut Json, ns: u64, link: &str, shapes: &[(Geometry, Isometry3<f64>)]) {
-    j.open()
-        .time("timestamp", ns)
-        .str("frame_id", link)
-        .str("id", &format!("robot/{link}"));
-    j.open_key("lifetime").int("sec", 0).int("nsec", 0).close();
-    j.bool("frame_locked", true)
-        .empty_array("metadata")
-        .empty_array("arrows");
-    j.open_array("cubes");
+fn link_entity(link: &str, shapes: &[(Geometry, Isometry3<f64>)]) -> SceneEntity {
+    let mut e = entity(0, link, &format!("robot/{link}"));
+    e.frame_locked = true;
     for (g, o) in shapes {
         if let Geometry::Box(s) = g {
-            j.open();
-            pose(j, o, [0.0; 3]);
-            j.vec3("size", *s).color("color", LINK_COLOR).close();
+            e.cubes.push(CubePrimitive {
+                pose: pose(o, [0.0; 3]),
+                size: v3(*s),
+                color: color_of(LINK_COLOR),
+            });
         }
     }
-    j.close_array().open_array("spheres");
     for (g, o) in shapes {
         let (r, ends) = match g {
             Geometry::Sphere(r) => (*r, vec![0.0]),
@@ -263,27 +243,23 @@ fn link_entity(j: &mut Json, ns: u64, link: &str, shapes: &[(Geometry, Isometry3
             _ => continue,
         };
         for z in ends {
-            j.open();
-            pose(j, o, [0.0, 0.0, z]);
-            j.vec3("size", [2.0 * r; 3]).color("color", LINK_COLOR).close();
+            e.spheres.push(SpherePrimitive {
+                pose: pose(o, [0.0, 0.0, z]),
+                size: v3([2.0 * r; 3]),
+                color: color_of(LINK_COLOR),
+            });
         }
     }
-    j.close_array().open_array("cylinders");
     for (g, o) in shapes {
         if let Geometry::Cylinder(r, l) | Geometry::Capsule(r, l) = g {
-            j.open();
-            pose(j, o, [0.0; 3]);
-            j.vec3("size", [2.0 * r, 2.0 * r, *l])
-                .num("bottom_scale", 1.0)
-                .num("top_scale", 1.0)
-                .color("color", LINK_COLOR)
-                .close();
+            e.cylinders.push(CylinderPrimitive {
+                pose: pose(o, [0.0; 3]),
+                size: v3([2.0 * r, 2.0 * r, *l]),
+                bottom_scale: 1.0,
+                top_scale: 1.0,
+                color: color_of(LINK_COLOR),
+            });
         }
     }
-    j.close_array()
-        .empty_array("lines")
-        .empty_array("triangles")
-        .empty_array("texts")
-        .empty_array("models")
-        .close();
+    e
 }

@@ -1,6 +1,7 @@
 //! MCAP traces: recording a run, reading one back, comparing two.
 //!
-//! Layout (docs/traces.md §4), JSON messages with `jsonschema` schemas:
+//! Layout (docs/traces.md §4), protobuf messages (`proto`: the Foxglove SDK's types for the
+//! well-known schemas, Dyad's own for `dyad.*`; §3):
 //!
 //! | topic | schema | rate |
 //! |---|---|---|
@@ -30,18 +31,17 @@
 //!
 //! The writer is the mcap crate patched in `vendor/mcap/` (PATCHES.md there): a chunk is
 //! compressed in one zstd call when it closes, not streamed write by write, which is most of
-//! what brought a tick's recording to the 10 µs budget. Each tick's row is formatted once
-//! ([`json::Buffer::set_row`]); the typed topics copy their numbers from it.
+//! what brought a tick's recording to the 10 µs budget. A recording of the first layout
+//! (`dyad-trace/1`, JSON) is still read: every reader decodes through [`proto::to_json`].
 
 pub mod compare;
 mod file;
-mod json;
 pub mod layout;
 mod links;
+pub mod proto;
 pub mod read;
 mod recorder;
 mod scene;
-pub mod schemas;
 mod topics;
 mod verify;
 
@@ -49,7 +49,7 @@ pub use file::{record_to_file, record_trial_to_file};
 pub use recorder::Recorder;
 
 /// The trace layout version written in `dyad.run`.
-pub const LAYOUT_VERSION: &str = "dyad-trace/1";
+pub const LAYOUT_VERSION: &str = "dyad-trace/2";
 
 /// Attachment-name prefix of a user URDF's collision mesh (`robot.mesh:` + its filename).
 pub const MESH_PREFIX: &str = "robot.mesh:";
@@ -122,6 +122,10 @@ pub enum RecordError {
     },
     /// The target cannot be written as a trace (it is a folder or a device).
     Target(dyad_dsl::files::WriteError),
+    /// A topic's schema is not one Dyad has a descriptor for (a bug, not an input).
+    Schema(&'static str),
+    /// A message could not be encoded (a bug, not an input).
+    Encode,
 }
 
 impl std::fmt::Display for RecordError {
@@ -138,6 +142,8 @@ impl std::fmt::Display for RecordError {
                 action, path, error, ..
             } => write!(f, "cannot {action} {}: {error}", path.display()),
             RecordError::Target(e) => write!(f, "{e}"),
+            RecordError::Schema(s) => write!(f, "no protobuf descriptor for the schema `{s}`"),
+            RecordError::Encode => f.write_str("a message could not be encoded as protobuf"),
         }
     }
 }

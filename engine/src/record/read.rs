@@ -15,6 +15,8 @@ pub struct Message {
     pub topic: String,
     /// Schema name.
     pub schema: String,
+    /// The channel's message encoding (`protobuf`, or `json` in `dyad-trace/1` traces).
+    pub encoding: String,
     /// Sequence number in its channel.
     pub sequence: u32,
     /// Log time (ns).
@@ -34,6 +36,9 @@ pub const MAX_TRACE_BYTES: u64 = 4 << 30;
 pub struct Inspection {
     /// Messages per topic, with the topic's schema name.
     pub topics: BTreeMap<String, (String, u64)>,
+    /// Per topic with messages: its message encoding, its schema's encoding and the schema's
+    /// bytes, as the file holds them (what a live view serves).
+    pub encodings: BTreeMap<String, (String, String, Vec<u8>)>,
     /// All messages read, in file order.
     pub messages: Vec<Message>,
     /// First and last log time (ns).
@@ -117,6 +122,16 @@ pub fn inspect(bytes: &[u8]) -> Inspection {
                 match m {
                     Ok(m) => {
                         let schema = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
+                        if !out.encodings.contains_key(&m.channel.topic) {
+                            let (se, sd) = m
+                                .channel
+                                .schema
+                                .as_ref()
+                                .map(|s| (s.encoding.clone(), s.data.to_vec()))
+                                .unwrap_or_default();
+                            out.encodings
+                                .insert(m.channel.topic.clone(), (m.channel.message_encoding.clone(), se, sd));
+                        }
                         let e = out.topics.entry(m.channel.topic.clone()).or_insert((schema.clone(), 0));
                         e.1 += 1;
                         out.time_range = Some(match out.time_range {
@@ -126,6 +141,7 @@ pub fn inspect(bytes: &[u8]) -> Inspection {
                         out.messages.push(Message {
                             topic: m.channel.topic.clone(),
                             schema,
+                            encoding: m.channel.message_encoding.clone(),
                             sequence: m.sequence,
                             log_time: m.log_time,
                             publish_time: m.publish_time,
@@ -157,6 +173,13 @@ pub fn inspect(bytes: &[u8]) -> Inspection {
         out.error = Some("the file has no readable summary or footer (truncated?)".into());
     }
     out
+}
+
+impl Message {
+    /// The payload as JSON, whichever encoding the file uses (`super::proto::to_json`).
+    pub fn json(&self) -> Result<serde_json::Value, String> {
+        super::proto::to_json(&self.schema, &self.encoding, &self.data)
+    }
 }
 
 /// The first difference between two message sequences.
@@ -209,24 +232,20 @@ pub fn first_difference(recorded: &[Message], replayed: &[Message]) -> Option<Di
                 b.publish_time.to_string(),
             ));
         }
-        if a.data != b.data {
-            let pa: Result<serde_json::Value, _> = serde_json::from_slice(&a.data);
-            let pb: Result<serde_json::Value, _> = serde_json::from_slice(&b.data);
-            return Some(match (pa, pb) {
+        if a.data != b.data || a.encoding != b.encoding {
+            let pa = super::proto::to_json(&a.schema, &a.encoding, &a.data);
+            let pb = super::proto::to_json(&b.schema, &b.encoding, &b.data);
+            let bytes = |m: &Message| format!("{} bytes of {}", m.data.len(), m.encoding);
+            match (pa, pb) {
                 (Ok(x), Ok(y)) => match field_difference(&x, &y, String::new()) {
-                    Some((path, vx, vy)) => d(&path, vx, vy),
-                    None => d(
-                        "payload bytes",
-                        String::from_utf8_lossy(&a.data).into(),
-                        String::from_utf8_lossy(&b.data).into(),
-                    ),
+                    Some((path, vx, vy)) => return Some(d(&path, vx, vy)),
+                    // Two encodings of the same values: a `dyad-trace/1` (JSON) recording
+                    // replayed by a protobuf build agrees message by message.
+                    None if a.encoding != b.encoding => {}
+                    None => return Some(d("payload bytes", bytes(a), bytes(b))),
                 },
-                _ => d(
-                    "payload (not JSON)",
-                    format!("{} bytes", a.data.len()),
-                    format!("{} bytes", b.data.len()),
-                ),
-            });
+                _ => return Some(d("payload (not decodable)", bytes(a), bytes(b))),
+            }
         }
     }
     if recorded.len() != replayed.len() {
@@ -278,6 +297,10 @@ fn field_difference(a: &serde_json::Value, b: &serde_json::Value, path: String) 
             }
             (x.len() != y.len()).then(|| (format!("{path}.length"), x.len().to_string(), y.len().to_string()))
         }
+        // One number, whichever encoding wrote it (JSON may write 1 where protobuf has 1.0);
+        // `dyad-trace/1` wrote every non-finite number as null.
+        (Number(x), Number(y)) if x.as_f64() == y.as_f64() => None,
+        (Null, String(s)) | (String(s), Null) if matches!(s.as_str(), "inf" | "-inf" | "nan") => None,
         _ => (a != b).then(|| {
             (
                 if path.is_empty() { "payload".into() } else { path },
@@ -298,10 +321,8 @@ pub enum SignalsError {
     Unreadable(String),
     /// The `/signals` channel has no `columns` metadata.
     NoColumns,
-    /// A `/signals` message is not JSON (the parser's message).
-    NotJson(String),
-    /// A `/signals` message has no `values` array.
-    NoValues,
+    /// A `/signals` message cannot be decoded (the decoder's message).
+    Undecodable(String),
     /// A message with another number of values than the channel has columns.
     Width {
         /// Values in the message.
@@ -318,8 +339,7 @@ impl std::fmt::Display for SignalsError {
         match self {
             SignalsError::Unreadable(e) => write!(f, "cannot read messages: {e}"),
             SignalsError::NoColumns => f.write_str("the /signals channel names no columns"),
-            SignalsError::NotJson(e) => write!(f, "a /signals message is not JSON: {e}"),
-            SignalsError::NoValues => f.write_str("a /signals message has no `values`"),
+            SignalsError::Undecodable(e) => write!(f, "a /signals message cannot be decoded: {e}"),
             SignalsError::Width { values, columns } => {
                 write!(f, "a /signals message has {values} values for {columns} columns")
             }
@@ -355,11 +375,8 @@ pub fn signal_columns(bytes: &[u8]) -> Result<SignalColumns, SignalsError> {
             }
             cols = vec![Vec::new(); names.len()];
         }
-        let v: serde_json::Value = serde_json::from_slice(&m.data).map_err(|e| SignalsError::NotJson(e.to_string()))?;
-        let values = v
-            .get("values")
-            .and_then(|x| x.as_array())
-            .ok_or(SignalsError::NoValues)?;
+        let (_, values) =
+            super::proto::signals(&m.channel.message_encoding, &m.data).map_err(SignalsError::Undecodable)?;
         if values.len() != names.len() {
             return Err(SignalsError::Width {
                 values: values.len(),
@@ -367,8 +384,7 @@ pub fn signal_columns(bytes: &[u8]) -> Result<SignalColumns, SignalsError> {
             });
         }
         for (c, x) in cols.iter_mut().zip(values) {
-            // null is written for infinite values (clearance with no obstacle in reach).
-            c.push(x.as_f64().unwrap_or(f64::INFINITY));
+            c.push(x);
         }
         times.push(m.log_time);
     }

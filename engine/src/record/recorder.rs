@@ -1,17 +1,17 @@
 //! The recorder: metadata, attachments, schemas and channels first, then each tick's
 //! messages (`super::topics`, `super::scene`), then the verdicts, the log and `dyad.result`.
 
-use super::json::{self, Json};
-use super::scene::{OBSTACLE_COLOR, body_entity, static_entity, target_entity};
+use super::proto::{self, stamp};
+use super::scene::{OBSTACLE_COLOR, body_entity, target_entity};
 use super::topics::{Channel, Cols, TOPICS, topic};
 use super::{
-    Build, CLASSIFIER, LAYOUT_VERSION, MESH_PREFIX, RecordError, RunSummary, SCENE_RATE, VerdictRecord, schemas,
-    write_options,
+    Build, CLASSIFIER, LAYOUT_VERSION, MESH_PREFIX, RecordError, RunSummary, SCENE_RATE, VerdictRecord, write_options,
 };
 use crate::math::quat_from_rpy;
 use dyad_dsl::Instance;
 use dyad_dsl::model::{Shape, values};
 use dyad_trace::Layout;
+use foxglove::messages::SceneEntity;
 use mcap::records::MessageHeader;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
@@ -24,14 +24,17 @@ pub struct Recorder<W: Write + Seek> {
     pub(super) dt_ns: u64,
     pub(super) scene_every: u64,
     pub(super) flush_every: u64,
-    pub(super) buf: json::Buffer,
+    /// The message being written (reused: a tick allocates no payload buffer).
+    pub(super) buf: Vec<u8>,
+    /// The messages every tick writes, reused likewise.
+    pub(super) messages: super::topics::Messages,
     pub(super) goal_labels: Vec<String>,
     pub(super) role_labels: Vec<String>,
     pub(super) prediction_labels: Vec<String>,
-    /// The scene's entities that never move (obstacles, targets), each as its JSON after
-    /// its stamp (see [`static_entity`]): written once, copied into every `/scene`.
-    pub(super) static_obstacles: Vec<Vec<u8>>,
-    pub(super) static_targets: Vec<Vec<u8>>,
+    /// The scene's entities that never move (obstacles, targets), built once and restamped
+    /// into every `/scene`.
+    pub(super) static_obstacles: Vec<SceneEntity>,
+    pub(super) static_targets: Vec<SceneEntity>,
     pub(super) object: Shape,
     /// Joint names and the first column of `robot.joints.q`, `.qd`, `.tau`.
     pub(super) joints: Option<(Vec<String>, [usize; 3])>,
@@ -43,8 +46,8 @@ pub struct Recorder<W: Write + Seek> {
     pub(super) last_labels: (usize, usize),
     /// An articulated robot's links for `/tf` and `/scene` (`super::links`).
     pub(super) links: Option<super::links::Links>,
-    /// Their `/scene` entities after the stamp.
-    pub(super) static_links: Vec<Vec<u8>>,
+    /// Their `/scene` entities.
+    pub(super) static_links: Vec<SceneEntity>,
     /// Role switches, intent changes and classifier votes as (time, level, line), written to
     /// `/log` at the end in time order with the verdicts' lines, so every channel's log times
     /// stay monotone in file order (docs/traces.md).
@@ -150,13 +153,14 @@ impl<W: Write + Seek> Recorder<W> {
                 channels.push(None);
                 continue;
             }
-            let sid = writer.add_schema(schema, "jsonschema", schemas::schema(schema).as_bytes())?;
+            let (encoding, data) = proto::schema(schema).ok_or(RecordError::Schema(schema))?;
+            let sid = writer.add_schema(schema, encoding, &data)?;
             let mut cm = BTreeMap::new();
             cm.insert("source".to_string(), "sim".to_string());
             if *t == "/signals" {
                 cm.insert("columns".to_string(), layout.names().join(";"));
             }
-            let id = writer.add_channel(sid, t, "json", &cm)?;
+            let id = writer.add_channel(sid, t, encoding, &cm)?;
             channels.push(Some(Channel { id, seq: 0 }));
         }
         let g = |n: &str| layout.get(n).unwrap_or(0);
@@ -188,7 +192,8 @@ impl<W: Write + Seek> Recorder<W> {
             dt_ns,
             scene_every: ((rate / SCENE_RATE).round() as u64).max(1),
             flush_every: (rate.round() as u64).max(1),
-            buf: json::Buffer::default(),
+            buf: Vec::with_capacity(4096),
+            messages: super::topics::Messages::new(joints.as_ref().map_or(&[], |(n, _)| n.as_slice())),
             goal_labels: layout.labels.get("human.goal").cloned().unwrap_or_default(),
             role_labels: layout.labels.get("robot.role").cloned().unwrap_or_default(),
             prediction_labels: layout.labels.get("robot.prediction").cloned().unwrap_or_default(),
@@ -197,17 +202,15 @@ impl<W: Write + Seek> Recorder<W> {
                 .obstacles
                 .iter()
                 .map(|o| {
-                    static_entity(|j| {
-                        let (p, q) = (values(&o.at), quat(values(&o.rotation)));
-                        body_entity(j, 0, &format!("obstacle/{}", o.name), &o.shape, p, q, OBSTACLE_COLOR);
-                    })
+                    let (p, q) = (values(&o.at), quat(values(&o.rotation)));
+                    body_entity(0, &format!("obstacle/{}", o.name), &o.shape, p, q, OBSTACLE_COLOR)
                 })
                 .collect(),
             static_targets: inst
                 .environment
                 .targets
                 .iter()
-                .map(|t| static_entity(|j| target_entity(j, 0, &t.name, values(&t.at))))
+                .map(|t| target_entity(0, &t.name, values(&t.at)))
                 .collect(),
             object: inst.object.shape.clone(),
             last_qd: vec![0.0; joints.as_ref().map_or(0, |(n, _)| n.len())],
@@ -221,10 +224,16 @@ impl<W: Write + Seek> Recorder<W> {
         };
         // The collision meshes, once, at t = 0.
         if let Some(m) = meshes {
-            recorder.buf.text = m;
-            recorder.emit(const { topic("/robot/meshes") }, 0)?;
+            recorder.put(const { topic("/robot/meshes") }, 0, &m)?;
         }
         Ok(recorder)
+    }
+
+    /// Writes `m` on `topic` at `ns`.
+    pub(super) fn put(&mut self, topic: usize, ns: u64, m: &impl prost::Message) -> Result<(), RecordError> {
+        self.buf.clear();
+        m.encode(&mut self.buf).map_err(|_| RecordError::Encode)?;
+        self.emit(topic, ns)
     }
 
     pub(super) fn emit(&mut self, topic: usize, ns: u64) -> Result<(), RecordError> {
@@ -238,7 +247,7 @@ impl<W: Write + Seek> Recorder<W> {
             publish_time: ns,
         };
         ch.seq += 1;
-        self.writer.write_to_known_channel(&header, &self.buf.text)?;
+        self.writer.write_to_known_channel(&header, &self.buf)?;
         Ok(())
     }
 }
@@ -246,16 +255,15 @@ impl<W: Write + Seek> Recorder<W> {
 impl<W: Write + Seek> Recorder<W> {
     /// One `/log` line (foxglove.Log) at `ns`: level 1 debug … 5 fatal.
     pub(super) fn log(&mut self, ns: u64, level: u8, message: &str) -> Result<(), RecordError> {
-        let mut j = Json::new(&mut self.buf);
-        j.open()
-            .time("timestamp", ns)
-            .int("level", level as u64)
-            .str("message", message)
-            .str("name", "dyad")
-            .str("file", "")
-            .int("line", 0)
-            .close();
-        self.emit(const { topic("/log") }, ns)
+        let m = foxglove::messages::Log {
+            timestamp: stamp(ns),
+            level: level as i32,
+            message: message.into(),
+            name: "dyad".into(),
+            file: String::new(),
+            line: 0,
+        };
+        self.put(const { topic("/log") }, ns, &m)
     }
 
     /// Writes the verdicts, the bodies' robustness, the log and `dyad.result`, then finishes
@@ -277,19 +285,16 @@ impl<W: Write + Seek> Recorder<W> {
         order.sort_by_key(|v| at_ns(v.at_s));
         for v in order {
             let ns = at_ns(v.at_s);
-            let mut j = Json::new(&mut self.buf);
-            j.open()
-                .time("timestamp", ns)
-                .str("property", &v.name)
-                .str("kind", &v.kind)
-                .bool("holds", v.holds);
-            if v.robustness.is_finite() {
-                j.num("robustness", v.robustness);
-            } else {
-                j.str("robustness", if v.robustness > 0.0 { "inf" } else { "-inf" });
-            }
-            j.num("at_s", v.at_s).bool("window_cut", v.window_cut).close();
-            self.emit(const { topic("/verdicts") }, ns)?;
+            let m = proto::Verdict {
+                timestamp: stamp(ns),
+                property: v.name.clone(),
+                kind: v.kind.clone(),
+                holds: v.holds,
+                robustness: v.robustness,
+                at_s: v.at_s,
+                window_cut: v.window_cut,
+            };
+            self.put(const { topic("/verdicts") }, ns, &m)?;
         }
         // Each body's robustness at the scene rate, in time order, so a plot shows it cross
         // zero where the verdict says.
@@ -301,14 +306,13 @@ impl<W: Write + Seek> Recorder<W> {
             }
             for v in verdicts {
                 if let Some(r) = v.body.get(k).filter(|r| r.is_finite()) {
-                    let mut j = Json::new(&mut self.buf);
-                    j.open()
-                        .time("timestamp", ns)
-                        .str("property", &v.name)
-                        .str("kind", &v.kind)
-                        .num("robustness", *r)
-                        .close();
-                    self.emit(const { topic("/robustness") }, ns)?;
+                    let m = proto::Robustness {
+                        timestamp: stamp(ns),
+                        property: v.name.clone(),
+                        kind: v.kind.clone(),
+                        robustness: *r,
+                    };
+                    self.put(const { topic("/robustness") }, ns, &m)?;
                 }
             }
         }

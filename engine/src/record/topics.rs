@@ -1,9 +1,10 @@
 //! The topics a recording writes and each tick's messages on them (`/signals`, poses,
 //! wrenches, role, prediction, intent, command, joint states).
 
-use super::json::Json;
+use super::proto::{self, IDENTITY, quat, stamp, v3};
 use super::{RecordError, Recorder};
 use crate::math::quat_from_rpy;
+use foxglove::messages::{JointState, JointStates, Pose, PoseInFrame};
 use std::io::{Seek, Write};
 
 /// A topic's channel in the file (`None` in the recorder's list: the topic does not apply to
@@ -155,110 +156,137 @@ impl<W: Write + Seek> Recorder<W> {
     ) -> Result<(), RecordError> {
         let c = self.cols;
         let [pose, ee, hand, hf, wf] = v;
-        let [role, prediction, goal] = labels;
         let (changed, grasping) = (row[c.changed] == 1.0, row[c.grasping] == 1.0);
-        // /signals
-        {
-            // Values only, in the order of the channel's `columns` metadata: a message per tick
-            // must stay small (names would triple it).
-            // Each column is formatted once a tick (`set_row`); the typed topics below copy
-            // the columns they show, so their numbers are the same text as here.
-            self.buf.set_row(row);
-            let mut j = Json::new(&mut self.buf);
-            j.open().time("timestamp", ns).row("values").close();
+        // The tick's messages are kept between ticks and only their values change, so a tick
+        // allocates nothing (moved out so they can be encoded while the writer is borrowed).
+        let mut m = std::mem::take(&mut self.messages);
+        let r = self.tick_messages(&mut m, ns, row, q, labels, [changed, grasping]);
+        self.messages = m;
+        r?;
+        if k.is_multiple_of(self.scene_every) {
+            self.tf(ns, row, pose, q, ee, hand)?;
+            let attractor = self.attractor_col.map(|a| [row[a], row[a + 1], row[a + 2]]);
+            self.scene(ns, pose, q, hand, hf, ee, wf, labels[0], attractor)?;
         }
-        self.emit(const { topic("/signals") }, ns)?;
-        for (t, p, o) in [
+        if k > 0 && k.is_multiple_of(self.flush_every) {
+            self.writer.flush()?;
+        }
+        Ok(())
+    }
+}
+
+/// The messages every tick writes, kept between ticks (frame ids set once).
+#[derive(Default)]
+pub(super) struct Messages {
+    signals: proto::Signals,
+    poses: [PoseInFrame; 2],
+    wrenches: [proto::Wrench; 2],
+    labels: [proto::Labelled; 2],
+    intent: proto::Intent,
+    command: proto::Vector3Stamped,
+    joints: JointStates,
+}
+
+impl Messages {
+    /// The set for a run: frame ids, and one joint state per named joint.
+    pub(super) fn new(joint_names: &[String]) -> Messages {
+        let mut m = Messages::default();
+        for p in &mut m.poses {
+            p.frame_id = "world".into();
+        }
+        for (w, frame) in m.wrenches.iter_mut().zip(["human_hand", "robot_ee"]) {
+            w.frame_id = frame.into();
+        }
+        m.command.frame_id = "world".into();
+        m.joints.joints = joint_names
+            .iter()
+            .map(|n| JointState {
+                name: n.clone(),
+                ..Default::default()
+            })
+            .collect();
+        m
+    }
+}
+
+/// Sets `s` to `to` without allocating when it already holds it.
+fn set(s: &mut String, to: &str) {
+    if s != to {
+        s.clear();
+        s.push_str(to);
+    }
+}
+
+impl<W: Write + Seek> Recorder<W> {
+    #[allow(clippy::too_many_arguments)] // the tick's values, unpacked once
+    fn tick_messages(
+        &mut self,
+        m: &mut Messages,
+        ns: u64,
+        row: &[f64],
+        q: [f64; 4],
+        labels: [&str; 3],
+        [changed, grasping]: [bool; 2],
+    ) -> Result<(), RecordError> {
+        let c = self.cols;
+        let at = stamp(ns);
+        let col = |i: usize| v3([row[i], row[i + 1], row[i + 2]]);
+        // /signals: values only, in the order of the channel's `columns` metadata (names
+        // would triple a message that is written every tick).
+        m.signals.timestamp = at;
+        m.signals.values.clear();
+        m.signals.values.extend_from_slice(row);
+        self.put(const { topic("/signals") }, ns, &m.signals)?;
+        for (p, (t, i, o)) in m.poses.iter_mut().zip([
             (const { topic("/object/pose") }, c.pose, q),
-            (const { topic("/robot/ee") }, c.ee, [0.0, 0.0, 0.0, 1.0]),
-        ] {
-            let mut j = Json::new(&mut self.buf);
-            j.open()
-                .time("timestamp", ns)
-                .str("frame_id", "world")
-                .open_key("pose")
-                .cell_vec3("position", p)
-                .quat("orientation", o)
-                .close()
-                .close();
-            self.emit(t, ns)?;
+            (const { topic("/robot/ee") }, c.ee, IDENTITY),
+        ]) {
+            p.timestamp = at;
+            p.pose = Some(Pose {
+                position: col(i),
+                orientation: Some(quat(o)),
+            });
+            self.put(t, ns, p)?;
         }
-        for (t, f, tq, frame) in [
-            (const { topic("/human/wrench") }, c.hforce, c.htorque, "human_hand"),
-            (const { topic("/robot/wrench") }, c.wforce, c.wtorque, "robot_ee"),
-        ] {
-            let mut j = Json::new(&mut self.buf);
-            j.open()
-                .time("timestamp", ns)
-                .str("frame_id", frame)
-                .cell_vec3("force", f)
-                .cell_vec3("torque", tq)
-                .close();
-            self.emit(t, ns)?;
+        for (w, (t, f, tq)) in m.wrenches.iter_mut().zip([
+            (const { topic("/human/wrench") }, c.hforce, c.htorque),
+            (const { topic("/robot/wrench") }, c.wforce, c.wtorque),
+        ]) {
+            w.timestamp = at;
+            w.force = col(f);
+            w.torque = col(tq);
+            self.put(t, ns, w)?;
         }
-        {
-            let mut j = Json::new(&mut self.buf);
-            j.open()
-                .time("timestamp", ns)
-                .str("role", role)
-                .cell("index", c.role)
-                .close();
+        let [role, prediction, goal] = labels;
+        for (l, (t, label, i)) in m.labels.iter_mut().zip([
+            (const { topic("/robot/role") }, role, c.role),
+            (const { topic("/robot/prediction") }, prediction, c.prediction),
+        ]) {
+            l.timestamp = at;
+            set(&mut l.label, label);
+            l.index = row[i];
+            self.put(t, ns, l)?;
         }
-        self.emit(const { topic("/robot/role") }, ns)?;
-        {
-            let mut j = Json::new(&mut self.buf);
-            j.open()
-                .time("timestamp", ns)
-                .str("label", prediction)
-                .cell("index", c.prediction)
-                .close();
-        }
-        self.emit(const { topic("/robot/prediction") }, ns)?;
-        {
-            let mut j = Json::new(&mut self.buf);
-            j.open()
-                .time("timestamp", ns)
-                .str("goal", goal)
-                .bool("changed", changed)
-                .bool("grasping", grasping)
-                .close();
-        }
-        self.emit(const { topic("/human/intent") }, ns)?;
-        {
-            let mut j = Json::new(&mut self.buf);
-            j.open()
-                .time("timestamp", ns)
-                .str("frame_id", "world")
-                .cell_vec3("vector", c.command)
-                .close();
-        }
-        self.emit(const { topic("/robot/command") }, ns)?;
-        if let Some((names, [q, qd, tau])) = &self.joints {
-            let mut j = Json::new(&mut self.buf);
-            j.open().time("timestamp", ns).open_array("joints");
-            for (i, name) in names.iter().enumerate() {
+        m.intent.timestamp = at;
+        set(&mut m.intent.goal, goal);
+        (m.intent.changed, m.intent.grasping) = (changed, grasping);
+        self.put(const { topic("/human/intent") }, ns, &m.intent)?;
+        m.command.timestamp = at;
+        m.command.vector = col(c.command);
+        self.put(const { topic("/robot/command") }, ns, &m.command)?;
+        if let Some((_, [q, qd, tau])) = self.joints {
+            m.joints.timestamp = at;
+            for (i, j) in m.joints.joints.iter_mut().enumerate() {
                 // The arm starts at rest, so the first tick's acceleration is its velocity's
                 // change from zero.
                 let acc = (row[qd + i] - self.last_qd[i]) / self.dt;
                 self.last_qd[i] = row[qd + i];
-                j.open()
-                    .str("name", name)
-                    .cell("position", q + i)
-                    .cell("velocity", qd + i)
-                    .num("acceleration", acc)
-                    .cell("effort", tau + i)
-                    .close();
+                j.position = Some(row[q + i]);
+                j.velocity = Some(row[qd + i]);
+                j.acceleration = Some(acc);
+                j.effort = Some(row[tau + i]);
             }
-            j.close_array().close();
-            self.emit(const { topic("/robot/joint_states") }, ns)?;
-        }
-        if k.is_multiple_of(self.scene_every) {
-            self.tf(ns, row, pose, q, ee, hand)?;
-            let attractor = self.attractor_col.map(|a| [row[a], row[a + 1], row[a + 2]]);
-            self.scene(ns, pose, q, hand, hf, ee, wf, role, attractor)?;
-        }
-        if k > 0 && k.is_multiple_of(self.flush_every) {
-            self.writer.flush()?;
+            self.put(const { topic("/robot/joint_states") }, ns, &m.joints)?;
         }
         Ok(())
     }

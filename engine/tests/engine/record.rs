@@ -108,7 +108,7 @@ fn topic_and_time_window_reads_return_what_was_written() {
     assert_eq!(window.len(), 1000);
     let fx = run.trace.column("robot.wrench.force.x").unwrap();
     for m in window {
-        let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let v: serde_json::Value = m.json().unwrap();
         let k = (m.log_time / 1_000_000) as usize;
         assert_eq!(
             v["force"]["x"].as_f64().unwrap().to_bits(),
@@ -144,7 +144,7 @@ fn well_known_messages_satisfy_the_published_foxglove_schemas() {
     for m in &i.messages {
         if let Some(schema) = all.get(&m.schema) {
             let v = jsonschema::validator_for(schema).unwrap();
-            let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            let msg: serde_json::Value = m.json().unwrap();
             let errors: Vec<String> = v.iter_errors(&msg).map(|e| e.to_string()).collect();
             assert!(errors.is_empty(), "{} on {}: {errors:?}", m.schema, m.topic);
             checked.insert(m.schema.clone());
@@ -161,16 +161,47 @@ fn well_known_messages_satisfy_the_published_foxglove_schemas() {
     ] {
         assert!(checked.contains(s), "no {s} message checked");
     }
-    // Every dyad.* message satisfies the schema written for its channel.
-    for name in dyad_engine::record::schemas::names()
-        .iter()
-        .filter(|n| n.starts_with("dyad."))
-    {
-        let schema: serde_json::Value = serde_json::from_str(&dyad_engine::record::schemas::schema(name)).unwrap();
-        let v = jsonschema::validator_for(&schema).unwrap();
-        if let Some(m) = i.messages.iter().find(|m| m.schema == *name) {
-            assert!(v.is_valid(&serde_json::from_slice(&m.data).unwrap()), "{name}");
+    // Every message decodes through the descriptor its own channel carries, with no field
+    // that descriptor does not declare: the structs that write the messages and the
+    // descriptors the file declares agree (for `dyad.*`, both are Dyad's; for the rest, the
+    // SDK's).
+    for (topic, (encoding, schema_encoding, data)) in &i.encodings {
+        assert_eq!(
+            (encoding.as_str(), schema_encoding.as_str()),
+            ("protobuf", "protobuf"),
+            "{topic}"
+        );
+        let pool = prost_reflect::DescriptorPool::decode(&data[..]).unwrap();
+        let name = &i.topics[topic].0;
+        let desc = pool
+            .get_message_by_name(name)
+            .unwrap_or_else(|| panic!("{name} is not in {topic}'s descriptor"));
+        for m in i.messages.iter().filter(|m| &m.topic == topic).take(50) {
+            let d = prost_reflect::DynamicMessage::decode(desc.clone(), &m.data[..]).unwrap();
+            assert_eq!(d.unknown_fields().count(), 0, "{topic}");
         }
+    }
+    // And their values are the run's: the wrench, role and command columns, tick by tick.
+    let (names, cols, _) = signal_columns(&bytes).unwrap();
+    let col = |n: &str| &cols[names.iter().position(|x| x == n).unwrap()];
+    for (topic, field, signal) in [
+        ("/human/wrench", "force", "human.force"),
+        ("/robot/wrench", "torque", "robot.wrench.torque"),
+        ("/robot/command", "vector", "robot.command"),
+    ] {
+        for m in i.messages.iter().filter(|m| m.topic == topic) {
+            let (v, k) = (m.json().unwrap(), (m.log_time / inst.dt_ns()) as usize);
+            for a in ["x", "y", "z"] {
+                let want = col(&format!("{signal}.{a}"))[k];
+                // Equal as numbers: proto3 leaves out a scalar equal to its default, so -0.0
+                // arrives as 0.0.
+                assert_eq!(v[field][a].as_f64().unwrap(), want, "{topic} {a} tick {k}");
+            }
+        }
+    }
+    for m in i.messages.iter().filter(|m| m.topic == "/robot/role") {
+        let k = (m.log_time / inst.dt_ns()) as usize;
+        assert_eq!(m.json().unwrap()["index"].as_f64(), Some(col("robot.role")[k]));
     }
 }
 
@@ -274,15 +305,11 @@ fn an_arm_records_its_joint_states() {
     let i = inspect(&bytes);
     assert!(i.complete && i.error.is_none(), "{:?}", i.error);
     assert_eq!(i.topics["/robot/joint_states"].1, run.trace.len() as u64);
-    let schema: serde_json::Value =
-        serde_json::from_str(&dyad_engine::record::schemas::schema("foxglove.JointStates")).unwrap();
-    let validator = jsonschema::validator_for(&schema).unwrap();
     let names = ["joint1", "joint2", "joint3", "joint4", "joint5", "joint6"];
     let mut seen = 0;
     for m in i.messages.iter().filter(|m| m.topic == "/robot/joint_states") {
         assert_eq!(m.schema, "foxglove.JointStates");
-        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
-        assert!(validator.is_valid(&msg));
+        let msg: serde_json::Value = m.json().unwrap();
         let k = (m.log_time / 1_000_000) as usize;
         let joints = msg["joints"].as_array().unwrap();
         assert_eq!(joints.len(), 6);
@@ -345,7 +372,7 @@ mod fuzz {
             let seen = inspect(&b);
             let _ = dyad_engine::record::read::headers(&b);
             let _ = signal_columns(&b);
-            let _ = dyad_engine::record::compare::first_record_difference(&b, good, true);
+            let _ = dyad_engine::record::compare::first_record_difference(&b, good, true, true);
             // Every byte is under a CRC, a checked count or the checked footer: a changed
             // file is never whole.
             if b.as_slice() != good {
@@ -391,7 +418,7 @@ fn an_arm_s_link_transforms_compose_to_where_the_physics_and_robot_fk_put_the_fl
     let base = dyad_dsl::model::values(&inst.robot.base);
     let mut checked = 0;
     for m in i.messages.iter().filter(|m| m.topic == "/tf") {
-        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let msg: serde_json::Value = m.json().unwrap();
         let tfs = msg["transforms"].as_array().unwrap();
         // Walk world → … → the end-effector link through parent/child frame ids.
         let mut frame = "world".to_string();
@@ -438,7 +465,7 @@ fn an_arm_s_link_transforms_compose_to_where_the_physics_and_robot_fk_put_the_fl
     assert!(checked >= 100);
     // The links are drawn in their own frames.
     let scene = i.messages.iter().find(|m| m.topic == "/scene").unwrap();
-    let msg: serde_json::Value = serde_json::from_slice(&scene.data).unwrap();
+    let msg: serde_json::Value = scene.json().unwrap();
     let links: Vec<&serde_json::Value> = msg["entities"]
         .as_array()
         .unwrap()
@@ -457,7 +484,7 @@ fn an_arm_s_link_transforms_compose_to_where_the_physics_and_robot_fk_put_the_fl
     for topic in ["/scene", "/tf"] {
         let m = i.messages.iter().find(|m| m.topic == topic).unwrap();
         let v = jsonschema::validator_for(&all[&m.schema]).unwrap();
-        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let msg: serde_json::Value = m.json().unwrap();
         let errors: Vec<String> = v.iter_errors(&msg).map(|e| e.to_string()).collect();
         assert!(errors.is_empty(), "{topic}: {errors:?}");
     }
@@ -509,7 +536,7 @@ fn verdicts_and_events_are_stamped_at_their_own_simulation_time() {
         .iter()
         .filter(|m| m.topic == "/verdicts")
         .map(|m| {
-            let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            let v: serde_json::Value = m.json().unwrap();
             (v["property"].as_str().unwrap().to_string(), m.log_time)
         })
         .collect();
@@ -520,7 +547,7 @@ fn verdicts_and_events_are_stamped_at_their_own_simulation_time() {
         .iter()
         .filter(|m| m.topic == "/log")
         .map(|m| {
-            let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            let v: serde_json::Value = m.json().unwrap();
             (v["message"].as_str().unwrap().to_string(), m.log_time)
         })
         .collect();
@@ -571,7 +598,7 @@ fn the_mobile_manipulator_s_tree_composes_to_each_hand_s_forward_kinematics() {
     let base = dyad_dsl::model::values(&inst.robot.base);
     let mut checked = 0;
     for m in i.messages.iter().filter(|m| m.topic == "/tf") {
-        let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let msg: serde_json::Value = m.json().unwrap();
         let tfs = msg["transforms"].as_array().unwrap();
         let k = (m.log_time / inst.dt_ns()) as usize;
         let mut hands = Vec::new();
@@ -621,7 +648,7 @@ fn the_mobile_manipulator_s_tree_composes_to_each_hand_s_forward_kinematics() {
     assert_eq!(checked, 51);
     // Both arms' and the chassis' links are drawn.
     let scene = i.messages.iter().find(|m| m.topic == "/scene").unwrap();
-    let msg: serde_json::Value = serde_json::from_slice(&scene.data).unwrap();
+    let msg: serde_json::Value = scene.json().unwrap();
     let links: Vec<&str> = msg["entities"]
         .as_array()
         .unwrap()
@@ -644,7 +671,7 @@ fn a_user_urdf_s_collision_meshes_are_drawn_once_with_their_files_bytes() {
     let meshes: Vec<_> = i.messages.iter().filter(|m| m.topic == "/robot/meshes").collect();
     assert_eq!(meshes.len(), 1, "once");
     assert_eq!(meshes[0].log_time, 0);
-    let msg: serde_json::Value = serde_json::from_slice(&meshes[0].data).unwrap();
+    let msg: serde_json::Value = meshes[0].json().unwrap();
     let all: serde_json::Value =
         serde_json::from_str(include_str!("../../schemas/foxglove-schemas-2.1.0.json")).unwrap();
     let schema = jsonschema::validator_for(&all["foxglove.SceneUpdate"]).unwrap();
@@ -654,8 +681,7 @@ fn a_user_urdf_s_collision_meshes_are_drawn_once_with_their_files_bytes() {
     // offset by its collision origin, with the file's bytes from the disk.
     let dir = root.join("scenarios/robots/elbow6_description");
     let urdf = std::fs::read_to_string(dir.join("urdf/elbow6.urdf")).unwrap();
-    let tf: serde_json::Value =
-        serde_json::from_slice(&i.messages.iter().find(|m| m.topic == "/tf").unwrap().data).unwrap();
+    let tf: serde_json::Value = i.messages.iter().find(|m| m.topic == "/tf").unwrap().json().unwrap();
     let mut drawn = 0;
     for link in urdf.split("<link name=\"").skip(1) {
         let name = &link[..link.find('"').unwrap()];
