@@ -40,6 +40,7 @@ EXPECTED = {
     "/robustness": "dyad.Robustness",
     "/robot/joint_states": "foxglove.JointStates",
     "/robot/meshes": "foxglove.SceneUpdate",
+    "/robot/plan": "foxglove.SceneUpdate",
 }
 
 

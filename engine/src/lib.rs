@@ -41,5 +41,5 @@ mod sim;
 pub mod world;
 
 pub use planning::cache::CoverStore;
-pub use resources::Resources;
+pub use resources::{PlannedPath, Resources};
 pub use sim::{RunEnd, RunResult, SetupError, SetupReason, Sim, Trial, preflight};

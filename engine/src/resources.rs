@@ -22,7 +22,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 pub struct Resources {
     store: Option<Box<dyn CoverStore>>,
     plans: Mutex<BTreeMap<String, Arc<Plan>>>,
-    clearances: Mutex<BTreeMap<String, f64>>,
+    paths: Mutex<BTreeMap<String, Arc<PlannedPath>>>,
     forests: Mutex<BTreeMap<String, Arc<Forest>>>,
 }
 
@@ -31,9 +31,37 @@ impl std::fmt::Debug for Resources {
         f.debug_struct("Resources")
             .field("store", &self.store.is_some())
             .field("plans", &lock(&self.plans).len())
-            .field("clearances", &lock(&self.clearances).len())
+            .field("paths", &lock(&self.paths).len())
             .field("forests", &lock(&self.forests).len())
             .finish()
+    }
+}
+
+/// A planning controller's own path from the start (no human force, u_h = 0): what
+/// `robot.sng.path_clearance` measures and what a trace draws on `/robot/plan`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedPath {
+    /// Its smallest clearance (m).
+    pub clearance: f64,
+    /// Points along it (m, world), at most [`PlannedPath::POINTS`], the first and last
+    /// included.
+    pub points: Vec<[f64; 3]>,
+}
+
+impl PlannedPath {
+    /// Most points kept for drawing (a 20 s path at 1 kHz is 20,000 samples).
+    pub const POINTS: usize = 500;
+
+    /// `clearance` and the positions `path` gives, thinned evenly to at most [`Self::POINTS`].
+    pub fn new(clearance: f64, path: &[[f64; 3]]) -> PlannedPath {
+        let every = path.len().div_ceil(Self::POINTS).max(1);
+        let mut points: Vec<[f64; 3]> = path.iter().step_by(every).copied().collect();
+        if let Some(last) = path.last()
+            && points.last() != Some(last)
+        {
+            points.push(*last);
+        }
+        PlannedPath { clearance, points }
     }
 }
 
@@ -80,13 +108,14 @@ impl Resources {
         Ok((plan, source))
     }
 
-    /// The number known as `key`, else `compute`d and kept (a plan's own path clearance).
-    pub(crate) fn clearance(&self, key: &str, compute: impl FnOnce() -> f64) -> f64 {
-        if let Some(c) = lock(&self.clearances).get(key) {
-            return *c;
+    /// The plan's own path known as `key`, else `compute`d and kept (its clearance and the
+    /// points a trace draws; exploration builds a planning controller thousands of times).
+    pub(crate) fn planned_path(&self, key: &str, compute: impl FnOnce() -> PlannedPath) -> Arc<PlannedPath> {
+        if let Some(c) = lock(&self.paths).get(key) {
+            return c.clone();
         }
-        let c = compute();
-        lock(&self.clearances).insert(key.to_string(), c);
+        let c = Arc::new(compute());
+        lock(&self.paths).insert(key.to_string(), c.clone());
         c
     }
 

@@ -206,6 +206,9 @@ pub struct RunResult {
     pub trace: Trace,
     /// How it ended.
     pub end: RunEnd,
+    /// The path the controller planned from the start, where it plans one (what a trace
+    /// draws on `/robot/plan`; shared, not copied, between runs of one plan).
+    pub planned_path: Option<std::sync::Arc<crate::PlannedPath>>,
 }
 
 enum PlantState {
@@ -730,6 +733,7 @@ impl Sim {
         RunResult {
             trace,
             end: RunEnd::Completed,
+            planned_path: self.controller.planned_path(),
         }
     }
 
@@ -737,6 +741,7 @@ impl Sim {
         RunResult {
             trace,
             end: RunEnd::Fault { tick, t, what },
+            planned_path: self.controller.planned_path(),
         }
     }
 }

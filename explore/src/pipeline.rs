@@ -229,6 +229,9 @@ pub fn record_in_memory(inst: &Instance, trial: u32, cx: &Context) -> Result<(Ex
     if let Some(e) = err {
         return Err(PipelineError::Record(e));
     }
+    if let Some(path) = &ex.result.planned_path {
+        rec.draw_plan(path).map_err(|e| PipelineError::Record(e.to_string()))?;
+    }
     let verdicts = with_bodies(inst, &ex.result, &ex.verdicts);
     let bytes = rec
         .finish(&ex.summary, &verdicts, end_ns(inst, &ex.result))
@@ -255,6 +258,7 @@ pub fn record_file(
                     ex.summary.clone(),
                     with_bodies(inst, &ex.result, &ex.verdicts),
                     end_ns(inst, &ex.result),
+                    ex.result.planned_path.clone(),
                 );
                 out = Some(Ok(ex));
                 r
@@ -268,7 +272,7 @@ pub fn record_file(
                     first_failure_ns: None,
                 };
                 out = Some(Err(e));
-                (summary, vec![], 0)
+                (summary, vec![], 0, None)
             }
         }
     });

@@ -642,3 +642,79 @@ fn a_trace_of_the_json_layout_is_still_inspected_monitored_and_replayed() {
         "{j}"
     );
 }
+
+/// A planning controller's path from the start is drawn once, at t = 0, on `/robot/plan`: a
+/// line strip in the world frame that begins where the object starts (the first `/signals`
+/// row) and ends within the goal tolerance of the planner's target (`robot.target_estimate`),
+/// for S0's planar plan (the maze's assisted trial) and the 6-D board plan; a run of a
+/// controller that plans nothing (the maze's training trial, the robot following) has no
+/// such channel.
+#[test]
+fn a_planning_controller_s_path_is_drawn_on_robot_plan() {
+    let dir = tmp("trace-plan");
+    for (file, trace) in [
+        ("scenarios/door/board-6d.yaml", "board.mcap"),
+        ("scenarios/maze/sng.yaml", "maze.mcap"),
+    ] {
+        let out = dir.join(trace);
+        let r = record(file, &out);
+        assert!(r.code == 0 || r.code == 1, "{file}: {}", r.stderr);
+        let traces: Vec<std::path::PathBuf> = if file.contains("maze") {
+            // Ten trials, the first five training ones.
+            vec![dir.join("maze.trial-01.mcap"), dir.join("maze.trial-10.mcap")]
+        } else {
+            vec![out]
+        };
+        for (n, path) in traces.iter().enumerate() {
+            let bytes = std::fs::read(path).unwrap();
+            let rec = dyad_engine::record::read::inspect(&bytes);
+            assert!(rec.complete, "{}: {:?}", path.display(), rec.error);
+            let plans: Vec<&dyad_engine::record::read::Message> =
+                rec.messages.iter().filter(|m| m.topic == "/robot/plan").collect();
+            if file.contains("maze") && n == 0 {
+                assert!(plans.is_empty(), "a training trial plans nothing");
+                continue;
+            }
+            assert_eq!(plans.len(), 1, "{}", path.display());
+            assert_eq!(plans[0].log_time, 0);
+            let v = plans[0].json().unwrap();
+            let e = &v["entities"][0];
+            assert_eq!(
+                (e["id"].as_str(), e["frame_id"].as_str()),
+                (Some("robot/plan"), Some("world"))
+            );
+            let points = e["lines"][0]["points"].as_array().unwrap();
+            assert!(points.len() > 10 && points.len() <= dyad_engine::PlannedPath::POINTS + 1);
+            let p = |q: &Value| {
+                [
+                    q["x"].as_f64().unwrap(),
+                    q["y"].as_f64().unwrap(),
+                    q["z"].as_f64().unwrap(),
+                ]
+            };
+            let (names, cols, _) = dyad_engine::record::read::signal_columns(&bytes).unwrap();
+            let at0 = |n: &str| cols[names.iter().position(|x| x == n).unwrap()][0];
+            let start = [at0("object.pose.x"), at0("object.pose.y"), at0("object.pose.z")];
+            let goal = [
+                at0("robot.target_estimate.x"),
+                at0("robot.target_estimate.y"),
+                at0("robot.target_estimate.z"),
+            ];
+            let d = |a: [f64; 3], b: [f64; 3]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+            assert!(
+                d(p(&points[0]), start) < 1e-9,
+                "{file}: starts at {:?}, not {start:?}",
+                p(&points[0])
+            );
+            let end = p(points.last().unwrap());
+            // The planar plan is kept at S0's demonstration rate (the samples its HMM learns
+            // from), so its last sample may fall one sample (< 1 cm at the plan's speed) short
+            // of where the simulation stopped, inside the goal tolerance.
+            assert!(
+                d(end, goal) < dyad_engine::metrics::GOAL_TOLERANCE + 0.01,
+                "{file}: ends at {end:?}, {} m from the goal {goal:?}",
+                d(end, goal)
+            );
+        }
+    }
+}

@@ -149,6 +149,11 @@ pub trait Controller {
     fn end_trial(&mut self) -> Memory {
         Memory::default()
     }
+    /// The path the controller plans from the start, for a trace to draw (`/robot/plan`);
+    /// `None` unless it plans one.
+    fn planned_path(&self) -> Option<std::sync::Arc<crate::resources::PlannedPath>> {
+        None
+    }
 }
 
 /// Builds the controller of an instance, or says why this build cannot. `memory` is what

@@ -9,14 +9,23 @@ use dyad_dsl::Instance;
 use dyad_trace::Layout;
 use std::io::Write;
 
+/// What a run gives its recording to close with: the summary, the verdicts, the end time
+/// (ns) and the controller's planned path, if it planned one (`/robot/plan`).
+pub type Closing = (
+    RunSummary,
+    Vec<VerdictRecord>,
+    u64,
+    Option<std::sync::Arc<crate::PlannedPath>>,
+);
+
 /// Records a run of `inst` to `path` (through `path.tmp`, renamed after a checked finish).
-/// `run` gets a per-tick sink and returns the summary and verdicts of the run.
+/// `run` gets a per-tick sink and returns what the recording closes with.
 pub fn record_to_file(
     path: &std::path::Path,
     inst: &Instance,
     layout: &Layout,
     build: &Build,
-    run: impl FnOnce(&mut dyn FnMut(u64, &[f64])) -> (RunSummary, Vec<VerdictRecord>, u64),
+    run: impl FnOnce(&mut dyn FnMut(u64, &[f64])) -> Closing,
 ) -> Result<(RunSummary, Vec<VerdictRecord>), RecordError> {
     record_trial_to_file(path, inst, layout, build, 1, run)
 }
@@ -28,7 +37,7 @@ pub fn record_trial_to_file(
     layout: &Layout,
     build: &Build,
     trial: u32,
-    run: impl FnOnce(&mut dyn FnMut(u64, &[f64])) -> (RunSummary, Vec<VerdictRecord>, u64),
+    run: impl FnOnce(&mut dyn FnMut(u64, &[f64])) -> Closing,
 ) -> Result<(RunSummary, Vec<VerdictRecord>), RecordError> {
     dyad_dsl::files::writable(path, "a trace").map_err(RecordError::Target)?;
     let tmp = dyad_dsl::files::temporary_beside(path);
@@ -40,7 +49,7 @@ pub fn record_trial_to_file(
     })?;
     let mut rec = Recorder::for_trial(std::io::BufWriter::new(file), inst, layout, build, trial)?;
     let mut error: Option<RecordError> = None;
-    let (summary, verdicts, end_ns) = run(&mut |k, row| {
+    let (summary, verdicts, end_ns, plan) = run(&mut |k, row| {
         if error.is_none()
             && let Err(e) = rec.tick(k, row)
         {
@@ -49,6 +58,9 @@ pub fn record_trial_to_file(
     });
     if let Some(e) = error {
         return Err(e);
+    }
+    if let Some(p) = &plan {
+        rec.draw_plan(p)?;
     }
     let mut w = rec.finish(&summary, &verdicts, end_ns)?;
     w.flush().map_err(|error| RecordError::File {

@@ -66,7 +66,11 @@ pub fn foxglove_layout(verdicts: &[(String, String)]) -> String {
                 "followTf": "world",
                 "followMode": "follow-pose",
                 "scene": { "enableStats": false },
-                "topics": { "/scene": { "visible": true }, "/robot/meshes": { "visible": true } },
+                "topics": {
+                    "/scene": { "visible": true },
+                    "/robot/meshes": { "visible": true },
+                    "/robot/plan": { "visible": true }
+                },
                 "layers": {
                     "grid": {
                         "visible": true, "frameLocked": true, "label": "Grid",

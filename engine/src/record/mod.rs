@@ -45,7 +45,7 @@ mod scene;
 mod topics;
 mod verify;
 
-pub use file::{record_to_file, record_trial_to_file};
+pub use file::{Closing, record_to_file, record_trial_to_file};
 pub use recorder::Recorder;
 
 /// The trace layout version written in `dyad.run`.

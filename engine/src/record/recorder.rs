@@ -16,6 +16,9 @@ use mcap::records::MessageHeader;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
+/// The colour of the planned path on `/robot/plan`.
+const PLAN_COLOR: [f64; 4] = [0.2, 0.55, 1.0, 0.9];
+
 /// Records one run into an MCAP writer.
 pub struct Recorder<W: Write + Seek> {
     pub(super) writer: mcap::Writer<W>,
@@ -149,7 +152,10 @@ impl<W: Write + Seek> Recorder<W> {
         let meshes = links.as_ref().and_then(|l| l.meshes());
         let mut channels = Vec::new();
         for (t, schema) in TOPICS {
-            if (*t == "/robot/joint_states" && joints.is_none()) || (*t == "/robot/meshes" && meshes.is_none()) {
+            if (*t == "/robot/joint_states" && joints.is_none())
+                || (*t == "/robot/meshes" && meshes.is_none())
+                || *t == "/robot/plan"
+            {
                 channels.push(None);
                 continue;
             }
@@ -253,6 +259,47 @@ impl<W: Write + Seek> Recorder<W> {
 }
 
 impl<W: Write + Seek> Recorder<W> {
+    /// Draws the path a planning controller planned from the start (`RunResult::planned_path`)
+    /// on `/robot/plan`: one `foxglove.SceneUpdate` at t = 0 with the path as a line strip, so
+    /// Foxglove shows it for the whole run (an entity of lifetime 0 stays until replaced).
+    /// Called once, after the run and before [`Recorder::finish`]; the channel is added then.
+    pub fn draw_plan(&mut self, path: &crate::PlannedPath) -> Result<(), RecordError> {
+        const TOPIC: usize = const { topic("/robot/plan") };
+        if self.channels[TOPIC].is_none() {
+            let schema = TOPICS[TOPIC].1;
+            let (encoding, data) = proto::schema(schema).ok_or(RecordError::Schema(schema))?;
+            let sid = self.writer.add_schema(schema, encoding, &data)?;
+            let mut cm = BTreeMap::new();
+            cm.insert("source".to_string(), "sim".to_string());
+            let id = self.writer.add_channel(sid, TOPICS[TOPIC].0, encoding, &cm)?;
+            self.channels[TOPIC] = Some(Channel { id, seq: 0 });
+        }
+        let mut e = super::scene::entity(0, "world", "robot/plan");
+        e.lines.push(foxglove::messages::LinePrimitive {
+            r#type: foxglove::messages::line_primitive::Type::LineStrip as i32,
+            pose: proto::pose_of([0.0; 3], proto::IDENTITY),
+            thickness: 0.01,
+            scale_invariant: false,
+            points: path
+                .points
+                .iter()
+                .map(|p| foxglove::messages::Point3 {
+                    x: p[0],
+                    y: p[1],
+                    z: p[2],
+                })
+                .collect(),
+            color: proto::color_of(PLAN_COLOR),
+            colors: Vec::new(),
+            indices: Vec::new(),
+        });
+        let m = foxglove::messages::SceneUpdate {
+            deletions: Vec::new(),
+            entities: vec![e],
+        };
+        self.put(TOPIC, 0, &m)
+    }
+
     /// One `/log` line (foxglove.Log) at `ns`: level 1 debug … 5 fatal.
     pub(super) fn log(&mut self, ns: u64, level: u8, message: &str) -> Result<(), RecordError> {
         let m = foxglove::messages::Log {

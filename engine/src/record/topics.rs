@@ -54,6 +54,9 @@ pub(super) const TOPICS: &[(&str, &str)] = &[
     // last message before it).
     ("/robot/joint_states", "foxglove.JointStates"),
     ("/robot/meshes", "foxglove.SceneUpdate"),
+    // A planning controller's path from the start, once at t = 0 (written when the run has
+    // one, so its channel is added then).
+    ("/robot/plan", "foxglove.SceneUpdate"),
 ];
 
 /// The index of `name` in [`TOPICS`]. Called in `const` blocks, so the tick does no string

@@ -225,6 +225,7 @@ fn files_are_written_through_a_temporary_name() {
             },
             vec![],
             0,
+            r.planned_path,
         )
     })
     .unwrap();

@@ -44,7 +44,14 @@ fn faulted(keep: usize) -> (dyad_dsl::Instance, dyad_engine::RunResult) {
         t: keep as f64 * whole.dt,
         what: "`robot.wrench.force.x` became NaN".into(),
     };
-    (inst, dyad_engine::RunResult { trace, end })
+    (
+        inst,
+        dyad_engine::RunResult {
+            trace,
+            end,
+            planned_path: None,
+        },
+    )
 }
 
 #[test]

@@ -10,10 +10,10 @@
 use super::arbitration;
 use super::learner::{Learner, Memory};
 use super::plan;
-use crate::Resources;
 use crate::controllers::{Command, Controller, ControllerError, Observation};
 use crate::math::V3;
 use crate::planning::sng::{self, Plan};
+use crate::resources::{PlannedPath, Resources};
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::{Controller as Spec, SngParams, ThmmParams};
 use dyad_dsl::model::{Plant, Role, VirtualParams, values};
@@ -149,7 +149,7 @@ pub struct Fusion {
     learner: Option<Learner>,
     target: V3,
     cols: [usize; 5],
-    path_clearance: f64,
+    path: Option<Arc<PlannedPath>>,
     ball: f64,
     cost: f64,
 }
@@ -209,7 +209,7 @@ impl Fusion {
         // The plan's own path from the start (u_h = 0) and its clearance, once per plan and
         // plant (exploration builds this controller thousands of times). It depends on the
         // plan (its cover's key and goal), the start, the plant and the law's gains.
-        let path_clearance = match (&planner, &inst.robot.plant) {
+        let path = match (&planner, &inst.robot.plant) {
             (Some(pl), Plant::Virtual(VirtualParams { mass, damping })) => {
                 let at = values(&inst.object.at);
                 let key = format!(
@@ -222,13 +222,14 @@ impl Fusion {
                     pl.speed,
                     pl.max_force
                 );
-                resources.clearance(&key, || {
+                Some(resources.planned_path(&key, || {
                     let demo = pl.simulate([at[0], at[1]], mass.value(), damping.value(), dt);
                     let path: Vec<[f64; 2]> = demo.iter().map(|o| [o[1], o[2]]).collect();
-                    plan::path_clearance(inst, &path)
-                })
+                    let drawn: Vec<[f64; 3]> = path.iter().map(|p| [p[0], p[1], at[2]]).collect();
+                    PlannedPath::new(plan::path_clearance(inst, &path), &drawn)
+                }))
             }
-            _ => f64::NAN,
+            _ => None,
         };
         let target = planner
             .as_ref()
@@ -246,7 +247,7 @@ impl Fusion {
                 g("robot.thmm.state"),
                 g("robot.sng.path_clearance"),
             ],
-            path_clearance,
+            path,
             ball: -1.0,
             cost: f64::INFINITY,
         })
@@ -254,6 +255,10 @@ impl Fusion {
 }
 
 impl Controller for Fusion {
+    fn planned_path(&self) -> Option<Arc<PlannedPath>> {
+        self.path.clone()
+    }
+
     fn step(&mut self, obs: &Observation) -> Command {
         let x = [obs.object.x, obs.object.y];
         let v = [obs.ee_vel.x, obs.ee_vel.y];
@@ -306,10 +311,9 @@ impl Controller for Fusion {
             if self.cost.is_finite() { self.cost } else { -1.0 },
             self.learner.as_ref().map_or(0.0, |l| l.certainty),
             self.learner.as_ref().map_or(0.0, |l| l.state as f64),
-            if self.path_clearance.is_finite() {
-                self.path_clearance
-            } else {
-                -1.0
+            match &self.path {
+                Some(p) if p.clearance.is_finite() => p.clearance,
+                _ => -1.0,
             },
         ];
         for (c, v) in self.cols.iter().zip(vals) {

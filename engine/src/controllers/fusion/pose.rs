@@ -15,12 +15,12 @@
 //! translational; the bound covers the rotation too].
 
 use super::plan;
-use crate::Resources;
 use crate::controllers::{Command, Controller, ControllerError, Observation};
 use crate::math::{V3, rates_for, rpy_axes, rpy_from_quat, torque_for};
 use crate::planning::cspace::PoseSpace;
 use crate::planning::sng::{self, Plan};
 use crate::plant::PoseAdmittance;
+use crate::resources::{PlannedPath, Resources};
 use dyad_dsl::Instance;
 use dyad_dsl::controllers::SngParams;
 use dyad_dsl::model::{Plant, Role, VirtualParams, values};
@@ -36,7 +36,7 @@ pub struct PosePlanner {
     max_force: f64,
     target: V3,
     cols: [usize; 3],
-    path_clearance: f64,
+    path: std::sync::Arc<PlannedPath>,
     ball: f64,
     cost: f64,
 }
@@ -91,7 +91,7 @@ impl PosePlanner {
             mass.value(),
             damping.value()
         );
-        let path_clearance = resources.clearance(&key, || {
+        let path = resources.planned_path(&key, || {
             let mut plant = PoseAdmittance::new(
                 mass.value(),
                 damping.value(),
@@ -101,7 +101,8 @@ impl PosePlanner {
                 rpy,
             );
             let path = simulate(&plan, &mut plant, gain, speed, max_force, PLAN_HORIZON);
-            swept_clearance(&space, &path)
+            let drawn: Vec<[f64; 3]> = path.iter().map(|q| [q[0], q[1], q[2]]).collect();
+            PlannedPath::new(swept_clearance(&space, &path), &drawn)
         });
         let col = |n: &str| layout.get(n).unwrap_or(usize::MAX);
         Ok(PosePlanner {
@@ -116,7 +117,7 @@ impl PosePlanner {
                 col("robot.sng.cost"),
                 col("robot.sng.path_clearance"),
             ],
-            path_clearance,
+            path,
             ball: -1.0,
             cost: f64::INFINITY,
         })
@@ -160,6 +161,10 @@ pub fn swept_clearance(space: &PoseSpace, path: &[[f64; 6]]) -> f64 {
 }
 
 impl Controller for PosePlanner {
+    fn planned_path(&self) -> Option<std::sync::Arc<PlannedPath>> {
+        Some(self.path.clone())
+    }
+
     fn step(&mut self, obs: &Observation) -> Command {
         let r = self.radius;
         let rpy = rpy_from_quat(obs.object_rot);
@@ -202,7 +207,7 @@ impl Controller for PosePlanner {
         let vals = [
             self.ball,
             if self.cost.is_finite() { self.cost } else { -1.0 },
-            self.path_clearance,
+            self.path.clearance,
         ];
         for (c, v) in self.cols.iter().zip(vals) {
             if let Some(slot) = row.get_mut(*c) {
