@@ -295,7 +295,12 @@ impl RobotModel {
     /// Whether the robot has a body that `robot.clearance` measures (links or a base):
     /// every model but `cartesian`.
     pub fn has_body(&self) -> bool {
-        self.joints() > 0 || matches!(self, RobotModel::Telepresence)
+        self.joints() > 0 || self.drives()
+    }
+
+    /// Whether the robot drives on the floor (`BASE_SIGNALS`: `telepresence`).
+    pub fn drives(&self) -> bool {
+        matches!(self, RobotModel::Telepresence)
     }
 
     /// Movable joints (0 for `cartesian`).

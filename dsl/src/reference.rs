@@ -106,7 +106,7 @@ pub fn markdown() -> String {
 
 /// The signal vocabulary (`crate::signals`): what formulas may name.
 fn signals(out: &mut String) {
-    use crate::signals::{Availability, BODIES, BODY_SIGNALS, JOINT_SIGNALS, SIGNALS, SignalKind};
+    use crate::signals::{Availability, BASE_SIGNALS, BODIES, BODY_SIGNALS, JOINT_SIGNALS, SIGNALS, SignalKind};
     out.push_str(
         "## Signals\n\n\
          What a formula may name (`crate::signals`, the one list the engine, the monitor and the\n\
@@ -148,6 +148,13 @@ fn signals(out: &mut String) {
     for (name, dim, doc) in BODY_SIGNALS {
         out.push_str(&format!(
             "| `{name}` | scalar | {} | robots with a body (arms, bases) | {} |\n",
+            dim.si_unit(),
+            cell(doc)
+        ));
+    }
+    for (name, dim, doc) in BASE_SIGNALS {
+        out.push_str(&format!(
+            "| `{name}` | scalar | {} | robots that drive on the floor (`telepresence`) | {} |\n",
             dim.si_unit(),
             cell(doc)
         ));

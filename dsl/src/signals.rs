@@ -289,6 +289,27 @@ pub const BODY_SIGNALS: &[(&str, Dim, &str)] = &[(
     "smallest signed distance from the robot's body to an obstacle: an arm's link collision shapes beyond its first joint, a base's body (negative inside one; +inf without collision shapes)",
 )];
 
+/// Scalar signals only a robot that drives on the floor publishes (`telepresence`), with
+/// their dimension: where its base is, so a trace can draw it and a formula can ask where
+/// it stands (S1's approach to a group).
+pub const BASE_SIGNALS: &[(&str, Dim, &str)] = &[
+    (
+        "robot.base.x",
+        Dim::LENGTH,
+        "the base's position on the floor, x: its axle's midpoint",
+    ),
+    (
+        "robot.base.y",
+        Dim::LENGTH,
+        "the base's position on the floor, y: its axle's midpoint",
+    ),
+    (
+        "robot.base.heading",
+        Dim::ANGLE,
+        "the base's heading, from +x toward +y (not wrapped: a base that turns twice reads 4π)",
+    ),
+];
+
 /// The column of joint `i` (1-based) of a per-joint signal.
 pub fn joint_column(base: &str, i: usize) -> String {
     format!("{base}.j{i}")

@@ -253,6 +253,8 @@ struct Cols {
     margin: usize,
     /// `robot.clearance` (articulated robots only).
     robot_clearance: usize,
+    /// `robot.base.x` (then `.y`, `.heading`), for a robot that drives.
+    base: usize,
     /// First columns of `robot.joints.q`, `.qd`, `.tau` (j1; the others follow).
     joints: [usize; 3],
 }
@@ -462,6 +464,7 @@ impl Sim {
             clearance: g("clearance(object)"),
             margin: g("robot.limits.margin"),
             robot_clearance: g("robot.clearance"),
+            base: g("robot.base.x"),
             joints: [
                 g("robot.joints.q.j1"),
                 g("robot.joints.qd.j1"),
@@ -596,6 +599,11 @@ impl Sim {
                 row[c.robot_clearance] = self
                     .robot
                     .clearance(&|shape, pose, aabb, below| world.clearance_of(shape, pose, aabb, below));
+            }
+            if c.base != usize::MAX
+                && let Some((x, y, heading)) = self.robot.base()
+            {
+                row[c.base..c.base + 3].copy_from_slice(&[x, y, heading]);
             }
             if let Some(j) = self.robot.joints() {
                 for (start, values) in c.joints.iter().zip([&j.q, &j.qd, &j.tau]) {

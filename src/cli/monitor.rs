@@ -115,7 +115,8 @@ fn run_mcap(args: &Args, path: &std::path::Path) -> anyhow::Result<Outcome> {
     let tn: Vec<&str> = targets.iter().map(String::as_str).collect();
     let vocab = dyad_dsl::formula::ScenarioVocabulary::for_controller(inst.robot.controller.kind(), &tn, &[])
         .with_joints(inst.robot.model.joint_motions())
-        .with_body(inst.robot.model.has_body());
+        .with_body(inst.robot.model.has_body())
+        .with_base(inst.robot.model.drives());
     let f = match dyad_dsl::formula::parse_formula(&args.formula, &vocab) {
         Ok(f) => f,
         Err(e) => {

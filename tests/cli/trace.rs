@@ -718,3 +718,74 @@ fn a_planning_controller_s_path_is_drawn_on_robot_plan() {
         }
     }
 }
+
+/// The telepresence base is drawn: `/tf` places `robot_base` at its axle's midpoint turned by
+/// its heading (`robot.base.*`), and the handle the diff-drive kinematics put 0.30 m ahead of
+/// the axle, computed here from that transform, is where `/robot/ee` says the grasp is, at
+/// every scene frame; `/scene` has the base's body in that frame.
+#[test]
+fn the_telepresence_base_is_drawn_where_its_handle_holds_the_grasp() {
+    let out = tmp("trace-base").join("tp.mcap");
+    let r = record("scenarios/robots/telepresence-tray.yaml", &out);
+    assert!(r.code == 0 || r.code == 1, "{}", r.stderr);
+    let bytes = std::fs::read(&out).unwrap();
+    let rec = dyad_engine::record::read::inspect(&bytes);
+    let ee: std::collections::BTreeMap<u64, Value> = rec
+        .messages
+        .iter()
+        .filter(|m| m.topic == "/robot/ee")
+        .map(|m| (m.log_time, m.json().unwrap()))
+        .collect();
+    let mut frames = 0;
+    let mut turned = 0.0_f64;
+    for m in rec.messages.iter().filter(|m| m.topic == "/tf") {
+        let v = m.json().unwrap();
+        let t = v["transforms"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|t| t["child_frame_id"] == "robot_base")
+            .expect("world → robot_base");
+        assert_eq!(t["parent_frame_id"], "world");
+        let (x, y) = (
+            t["translation"]["x"].as_f64().unwrap(),
+            t["translation"]["y"].as_f64().unwrap(),
+        );
+        let q = &t["rotation"];
+        assert_eq!(
+            (q["x"].as_f64(), q["y"].as_f64()),
+            (Some(0.0), Some(0.0)),
+            "a turn about z"
+        );
+        let heading = 2.0 * q["z"].as_f64().unwrap().atan2(q["w"].as_f64().unwrap());
+        turned = turned.max(heading.abs());
+        let handle = [x + 0.30 * heading.cos(), y + 0.30 * heading.sin()];
+        let p = &ee[&m.log_time]["pose"]["position"];
+        let grasp = [p["x"].as_f64().unwrap(), p["y"].as_f64().unwrap()];
+        assert!(
+            (handle[0] - grasp[0]).hypot(handle[1] - grasp[1]) < 1e-9,
+            "t = {} ns: handle {handle:?}, grasp {grasp:?}",
+            m.log_time
+        );
+        frames += 1;
+    }
+    assert!(frames > 100 && turned > 0.5, "{frames} frames, turned {turned} rad");
+    let scene = rec
+        .messages
+        .iter()
+        .find(|m| m.topic == "/scene")
+        .unwrap()
+        .json()
+        .unwrap();
+    let base = scene["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["id"] == "robot/base")
+        .expect("the base in /scene");
+    assert_eq!(
+        (base["frame_id"].as_str(), base["frame_locked"].as_bool()),
+        (Some("robot_base"), Some(true))
+    );
+    assert_eq!(base["cylinders"][0]["size"]["x"].as_f64(), Some(0.5));
+}

@@ -76,6 +76,11 @@ impl Layout {
                 l.push(name.to_string());
             }
         }
+        if inst.robot.model.drives() {
+            for (name, _, _) in dyad_dsl::signals::BASE_SIGNALS {
+                l.push(name.to_string());
+            }
+        }
         l.push(Derived::Clearance(Body::Object).column());
         for d in derived(inst) {
             let name = d.column();

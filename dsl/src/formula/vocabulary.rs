@@ -40,6 +40,8 @@ pub struct ScenarioVocabulary {
     joints: Vec<crate::signals::JointMotion>,
     /// Whether the robot has a body (`BODY_SIGNALS`).
     body: bool,
+    /// Whether it drives on the floor (`BASE_SIGNALS`).
+    base: bool,
 }
 
 impl ScenarioVocabulary {
@@ -52,6 +54,7 @@ impl ScenarioVocabulary {
             obstacles: obstacles.iter().map(|s| s.to_string()).collect(),
             joints: Vec::new(),
             body: false,
+            base: false,
         }
     }
 
@@ -68,6 +71,13 @@ impl ScenarioVocabulary {
         self.body |= body;
         self
     }
+
+    /// The vocabulary of a robot that drives on the floor (`robot.base.*`); it has a body.
+    pub fn with_base(mut self, base: bool) -> ScenarioVocabulary {
+        self.base |= base;
+        self.body |= base;
+        self
+    }
 }
 
 impl Vocabulary for ScenarioVocabulary {
@@ -77,6 +87,11 @@ impl Vocabulary for ScenarioVocabulary {
         }
         if let Some((_, d, _)) = signals::BODY_SIGNALS.iter().find(|(n, _, _)| *n == name)
             && self.body
+        {
+            return Some(NameInfo::Scalar(Some(*d)));
+        }
+        if let Some((_, d, _)) = signals::BASE_SIGNALS.iter().find(|(n, _, _)| *n == name)
+            && self.base
         {
             return Some(NameInfo::Scalar(Some(*d)));
         }
@@ -103,6 +118,12 @@ impl Vocabulary for ScenarioVocabulary {
                 signals::BODY_SIGNALS
                     .iter()
                     .filter(|_| self.body)
+                    .map(|(n, _, _)| n.to_string()),
+            )
+            .chain(
+                signals::BASE_SIGNALS
+                    .iter()
+                    .filter(|_| self.base)
                     .map(|(n, _, _)| n.to_string()),
             )
             .collect()

@@ -359,7 +359,7 @@ pub(crate) fn validate(
     let mobile = matches!(&r.model, raw::RawRobotModel::Named(n) if n == "telepresence");
     let vocab = ScenarioVocabulary::for_controller(kind, &tn, &on)
         .with_joints(joints)
-        .with_body(mobile);
+        .with_base(mobile);
     let env = Env {
         vocab: Some(&vocab),
         ..env

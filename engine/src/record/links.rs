@@ -6,11 +6,10 @@
 //!
 //! Covered: the built-in single-chain arms, a user's URDF with its collision meshes (STL and
 //! OBJ files embedded as model primitives, once, on `/robot/meshes`), and `mobile-2x7`'s tree
-//! (its base's planar joints, the chassis and both arms). Not yet: the telepresence base
-//! (its pose is not a signal of the run).
+//! (its base's planar joints, the chassis and both arms). The telepresence base has no
+//! links; it is drawn from `robot.base.*` (`super::scene::base_entity`).
 
-use super::proto::{color_of, pose_of, v3};
-use super::scene::entity;
+use super::proto::{color_of, entity, pose_of, v3};
 use crate::robots::urdf::{Chain, Geometry, JointKind};
 use foxglove::messages::{CubePrimitive, CylinderPrimitive, ModelPrimitive, SceneEntity, SceneUpdate, SpherePrimitive};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};

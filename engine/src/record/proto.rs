@@ -10,7 +10,7 @@
 //! a test decodes recorded messages through the descriptor alone to check that the two agree.
 
 use foxglove::Encode;
-use foxglove::messages::{Color, Pose, Quaternion, Timestamp, Vector3};
+use foxglove::messages::{Color, Pose, Quaternion, SceneEntity, Timestamp, Vector3};
 use prost::Message as _;
 use prost_reflect::{DescriptorPool, DynamicMessage, MessageDescriptor, ReflectMessage, Value};
 use prost_types::field_descriptor_proto::{Label, Type};
@@ -178,6 +178,17 @@ pub(super) fn color_of(c: [f64; 4]) -> Option<Color> {
         b: c[2],
         a: c[3],
     })
+}
+
+/// An empty entity at `ns` in `frame` (lifetime 0: until replaced; not frame-locked).
+pub(super) fn entity(ns: u64, frame: &str, id: &str) -> SceneEntity {
+    SceneEntity {
+        timestamp: stamp(ns),
+        frame_id: frame.into(),
+        id: id.into(),
+        lifetime: Some(foxglove::messages::Duration::new(0, 0)),
+        ..Default::default()
+    }
 }
 
 /// A field of a `dyad.*` message: name, type, message type name (or empty), repeated.

@@ -57,6 +57,8 @@ pub struct Recorder<W: Write + Seek> {
     pub(super) events: Vec<(u64, u8, String)>,
     /// `robot.tpgmm.attractor.x`, when the run has it.
     pub(super) attractor_col: Option<usize>,
+    /// `robot.base.x` (then `.y`, `.heading`), for a robot that drives.
+    pub(super) base_col: Option<usize>,
 }
 
 impl<W: Write + Seek> Recorder<W> {
@@ -225,7 +227,14 @@ impl<W: Write + Seek> Recorder<W> {
             last_labels: (usize::MAX, usize::MAX),
             events: Vec::new(),
             attractor_col: layout.get("robot.tpgmm.attractor.x"),
-            static_links: links.as_ref().map(|l| l.entities()).unwrap_or_default(),
+            base_col: layout.get("robot.base.x"),
+            static_links: links
+                .as_ref()
+                .map(|l| l.entities())
+                .unwrap_or_default()
+                .into_iter()
+                .chain(layout.get("robot.base.x").map(|_| super::scene::base_entity()))
+                .collect(),
             links,
         };
         // The collision meshes, once, at t = 0.
@@ -274,7 +283,7 @@ impl<W: Write + Seek> Recorder<W> {
             let id = self.writer.add_channel(sid, TOPICS[TOPIC].0, encoding, &cm)?;
             self.channels[TOPIC] = Some(Channel { id, seq: 0 });
         }
-        let mut e = super::scene::entity(0, "world", "robot/plan");
+        let mut e = proto::entity(0, "world", "robot/plan");
         e.lines.push(foxglove::messages::LinePrimitive {
             r#type: foxglove::messages::line_primitive::Type::LineStrip as i32,
             pose: proto::pose_of([0.0; 3], proto::IDENTITY),

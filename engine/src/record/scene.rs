@@ -3,7 +3,7 @@
 //! the partner's hand and forearm, S2's attractor, the role as text), at
 //! [`super::SCENE_RATE`], as the Foxglove SDK's message types.
 
-use super::proto::{IDENTITY, color_of, pose_of, quat, stamp, v3};
+use super::proto::{IDENTITY, color_of, entity, pose_of, quat, stamp, v3};
 use super::topics::topic;
 use super::{RecordError, Recorder};
 use dyad_dsl::model::{Shape, values};
@@ -30,9 +30,20 @@ impl<W: Write + Seek> Recorder<W> {
             ("world", "human_hand", hand, [0.0, 0.0, 0.0, 1.0]),
         ];
         let arm = self.links.as_ref().map(|l| l.transforms(row)).unwrap_or_default();
+        // A base that drives: world → `robot_base` at its axle's midpoint, turned by its heading.
+        let base = self.base_col.map(|b| {
+            let half = 0.5 * row[b + 2];
+            (
+                "world",
+                BASE_FRAME,
+                [row[b], row[b + 1], 0.0],
+                [0.0, 0.0, half.sin(), half.cos()],
+            )
+        });
         let m = FrameTransforms {
             transforms: fixed
                 .into_iter()
+                .chain(base)
                 .chain(arm)
                 .map(|(parent, child, p, o)| FrameTransform {
                     timestamp: stamp(ns),
@@ -161,22 +172,41 @@ impl<W: Write + Seek> Recorder<W> {
     }
 }
 
+/// The frame of a base that drives (`robot.base.*`): its axle's midpoint on the floor, x
+/// along its heading.
+pub(super) const BASE_FRAME: &str = "robot_base";
+
+/// A base that drives, drawn in [`BASE_FRAME`] (frame-locked, so it follows `/tf`): the
+/// telepresence robot's body (a cylinder, `robots::diffdrive::BODY`) and an arrow along its
+/// heading to the handle's reach (`robots::diffdrive::HANDLE`), above the body.
+pub(super) fn base_entity() -> SceneEntity {
+    use crate::robots::diffdrive::{BODY, HANDLE};
+    let (radius, bottom, top) = BODY;
+    let mut e = entity(0, BASE_FRAME, "robot/base");
+    e.frame_locked = true;
+    e.cylinders.push(CylinderPrimitive {
+        pose: pose_of([0.0, 0.0, 0.5 * (bottom + top)], IDENTITY),
+        size: v3([2.0 * radius, 2.0 * radius, top - bottom]),
+        bottom_scale: 1.0,
+        top_scale: 1.0,
+        color: color_of(super::links::LINK_COLOR),
+    });
+    e.arrows.push(ArrowPrimitive {
+        pose: pose_of([0.0, 0.0, top + 0.02], IDENTITY),
+        shaft_length: HANDLE,
+        shaft_diameter: 0.02,
+        head_length: 0.06,
+        head_diameter: 0.05,
+        color: color_of([0.1, 0.1, 0.1, 0.9]),
+    });
+    e
+}
+
 /// The colour of the partner's avatar in `/scene`.
 pub(super) const HUMAN_COLOR: [f64; 4] = [0.95, 0.8, 0.65, 0.9];
 
 /// The colour of obstacles in `/scene`.
 pub(super) const OBSTACLE_COLOR: [f64; 4] = [0.6, 0.6, 0.6, 0.8];
-
-/// An empty entity at `ns` in `frame` (lifetime 0: until replaced; not frame-locked).
-pub(super) fn entity(ns: u64, frame: &str, id: &str) -> SceneEntity {
-    SceneEntity {
-        timestamp: stamp(ns),
-        frame_id: frame.into(),
-        id: id.into(),
-        lifetime: Some(foxglove::messages::Duration::new(0, 0)),
-        ..Default::default()
-    }
-}
 
 /// A body of the scene (obstacle or object): a cube, sphere or cylinder entity.
 pub(super) fn body_entity(ns: u64, id: &str, shape: &Shape, p: [f64; 3], o: [f64; 4], color: [f64; 4]) -> SceneEntity {

@@ -110,6 +110,10 @@ impl DiffDrive {
 }
 
 impl Robot for DiffDrive {
+    fn base(&self) -> Option<(f64, f64, f64)> {
+        Some(self.pose())
+    }
+
     fn ee(&self) -> (V3, V3) {
         let (s, c) = self.heading.sin_cos();
         let (v, w) = self.unicycle();

@@ -174,4 +174,9 @@ pub trait Robot {
     fn clearance(&self, _to_obstacles: &ToObstacles) -> f64 {
         f64::INFINITY
     }
+    /// `robot.base.*` of a robot that drives on the floor: its axle's midpoint (m) and its
+    /// heading (rad, from +x).
+    fn base(&self) -> Option<(f64, f64, f64)> {
+        None
+    }
 }
