@@ -35,6 +35,8 @@ pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance, cx: &Conte
     let goal = dyad_engine::metrics::final_goal(inst);
     let mut session = Session::new(inst, &cx.resources);
     let mut done: Vec<Done> = Vec::new();
+    // On a terminal the progress line is rewritten in place; in a log, one line per trial.
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
     for k in 1..=inst.trials.total() {
         let trial = Trial::of(inst, k);
         let reference = session.reference().map(|r| r.to_vec());
@@ -51,8 +53,10 @@ pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance, cx: &Conte
                 return Ok(Outcome::Invalid);
             }
         };
-        if !json {
+        if !json && tty {
             err!("\rtrial {k}/{} done", inst.trials.total());
+        } else if !json {
+            errln!("trial {k}/{} done", inst.trials.total());
         }
         let metrics = dyad_engine::metrics::metrics_with(&ex.result.trace, goal, reference.as_deref());
         let fault = !ex.result.end.is_completed();
@@ -66,7 +70,7 @@ pub(crate) fn run(record: Option<&Path>, json: bool, inst: &Instance, cx: &Conte
             break;
         }
     }
-    if !json {
+    if !json && tty {
         errln!();
     }
     let wall = start.elapsed().as_secs_f64();

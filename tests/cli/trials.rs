@@ -93,3 +93,20 @@ fn report_maze_measures_each_assisted_trial_of_each_condition() {
     assert_eq!(get("sng", 1)["u_d"], get("mcdm", 1)["u_d"]);
     assert!(get("mcdm", 2)["u_d"].as_f64().unwrap() < get("sng", 2)["u_d"].as_f64().unwrap());
 }
+
+/// Progress of a multi-trial run into a log (stderr not a terminal): one line per trial, not
+/// a line rewritten with carriage returns.
+#[test]
+fn trial_progress_in_a_log_is_one_line_per_trial() {
+    let d = short_maze("trials-progress");
+    let r = dyad(&["run", d.join("sng.yaml").to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(!r.stderr.contains('\r'), "{:?}", r.stderr);
+    let lines: Vec<&str> = r.stderr.lines().filter(|l| l.ends_with(" done")).collect();
+    assert_eq!(
+        lines,
+        ["trial 1/3 done", "trial 2/3 done", "trial 3/3 done"],
+        "{:?}",
+        r.stderr
+    );
+}
