@@ -16,6 +16,7 @@
 
 pub mod apf;
 pub mod fusion;
+pub mod guidance;
 pub mod passive;
 pub mod resolver;
 pub mod s2;

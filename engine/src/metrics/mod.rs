@@ -19,6 +19,8 @@
 //! the reference thinned to at most 2000 points [DECISION: the measure changes by far less
 //! than its differences between conditions].
 
+pub mod sparc;
+
 use dyad_trace::Trace;
 use std::collections::BTreeMap;
 
