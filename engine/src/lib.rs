@@ -38,6 +38,7 @@ pub mod robots;
 pub mod sensors;
 pub mod session;
 mod sim;
+pub mod teleop;
 pub mod world;
 
 pub use planning::cache::CoverStore;

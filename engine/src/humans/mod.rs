@@ -2,7 +2,8 @@
 //!
 //! A human model turns the scenario's intent timeline into a wrench at the human grasp:
 //! `intent-driven` (v1's spring-like partner) and `person` (docs/human-models.md), both
-//! [`Human`]; `person`'s mechanisms each have their module.
+//! [`Human`]; `person`'s mechanisms each have their module. [`operator`] is S4's
+//! teleoperator, who holds a stylus instead of an object.
 
 mod adapt;
 mod impedance;
@@ -10,6 +11,7 @@ mod insist;
 mod intent;
 pub(crate) mod minjerk;
 mod noise;
+pub mod operator;
 mod variability;
 
 pub use adapt::{Adaptation, BIN_S, PATH_S, PathRecorder};

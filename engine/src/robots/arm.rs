@@ -212,6 +212,14 @@ impl Arm {
         mb.update_rigid_bodies(&mut self.physics.bodies, true);
     }
 
+    /// Tracks a flange position `x` (world) moving at `v` for one tick: the reference is set,
+    /// not integrated, so an arm driven by a master device follows where the device points
+    /// (teleoperation), still within [`MAX_LAG`] of the flange.
+    pub fn follow(&mut self, x: V3, v: V3, dt: f64) {
+        self.x_ref = x - v * dt;
+        self.track(v, dt);
+    }
+
     /// The end-effector link's pose (world).
     pub fn flange(&self) -> Pose {
         let h = *self.bodies.last().unwrap_or(&self.bodies[0]);

@@ -230,6 +230,20 @@ pub(super) fn movable_dofs(chain: &Chain) -> Vec<Dof> {
         .collect()
 }
 
+impl Chain {
+    /// The end-effector link's pose in the base frame at joint positions `q` (one per movable
+    /// joint).
+    pub fn forward(&self, q: &[f64]) -> Pose {
+        frames(self, q).last().copied().unwrap_or(Pose::IDENTITY)
+    }
+
+    /// Joint positions that put the end-effector link at `target` (base frame) with the
+    /// orientation it has at `home`, by damped least squares from `home`.
+    pub fn inverse(&self, home: &[f64], target: V3) -> Result<Vec<f64>, RobotError> {
+        solve_ik(self, &movable_dofs(self), home, target)
+    }
+}
+
 /// Joint positions that put the end-effector link at `target` (base frame) with `home`'s
 /// orientation, by damped least squares from `home`.
 pub(super) fn solve_ik(chain: &Chain, dofs: &[Dof], home: &[f64], target: V3) -> Result<Vec<f64>, RobotError> {

@@ -1,0 +1,486 @@
+//! One sorting trial: the operator, the stylus, the remote arm and its world, and (in guided
+//! mode) the intent engine and the guidance, stepped together at a fixed rate.
+//!
+//! Tick k (t = k·T), in this order: (1) the operator sees the remote scene (the tool's grasp
+//! point, the objects, what is held and placed) and pushes on the stylus, perhaps pressing
+//! the button; (2) in guided mode the candidates' paths are updated (a ProMP is
+//! re-conditioned when its object has moved more than [`RECONDITION`] since), the intent
+//! engine names the intended candidate and the guidance computes its force; (3) the stylus
+//! is commanded S4 eq. 1's feedback (the guidance, or the last tick's contact force scaled by
+//! 0.0002) and steps under the hand and the motors; (4) the arm's flange follows the mapped
+//! stylus (its fingertips kept [`FLOOR_CLEARANCE`] above the table), the gripper follows the
+//! flange, the button acts, and the remote world steps;
+//! (5) the tick is recorded.
+
+use super::device::{Device, Mapping, Stylus};
+use super::scene::{Close, Layout, Place, Remote, grasp_point};
+use crate::controllers::guidance::oracle::{Candidate, PHASE_SAMPLES, intent};
+use crate::controllers::guidance::{self, Guidance, Phase, feedback};
+use crate::humans::operator::{Button, Goal, Handle, Operator, OperatorParams, View};
+use crate::learning::promp::ProMp;
+use crate::math::{Pose, Quat, V3};
+use crate::robots::urdf::Chain;
+use crate::robots::{Arm, Robot, RobotError};
+use rand_chacha::ChaCha8Rng;
+use std::sync::Arc;
+
+/// An object that has moved this far from where its primitive was last conditioned gets its
+/// primitive conditioned again (m).
+pub const RECONDITION: f64 = 0.005;
+/// How far above the table top the fingertips are kept (m) [DECISION: a teleoperation
+/// system's workspace floor; without it the kinematic gripper would pass through the table,
+/// which the real arm cannot].
+pub const FLOOR_CLEARANCE: f64 = 0.002;
+/// The Franka Hand's tool frame: turned −45° about the flange's z and 0.1034 m along it (the
+/// TCP between the fingertips, Franka's documentation).
+pub const HAND_OFFSET: f64 = 0.1034;
+
+/// The flange-to-tool transform.
+pub fn tool_offset() -> Pose {
+    Pose::from_parts(
+        V3::new(0.0, 0.0, HAND_OFFSET),
+        Quat::from_rotation_z(-std::f64::consts::FRAC_PI_4),
+    )
+}
+
+/// The learned primitives of a scene, in joint space: one per object (reaching to grasp it)
+/// and one per tray (carrying to it).
+#[derive(Clone, Debug)]
+pub struct Primitives {
+    /// Reaches, by object.
+    pub objects: Vec<ProMp>,
+    /// Carries, by tray.
+    pub trays: Vec<ProMp>,
+}
+
+/// Guided mode.
+#[derive(Clone, Debug)]
+pub struct Guided {
+    /// The guidance law's parameters.
+    pub params: guidance::Params,
+    /// The primitives.
+    pub primitives: Arc<Primitives>,
+}
+
+/// Everything a trial is built from.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    /// The remote scene.
+    pub layout: Layout,
+    /// The arm (S4: `panda`).
+    pub chain: Chain,
+    /// Its base (world).
+    pub base: V3,
+    /// The master device.
+    pub device: Device,
+    /// Stylus to remote.
+    pub mapping: Mapping,
+    /// The operator.
+    pub operator: OperatorParams,
+    /// The operator's sorting plan: (object, tray).
+    pub plan: Vec<(usize, usize)>,
+    /// Changes of mind: (time, object).
+    pub changes: Vec<(f64, usize)>,
+    /// `None`: manual mode.
+    pub guided: Option<Guided>,
+    /// Longest trial (s).
+    pub duration: f64,
+    /// Control period (s).
+    pub dt: f64,
+}
+
+/// One recorded tick.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    /// Time (s).
+    pub t: f64,
+    /// Stylus tip (m, device frame) and velocity.
+    pub stylus: (V3, V3),
+    /// The operator's hand force (N).
+    pub hand: V3,
+    /// The feedback commanded to the stylus (N, before the device's saturation).
+    pub feedback: V3,
+    /// The guidance force (N).
+    pub guidance: V3,
+    /// The guidance's phase.
+    pub phase: Phase,
+    /// The intended candidate (objects 0..n, trays n..).
+    pub intent: Option<usize>,
+    /// The operator's goal (same numbering), if any.
+    pub goal: Option<usize>,
+    /// The remote tool's grasp point (m).
+    pub tool: V3,
+    /// F_eff (N).
+    pub contact: V3,
+    /// Joint positions, velocities, torques.
+    pub q: Vec<f64>,
+    /// Joint velocities.
+    pub qd: Vec<f64>,
+    /// Joint torques.
+    pub tau: Vec<f64>,
+    /// Object poses.
+    pub items: Vec<Pose>,
+    /// Held object.
+    pub held: Option<usize>,
+    /// Grasp attempts so far.
+    pub attempts: u32,
+    /// Whether the operator changed their mind this tick.
+    pub changed: bool,
+}
+
+/// A finished trial.
+#[derive(Clone, Debug)]
+pub struct TrialRun {
+    /// Every tick.
+    pub samples: Vec<Sample>,
+    /// When the last object was placed (s), if all were.
+    pub finished: Option<f64>,
+    /// Where each object ended.
+    pub places: Vec<Place>,
+    /// Whether each object ended in a tray of its plan (correctly sorted).
+    pub sorted: Vec<bool>,
+    /// Grasp attempts.
+    pub attempts: u32,
+    /// Objects that slipped from the grip.
+    pub slips: u32,
+}
+
+/// Why a trial cannot be set up.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TrialError {
+    /// The arm cannot be built or cannot reach the start.
+    Robot(RobotError),
+    /// The guided mode's primitives do not match the scene.
+    Primitives(String),
+}
+
+impl std::fmt::Display for TrialError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TrialError::Robot(e) => write!(f, "{e}"),
+            TrialError::Primitives(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl std::error::Error for TrialError {}
+
+/// A candidate's primitive, conditioned on where its target is.
+struct Conditioned {
+    at: V3,
+    path: Vec<V3>,
+}
+
+/// The mean path of `p` as tool grasp points (world) at the phase samples: a candidate's
+/// path for the intent engine.
+pub fn path_of(p: &ProMp, chain: &Chain, base: Pose) -> Vec<V3> {
+    let tool = tool_offset();
+    let mut phi = vec![0.0; p.basis().len()];
+    let mut q = vec![0.0; p.dofs()];
+    (0..PHASE_SAMPLES)
+        .map(|i| {
+            p.mean_into(i as f64 / (PHASE_SAMPLES - 1) as f64, &mut phi, &mut q);
+            grasp_point(base * chain.forward(&q) * tool)
+        })
+        .collect()
+}
+
+/// The flange position (base frame) that puts the tool's grasp point at `p` (world), the tool
+/// held as at home.
+pub fn flange_for(p: V3, base: Pose, home_tool: Quat) -> V3 {
+    let tool = tool_offset();
+    // grasp = flange·tool·(0, 0, −GRASP_DEPTH) → flange = grasp − R_flange·(tool·that).
+    let r_flange = home_tool * tool.rotation.inverse();
+    let in_flange = tool.transform_point(-V3::Z * super::scene::GRASP_DEPTH);
+    base.inverse_transform_point(p - r_flange * in_flange)
+}
+
+/// Runs a trial. `rng` is the operator's stream.
+pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
+    let dt = setup.dt;
+    let base = Pose::from_translation(setup.base);
+    let home = setup.chain.home();
+    let home_flange = setup.chain.forward(&home);
+    let home_tool = (base * home_flange * tool_offset()).rotation;
+    let start_tool = setup.mapping.to_remote(V3::ZERO);
+    let q0 = setup
+        .chain
+        .inverse(&home, flange_for(start_tool, base, home_tool))
+        .map_err(TrialError::Robot)?;
+    let flange0 = base * setup.chain.forward(&q0);
+    let gravity = setup.layout.gravity;
+    let mut arm =
+        Arm::new(setup.chain.clone(), base, &q0, flange0.translation, gravity, dt).map_err(TrialError::Robot)?;
+    let mut remote = Remote::new(setup.layout.clone(), arm.flange() * tool_offset(), dt);
+    let n_items = setup.layout.items.len();
+    let n_trays = setup.layout.trays.len();
+    if let Some(g) = &setup.guided
+        && (g.primitives.objects.len() != n_items || g.primitives.trays.len() != n_trays)
+    {
+        return Err(TrialError::Primitives(format!(
+            "the primitives are for {} objects and {} trays, the scene has {n_items} and {n_trays}",
+            g.primitives.objects.len(),
+            g.primitives.trays.len()
+        )));
+    }
+    let mut stylus = Stylus::new(setup.device, V3::ZERO);
+    let mut operator = Operator::new(
+        setup.operator,
+        setup.plan.clone(),
+        setup.changes.clone(),
+        grasp_point(remote.tool()),
+        dt,
+        rng,
+    );
+    let mut guidance_state = setup.guided.as_ref().map(|g| Guidance::new(g.params));
+    // Conditioned candidate paths: objects, then trays (trays never move: conditioned once).
+    let mut conditioned: Vec<Option<Conditioned>> = (0..n_items + n_trays).map(|_| None).collect();
+    let heights: Vec<f64> = setup.layout.items.iter().map(|i| i.size.z).collect();
+    let trays: Vec<V3> = setup.layout.trays.iter().map(|t| t.at).collect();
+    let ticks = (setup.duration / dt).round() as u64;
+    let mut samples = Vec::with_capacity(ticks as usize + 1);
+    let mut contact_prev = V3::ZERO;
+    let mut finished = None;
+    let mut placed = vec![false; n_items];
+    let mut sorted_into: Vec<Option<usize>> = vec![None; n_items];
+    let mapping = setup.mapping;
+    let to_stylus = move |p: V3| mapping.to_stylus(p);
+    // The lowest grasp point: fingertips [`FLOOR_CLEARANCE`] above the table top.
+    let floor = setup.layout.table.top + FLOOR_CLEARANCE + super::scene::GRASP_DEPTH;
+    for k in 0..=ticks {
+        let t = k as f64 * dt;
+        let poses: Vec<Pose> = (0..n_items).map(|i| remote.item_pose(i)).collect();
+        let items: Vec<V3> = poses.iter().map(|p| p.translation).collect();
+        for i in 0..n_items {
+            let p = remote.place(i);
+            if let Place::InTray(j) = p {
+                placed[i] = true;
+                sorted_into[i] = Some(j);
+            } else if p == Place::Held {
+                placed[i] = false;
+                sorted_into[i] = None;
+            }
+        }
+        let tool_point = grasp_point(remote.tool());
+        let view = View {
+            tool: tool_point,
+            items: &items,
+            heights: &heights,
+            held: remote.held(),
+            placed: &placed,
+            trays: &trays,
+        };
+        let goal = match operator.goal() {
+            Goal::Object(i) => Some(i),
+            Goal::Tray(j, _) => Some(n_items + j),
+            Goal::Idle => None,
+        };
+        // (2) Guidance: candidates are the unplaced objects when the hand is empty, the trays
+        // when it holds one.
+        let mut f_guidance = V3::ZERO;
+        let mut named = None;
+        if let (Some(g), Some(state)) = (&setup.guided, guidance_state.as_mut()) {
+            let mut candidates = Vec::new();
+            let ids: Vec<usize> = if remote.held().is_some() {
+                (n_items..n_items + n_trays).collect()
+            } else {
+                (0..n_items).filter(|i| !placed[*i]).collect()
+            };
+            for id in ids {
+                let (prim, at) = if id < n_items {
+                    (&g.primitives.objects[id], items[id])
+                } else {
+                    // Where the held object's centre is when it is set down (as the operator
+                    // lowers it: its bottom a centimetre above the floor).
+                    let h = remote.held().map_or(0.0, |i| heights[i]);
+                    (
+                        &g.primitives.trays[id - n_items],
+                        trays[id - n_items] + V3::Z * (h / 2.0 + 0.01),
+                    )
+                };
+                let stale = conditioned[id]
+                    .as_ref()
+                    .is_none_or(|c| (c.at - at).length() > RECONDITION);
+                if stale {
+                    let target = flange_for(at, base, home_tool);
+                    let q_goal = setup.chain.inverse(&home, target).unwrap_or_else(|_| prim.mean_at(1.0));
+                    let c = prim.condition(1.0, &q_goal, None);
+                    conditioned[id] = Some(Conditioned {
+                        at,
+                        path: path_of(&c, &setup.chain, base),
+                    });
+                }
+                if let Some(c) = &conditioned[id] {
+                    candidates.push(Candidate {
+                        id,
+                        path: c.path.clone(),
+                    });
+                }
+            }
+            let mapped_v = stylus.v * mapping.scale;
+            let free = intent(&candidates, tool_point, None).map(|i| i.id);
+            let answer = intent(&candidates, tool_point, state.suppressed());
+            f_guidance = state.step(t, tool_point, mapped_v, answer, free);
+            named = if state.phase() == Phase::Guiding {
+                state.target()
+            } else {
+                None
+            };
+        }
+        // (1) The operator, who yields to guidance toward their own goal.
+        let agreeing = named.is_some() && named == goal && f_guidance != V3::ZERO;
+        let handle = Handle {
+            x: stylus.x,
+            v: stylus.v,
+            to_stylus: &to_stylus,
+            scale: mapping.scale,
+        };
+        let (hand, button) = operator.step(t, &handle, &view, agreeing);
+        // (3) Feedback and the stylus.
+        let fb = feedback(f_guidance, contact_prev);
+        let joints = arm.joints().cloned().unwrap_or_default();
+        samples.push(Sample {
+            t,
+            stylus: (stylus.x, stylus.v),
+            hand,
+            feedback: fb,
+            guidance: f_guidance,
+            phase: guidance_state.as_ref().map_or(Phase::Idle, |g| g.phase()),
+            intent: named,
+            goal,
+            tool: tool_point,
+            contact: contact_prev,
+            q: joints.q,
+            qd: joints.qd,
+            tau: joints.tau,
+            items: poses,
+            held: remote.held(),
+            attempts: remote.attempts(),
+            changed: operator.changed(),
+        });
+        if finished.is_none() && operator.done() {
+            finished = Some(t);
+        }
+        if k == ticks {
+            break;
+        }
+        stylus.step(hand, fb, dt);
+        // (4) The arm follows the mapped stylus, its fingertips kept above the table; the
+        // gripper follows the flange.
+        let mut target = mapping.to_remote(stylus.x);
+        target.z = target.z.max(floor);
+        let flange_target = base.transform_point(flange_for(target, base, home_tool));
+        arm.follow(flange_target, stylus.v * mapping.scale, dt);
+        match button {
+            Some(Button::Close) => {
+                let _: Close = remote.close();
+            }
+            Some(Button::Open) => remote.open(),
+            None => {}
+        }
+        remote.step(arm.flange() * tool_offset());
+        contact_prev = remote.contact_force();
+    }
+    let places: Vec<Place> = (0..n_items).map(|i| remote.place(i)).collect();
+    let sorted = (0..n_items)
+        .map(|i| {
+            let want = setup.plan.iter().find(|(o, _)| *o == i).map(|(_, j)| *j);
+            matches!(places[i], Place::InTray(j) if Some(j) == want)
+        })
+        .collect();
+    Ok(TrialRun {
+        samples,
+        finished,
+        places,
+        sorted,
+        attempts: remote.attempts(),
+        slips: remote.slips(),
+    })
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::humans::operator::OPERATOR;
+    use crate::teleop::device::TOUCH_X;
+    use crate::teleop::scene::{FRANKA_HAND, Item, Table, Tray};
+    use rand::SeedableRng;
+
+    /// S4's scene, smaller: two cubes close together in front of the arm, a tray each side.
+    pub(crate) fn setup(duration: f64) -> Setup {
+        let cube = |name: &str, x: f64, y: f64| Item {
+            name: name.into(),
+            size: V3::new(0.04, 0.04, 0.04),
+            mass: 0.1,
+            at: V3::new(x, y, 0.02),
+            yaw: 0.0,
+        };
+        Setup {
+            layout: Layout {
+                table: Table {
+                    top: 0.0,
+                    centre: [0.5, 0.0],
+                    size: [1.2, 1.2],
+                },
+                items: vec![cube("red", 0.55, -0.05), cube("yellow", 0.55, 0.05)],
+                trays: vec![
+                    Tray {
+                        name: "red".into(),
+                        at: V3::new(0.45, -0.3, 0.01),
+                        size: V3::new(0.15, 0.15, 0.04),
+                    },
+                    Tray {
+                        name: "yellow".into(),
+                        at: V3::new(0.45, 0.3, 0.01),
+                        size: V3::new(0.15, 0.15, 0.04),
+                    },
+                ],
+                hand: FRANKA_HAND,
+                gravity: V3::new(0.0, 0.0, -9.81),
+            },
+            chain: Chain::builtin("panda").unwrap().unwrap(),
+            base: V3::ZERO,
+            device: TOUCH_X,
+            mapping: Mapping {
+                scale: 5.0,
+                offset: V3::new(0.5, 0.0, 0.25),
+            },
+            operator: OPERATOR,
+            plan: vec![(0, 0), (1, 1)],
+            changes: vec![],
+            guided: None,
+            duration,
+            dt: 0.001,
+        }
+    }
+
+    #[test]
+    fn the_tool_points_down_at_home_and_the_arm_follows_the_stylus() {
+        let s = setup(0.01);
+        let run = run(&s, ChaCha8Rng::seed_from_u64(1)).unwrap();
+        let first = &run.samples[0];
+        assert!((first.tool - V3::new(0.5, 0.0, 0.25)).length() < 1e-6, "{}", first.tool);
+    }
+
+    #[test]
+    fn a_manual_operator_sorts_two_objects() {
+        let s = setup(30.0);
+        let run = run(&s, ChaCha8Rng::seed_from_u64(7)).unwrap();
+        assert_eq!(run.sorted, vec![true, true]);
+        assert!(run.attempts >= 2);
+        let done = run.finished.expect("finished");
+        // Each object rests in its tray, within the tray's inner floor.
+        let last = run.samples.last().unwrap();
+        for (k, (_, j)) in s.plan.iter().enumerate() {
+            let d = last.items[k].translation - s.layout.trays[*j].at;
+            assert!(d.x.abs() < 0.075 && d.y.abs() < 0.075, "object {k} at {d}");
+        }
+        // Without guidance, the stylus renders only contact forces (0.0002·F_eff).
+        assert!(
+            run.samples
+                .iter()
+                .all(|x| x.guidance == V3::ZERO && (x.feedback - x.contact * 0.0002).length() < 1e-12)
+        );
+        assert!(done > 5.0 && done < 30.0, "{done}");
+    }
+}
