@@ -328,10 +328,11 @@ impl Operator {
             let Some(pos) = self.plan.iter().position(|(o, _)| *o == k) else {
                 continue;
             };
-            if !reaching || view.held.is_some() || pos < self.current || view.placed.get(k) == Some(&true) {
+            if !reaching || view.held.is_some() || pos <= self.current || view.placed.get(k) == Some(&true) {
                 continue;
             }
-            // Bring the new object forward in the plan and head for it.
+            // Bring the new object forward in the plan and head for it (a change to the
+            // object already being reached, or one placed or passed, changes nothing).
             let entry = self.plan.remove(pos);
             self.plan.insert(self.current, entry);
             let to = self.perceive(view.items[k]) + V3::Z * self.params.hover;

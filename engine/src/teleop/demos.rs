@@ -270,4 +270,41 @@ mod tests {
         }
         assert!(guided < manual, "guided {guided} manual {manual}");
     }
+
+    #[test]
+    fn a_change_of_mind_is_not_held_against_by_the_guidance() {
+        // The operator sets off for object 0 and at 0.8 s turns to object 1: from then on the
+        // guidance may pull toward object 0 for at most the break time (plus a tick). Measured
+        // (seeds 0–2): 0.269, 0.276 and 0.298 s — twice the intent moved on by itself as the
+        // operator moved away, once the break fired.
+        let mut s = setup(8.0);
+        let (objects, trays) = demonstrate(&setup(20.0), 3, 11).unwrap();
+        s.guided = Some(Guided {
+            params: guidance::Params::default(),
+            primitives: Arc::new(learn(&objects, &trays, 7).unwrap()),
+        });
+        s.changes = vec![(0.8, 1)];
+        for seed in 0..3 {
+            let r = run(&s, ChaCha8Rng::seed_from_u64(seed)).unwrap();
+            let turn = r
+                .samples
+                .iter()
+                .find(|x| x.changed)
+                .expect("the operator changed their mind")
+                .t;
+            let held_against = r
+                .samples
+                .iter()
+                .filter(|x| x.t > turn && x.goal == Some(1) && x.intent == Some(0) && x.guidance != V3::ZERO)
+                .map(|x| x.t)
+                .fold(turn, f64::max);
+            assert!(
+                held_against - turn <= guidance::BREAK_TIME + s.dt + 1e-9,
+                "seed {seed}: guided toward the old object until {:.3} s after the change",
+                held_against - turn
+            );
+            // And the operator gets the new object.
+            assert!(r.samples.iter().any(|x| x.held == Some(1)), "seed {seed}");
+        }
+    }
 }

@@ -5,9 +5,12 @@
 //! [`scene`] is the remote world: the table, trays and objects, and the gripper that pushes,
 //! grasps, holds and lets go. [`device`] is the master: the stylus and its mapping to the
 //! remote workspace. [`trial`] steps the operator, the stylus, the arm and the remote world
-//! together for one sorting trial.
+//! together for one sorting trial; [`measures`] are S4's measures of one; [`demos`] makes the
+//! expert's demonstrations and learns the primitives, which [`file`] saves and loads.
 
 pub mod demos;
 pub mod device;
+pub mod file;
+pub mod measures;
 pub mod scene;
 pub mod trial;

@@ -124,6 +124,8 @@ pub struct Sample {
     pub held: Option<usize>,
     /// Grasp attempts so far.
     pub attempts: u32,
+    /// Objects resting in a tray.
+    pub placed: usize,
     /// Whether the operator changed their mind this tick.
     pub changed: bool,
 }
@@ -356,6 +358,7 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
             items: poses,
             held: remote.held(),
             attempts: remote.attempts(),
+            placed: placed.iter().filter(|p| **p).count(),
             changed: operator.changed(),
         });
         if finished.is_none() && operator.done() {

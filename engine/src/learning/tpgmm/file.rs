@@ -76,42 +76,13 @@ impl ModelFile {
     /// The file's bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
         let body = serde_json::to_vec_pretty(self).unwrap_or_default();
-        let sha = dyad_dsl::files::sha256_hex(&body);
-        let mut out = format!("{MAGIC} {FORMAT} {sha}\n").into_bytes();
-        out.extend_from_slice(&body);
-        out.push(b'\n');
-        out
+        crate::learning::framing::frame(MAGIC, FORMAT, &body)
     }
 
     /// Reads and checks a model file's bytes.
     pub fn from_bytes(bytes: &[u8]) -> Result<ModelFile, ModelError> {
-        let Some(nl) = bytes.iter().position(|&b| b == b'\n') else {
-            return bad("file has no header line (is it a TP-GMM model? `dyad train tp-gmm` writes one)");
-        };
-        let header = std::str::from_utf8(&bytes[..nl]).unwrap_or("");
-        let words: Vec<&str> = header.split(' ').collect();
-        if words.len() != 3 || words[0] != MAGIC {
-            return bad(format!(
-                "file does not start with `{MAGIC} <version> <sha256>` (is it a TP-GMM model?)"
-            ));
-        }
-        if words[1] != FORMAT.to_string() {
-            return bad(format!(
-                "file has format version {}; this build reads version {FORMAT} (retrain it with `dyad train tp-gmm`)",
-                words[1]
-            ));
-        }
-        let mut body = &bytes[nl + 1..];
-        if body.last() == Some(&b'\n') {
-            body = &body[..body.len() - 1];
-        }
-        let sha = dyad_dsl::files::sha256_hex(body);
-        if !words[2].eq_ignore_ascii_case(&sha) {
-            return bad(format!(
-                "file's body has SHA-256 {sha}, not the {} its header states: the file is damaged",
-                words[2]
-            ));
-        }
+        let body = crate::learning::framing::unframe(bytes, MAGIC, FORMAT, "TP-GMM model", "dyad train tp-gmm")
+            .map_err(ModelError)?;
         let m: ModelFile = serde_json::from_slice(body).map_err(|e| ModelError(format!("file is not valid: {e}")))?;
         m.check()?;
         Ok(m)
