@@ -1,12 +1,14 @@
 //! Criterion benchmarks of S4's pieces (docs/budgets.md): conditioning a 7-joint ProMP with
 //! K = 10 on a via point and a goal (≤ 50 µs), the exact intent oracle over four candidates
-//! of 101 phase points, and SPARC of a 60 s joint-speed profile at 1 kHz.
+//! of 101 phase points, the intent network's forward pass (≤ 20 µs per tick) and its greedy
+//! rollout, its training per step, and SPARC of a 60 s joint-speed profile at 1 kHz.
 
 // criterion's macros generate undocumented public functions.
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dyad_engine::controllers::guidance::oracle::{Candidate, PHASE_SAMPLES, intent};
+use dyad_engine::learning::dqn::{Config, train};
 use dyad_engine::learning::promp::{Demonstration, ProMp};
 use dyad_engine::math::V3;
 use dyad_engine::metrics::sparc::sparc;
@@ -63,9 +65,90 @@ fn bench(c: &mut Criterion) {
         b.iter(|| intent(black_box(&candidates), black_box(V3::new(0.41, 0.05, 0.22)), None))
     });
 
+    let cfg = Config {
+        steps: 5_000,
+        warmup: 500,
+        seed: 1,
+        ..Config::default()
+    };
+    let (net, _) = train(&candidates, V3::new(0.2, -0.4, 0.0), V3::new(0.7, 0.4, 0.45), &cfg).unwrap();
+    c.bench_function("s4/dqn_forward", |b| {
+        b.iter(|| net.q(black_box(V3::new(0.41, 0.05, 0.22))))
+    });
+    c.bench_function("s4/dqn_intent_rollout_n20", |b| {
+        b.iter(|| net.intent(black_box(&candidates), black_box(V3::new(0.41, 0.05, 0.22)), None, 20))
+    });
+    // Far from every path: the rollout runs all 20 steps.
+    c.bench_function("s4/dqn_intent_rollout_far", |b| {
+        b.iter(|| net.intent(black_box(&candidates), black_box(V3::new(0.7, 0.4, 0.45)), None, 20))
+    });
+    let small = Config {
+        steps: 2_000,
+        warmup: 500,
+        seed: 1,
+        ..Config::default()
+    };
+    c.bench_function("s4/dqn_train_2000_steps", |b| {
+        b.iter(|| train(&candidates, V3::new(0.2, -0.4, 0.0), V3::new(0.7, 0.4, 0.45), &small).unwrap())
+    });
+
     let speed: Vec<f64> = (0..60_000).map(|i| (i as f64 * 0.001 * 0.7).sin().abs()).collect();
     c.bench_function("s4/sparc_60s_1khz", |b| b.iter(|| sparc(black_box(&speed), 1000.0)));
 }
 
-criterion_group!(benches, bench);
+/// S4's scene reduced to two cubes and two trays, manual mode, 25 s at 1 kHz.
+fn trial(c: &mut Criterion) {
+    use dyad_engine::humans::operator::OPERATOR;
+    use dyad_engine::robots::urdf::Chain;
+    use dyad_engine::teleop::device::{Mapping, TOUCH_X};
+    use dyad_engine::teleop::scene::{FRANKA_HAND, Item, Layout, Table, Tray};
+    use dyad_engine::teleop::trial::{Setup, run};
+    use rand::SeedableRng;
+    let cube = |x: f64, y: f64| Item {
+        name: format!("{x}{y}"),
+        size: V3::new(0.04, 0.04, 0.04),
+        mass: 0.1,
+        at: V3::new(x, y, 0.02),
+        yaw: 0.0,
+    };
+    let tray = |y: f64| Tray {
+        name: format!("{y}"),
+        at: V3::new(0.45, y, 0.01),
+        size: V3::new(0.15, 0.15, 0.04),
+    };
+    let setup = Setup {
+        layout: Layout {
+            table: Table {
+                top: 0.0,
+                centre: [0.5, 0.0],
+                size: [1.2, 1.2],
+            },
+            items: vec![cube(0.55, -0.05), cube(0.55, 0.05)],
+            trays: vec![tray(-0.3), tray(0.3)],
+            hand: FRANKA_HAND,
+            gravity: V3::new(0.0, 0.0, -9.81),
+        },
+        chain: Chain::builtin("panda").unwrap().unwrap(),
+        base: V3::ZERO,
+        device: TOUCH_X,
+        mapping: Mapping {
+            scale: 5.0,
+            offset: V3::new(0.5, 0.0, 0.25),
+        },
+        operator: OPERATOR,
+        plan: vec![(0, 0), (1, 1)],
+        changes: vec![],
+        guided: None,
+        duration: 25.0,
+        dt: 0.001,
+    };
+    let mut g = c.benchmark_group("s4");
+    g.sample_size(10);
+    g.bench_function("trial_manual_2_objects_25s_1kHz_panda", |b| {
+        b.iter(|| run(&setup, rand_chacha::ChaCha8Rng::seed_from_u64(7)).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, trial);
 criterion_main!(benches);

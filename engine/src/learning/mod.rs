@@ -4,6 +4,7 @@
 //! the log-domain Gaussian the first two use; [`framing`], the checksummed header every
 //! model file shares.
 
+pub mod dqn;
 pub mod framing;
 pub mod gaussian;
 pub mod promp;

@@ -249,6 +249,7 @@ mod tests {
         g.guided = Some(Guided {
             params: guidance::Params::default(),
             primitives: Arc::new(prims),
+            network: None,
         });
         let first_close = |r: &crate::teleop::trial::TrialRun| {
             let w = r.samples.windows(2).find(|w| w[1].attempts > w[0].attempts).unwrap();
@@ -282,6 +283,7 @@ mod tests {
         s.guided = Some(Guided {
             params: guidance::Params::default(),
             primitives: Arc::new(learn(&objects, &trays, 7).unwrap()),
+            network: None,
         });
         s.changes = vec![(0.8, 1)];
         for seed in 0..3 {

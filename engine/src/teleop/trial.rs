@@ -17,6 +17,7 @@ use super::scene::{Close, Layout, Place, Remote, grasp_point};
 use crate::controllers::guidance::oracle::{Candidate, PHASE_SAMPLES, intent};
 use crate::controllers::guidance::{self, Guidance, Phase, feedback};
 use crate::humans::operator::{Button, Goal, Handle, Operator, OperatorParams, View};
+use crate::learning::dqn::Network;
 use crate::learning::promp::ProMp;
 use crate::math::{Pose, Quat, V3};
 use crate::robots::urdf::Chain;
@@ -60,6 +61,8 @@ pub struct Guided {
     pub params: guidance::Params,
     /// The primitives.
     pub primitives: Arc<Primitives>,
+    /// The trained intent network; `None`: the exact oracle (docs/algorithms.md §8.5).
+    pub network: Option<Arc<Network>>,
 }
 
 /// Everything a trial is built from.
@@ -320,8 +323,18 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
                 }
             }
             let mapped_v = stylus.v * mapping.scale;
-            let free = intent(&candidates, tool_point, None).map(|i| i.id);
-            let answer = intent(&candidates, tool_point, state.suppressed());
+            let ask = |excluded: Option<usize>| match &g.network {
+                Some(net) => net.intent(&candidates, tool_point, excluded, g.params.threshold),
+                None => intent(&candidates, tool_point, excluded),
+            };
+            let answer = ask(state.suppressed());
+            // Asked again without the suppression only while one holds: that answer is what
+            // lifts it.
+            let free = if state.suppressed().is_some() {
+                ask(None).map(|i| i.id)
+            } else {
+                answer.map(|i| i.id)
+            };
             f_guidance = state.step(t, tool_point, mapped_v, answer, free);
             named = if state.phase() == Phase::Guiding {
                 state.target()
