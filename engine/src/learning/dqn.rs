@@ -19,8 +19,9 @@
 //!   (`candle-core`, `candle-nn`); weights are drawn from the run's own seeded stream, so the
 //!   same seed trains the same network.
 //! - **Reading an intent.** From s the greedy policy is rolled out for at most N steps (the
-//!   guidance threshold): the candidate whose phase point it reaches is the intent, the steps
-//!   taken are r, and its first step gives s_{t+1}. A rollout that reaches nothing within N
+//!   guidance threshold) until it is within a step of a phase point: the candidate of the
+//!   nearest such point is the intent, the steps taken are r, and its first step gives
+//!   s_{t+1}. A rollout that reaches nothing within N
 //!   steps names no intent (the guidance would be zero there anyway). Inference runs on the
 //!   exported weights in plain arithmetic, not through tensors: a forward pass is a few
 //!   thousand multiply-adds.
@@ -153,10 +154,18 @@ impl Network {
     /// The intent read by a greedy rollout of at most `limit` steps (docs/algorithms.md §8.5).
     pub fn intent(&self, candidates: &[Candidate], s: V3, excluded: Option<usize>, limit: u32) -> Option<Intent> {
         let allowed: Vec<&Candidate> = candidates.iter().filter(|c| Some(c.id) != excluded).collect();
+        // The nearest phase point within a step of p, over the allowed candidates.
         let reached = |p: V3| {
-            allowed
-                .iter()
-                .find_map(|c| c.path.iter().position(|q| arrived(*q, p)).map(|i| (c, i)))
+            let mut best: Option<(&Candidate, usize, f64)> = None;
+            for c in &allowed {
+                for (i, q) in c.path.iter().enumerate() {
+                    let d = (*q - p).length_squared();
+                    if d <= STEP * STEP && best.is_none_or(|(_, _, b)| d < b) {
+                        best = Some((c, i, d));
+                    }
+                }
+            }
+            best.map(|(c, i, _)| (c, i))
         };
         let mut p = s;
         let mut first = None;

@@ -309,4 +309,43 @@ mod tests {
             assert!(r.samples.iter().any(|x| x.held == Some(1)), "seed {seed}");
         }
     }
+
+    /// The DQN in the loop, one network for the reaches and one for the carries, trained on
+    /// the scene's start candidates over the stylus workspace's image: the first grasp lands
+    /// within 5 mm (measured 3.0 and 2.1 mm, both objects sorted in 3 and 4 attempts). Before
+    /// the rollout took the *nearest* phase point within a step (it took the first along the
+    /// path), it landed 3.3–3.9 cm off and sorted nothing.
+    #[test]
+    fn a_trained_intent_network_guides_the_sorting() {
+        use crate::learning::dqn::{Config, train};
+        use crate::teleop::trial::{Networks, start_candidates};
+        let s = setup(20.0);
+        let (objects, trays) = demonstrate(&s, 3, 11).unwrap();
+        let prims = learn(&objects, &trays, 7).unwrap();
+        let (reach, carry) = start_candidates(&s, &prims);
+        let half = s.device.workspace / 2.0;
+        let (lo, hi) = (s.mapping.to_remote(-half), s.mapping.to_remote(half));
+        let cfg = Config {
+            seed: 2,
+            ..Config::default()
+        };
+        let nets = Networks {
+            reach: train(&reach, lo, hi, &cfg).unwrap().0,
+            carry: train(&carry, lo, hi, &cfg).unwrap().0,
+        };
+        let mut g = s.clone();
+        g.guided = Some(Guided {
+            params: guidance::Params::default(),
+            primitives: Arc::new(prims),
+            network: Some(Arc::new(nets)),
+        });
+        for seed in 0..2 {
+            let r = run(&g, ChaCha8Rng::seed_from_u64(seed)).unwrap();
+            let w = r.samples.windows(2).find(|w| w[1].attempts > w[0].attempts).unwrap();
+            let off = (w[0].tool - w[0].items[0].translation).length();
+            assert!(off < 0.005, "seed {seed}: the first grasp {off} m off");
+            assert!(r.sorted[0], "seed {seed}: {:?}", r.places);
+            assert!(r.samples.iter().any(|x| x.guidance != V3::ZERO));
+        }
+    }
 }

@@ -61,8 +61,18 @@ pub struct Guided {
     pub params: guidance::Params,
     /// The primitives.
     pub primitives: Arc<Primitives>,
-    /// The trained intent network; `None`: the exact oracle (docs/algorithms.md §8.5).
-    pub network: Option<Arc<Network>>,
+    /// The trained intent networks; `None`: the exact oracle (docs/algorithms.md §8.5).
+    pub network: Option<Arc<Networks>>,
+}
+
+/// A scene's intent networks: one for reaching (the objects' candidates), one for carrying
+/// (the trays').
+#[derive(Clone, Debug, PartialEq)]
+pub struct Networks {
+    /// Over the objects' reaches.
+    pub reach: Network,
+    /// Over the trays' carries.
+    pub carry: Network,
 }
 
 /// Everything a trial is built from.
@@ -190,6 +200,48 @@ pub fn path_of(p: &ProMp, chain: &Chain, base: Pose) -> Vec<V3> {
         .collect()
 }
 
+/// The mean path of `prim` conditioned to end with the tool's grasp point at `at` (the
+/// inverse kinematics of that point, the tool held as at home; where it is out of reach, the
+/// primitive's own end).
+pub fn conditioned_path(prim: &ProMp, at: V3, chain: &Chain, base: Pose) -> Vec<V3> {
+    let home = chain.home();
+    let home_tool = (base * chain.forward(&home) * tool_offset()).rotation;
+    let q_goal = chain
+        .inverse(&home, flange_for(at, base, home_tool))
+        .unwrap_or_else(|_| prim.mean_at(1.0));
+    path_of(&prim.condition(1.0, &q_goal, None), chain, base)
+}
+
+/// The candidates at the scene's start: every object's reach conditioned on where it starts
+/// (ids 0..n), and every tray's carry of the first object (ids n..): what an intent network
+/// for the scene is trained on.
+pub fn start_candidates(setup: &Setup, prims: &Primitives) -> (Vec<Candidate>, Vec<Candidate>) {
+    let base = Pose::from_translation(setup.base);
+    let n = setup.layout.items.len();
+    let h = setup.layout.items.first().map_or(0.0, |i| i.size.z);
+    let objects = prims
+        .objects
+        .iter()
+        .zip(&setup.layout.items)
+        .enumerate()
+        .map(|(id, (p, it))| Candidate {
+            id,
+            path: conditioned_path(p, it.at, &setup.chain, base),
+        })
+        .collect();
+    let trays = prims
+        .trays
+        .iter()
+        .zip(&setup.layout.trays)
+        .enumerate()
+        .map(|(j, (p, t))| Candidate {
+            id: n + j,
+            path: conditioned_path(p, t.at + V3::Z * (h / 2.0 + 0.01), &setup.chain, base),
+        })
+        .collect();
+    (objects, trays)
+}
+
 /// The flange position (base frame) that puts the tool's grasp point at `p` (world), the tool
 /// held as at home.
 pub fn flange_for(p: V3, base: Pose, home_tool: Quat) -> V3 {
@@ -307,12 +359,9 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
                     .as_ref()
                     .is_none_or(|c| (c.at - at).length() > RECONDITION);
                 if stale {
-                    let target = flange_for(at, base, home_tool);
-                    let q_goal = setup.chain.inverse(&home, target).unwrap_or_else(|_| prim.mean_at(1.0));
-                    let c = prim.condition(1.0, &q_goal, None);
                     conditioned[id] = Some(Conditioned {
                         at,
-                        path: path_of(&c, &setup.chain, base),
+                        path: conditioned_path(prim, at, &setup.chain, base),
                     });
                 }
                 if let Some(c) = &conditioned[id] {
@@ -323,8 +372,12 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
                 }
             }
             let mapped_v = stylus.v * mapping.scale;
+            let holding = remote.held().is_some();
             let ask = |excluded: Option<usize>| match &g.network {
-                Some(net) => net.intent(&candidates, tool_point, excluded, g.params.threshold),
+                Some(nets) => {
+                    let net = if holding { &nets.carry } else { &nets.reach };
+                    net.intent(&candidates, tool_point, excluded, g.params.threshold)
+                }
                 None => intent(&candidates, tool_point, excluded),
             };
             let answer = ask(state.suppressed());
