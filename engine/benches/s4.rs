@@ -7,7 +7,7 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dyad_engine::controllers::guidance::oracle::{Candidate, PHASE_SAMPLES, intent};
+use dyad_engine::controllers::guidance::oracle::{Candidate, intent};
 use dyad_engine::learning::dqn::{Config, train};
 use dyad_engine::learning::promp::{Demonstration, ProMp};
 use dyad_engine::math::V3;
@@ -52,14 +52,7 @@ fn bench(c: &mut Criterion) {
     });
 
     let candidates: Vec<Candidate> = (0..4)
-        .map(|id| {
-            let to = V3::new(0.5, -0.3 + 0.2 * id as f64, 0.1);
-            let from = V3::new(0.3, 0.0, 0.4);
-            let path = (0..PHASE_SAMPLES)
-                .map(|i| from + (to - from) * (i as f64 / 100.0))
-                .collect();
-            Candidate { id, path }
-        })
+        .map(|id| Candidate::straight(id, V3::new(0.3, 0.0, 0.4), V3::new(0.5, -0.3 + 0.2 * id as f64, 0.1)))
         .collect();
     c.bench_function("s4/intent_oracle_4_candidates", |b| {
         b.iter(|| intent(black_box(&candidates), black_box(V3::new(0.41, 0.05, 0.22)), None))
@@ -98,50 +91,9 @@ fn bench(c: &mut Criterion) {
 
 /// S4's scene reduced to two cubes and two trays, manual mode, 25 s at 1 kHz.
 fn trial(c: &mut Criterion) {
-    use dyad_engine::humans::operator::OPERATOR;
-    use dyad_engine::robots::urdf::Chain;
-    use dyad_engine::teleop::device::{Mapping, TOUCH_X};
-    use dyad_engine::teleop::scene::{FRANKA_HAND, Item, Layout, Table, Tray};
-    use dyad_engine::teleop::trial::{Setup, run};
+    use dyad_engine::teleop::trial::{run, two_cube_scene};
     use rand::SeedableRng;
-    let cube = |x: f64, y: f64| Item {
-        name: format!("{x}{y}"),
-        size: V3::new(0.04, 0.04, 0.04),
-        mass: 0.1,
-        at: V3::new(x, y, 0.02),
-        yaw: 0.0,
-    };
-    let tray = |y: f64| Tray {
-        name: format!("{y}"),
-        at: V3::new(0.45, y, 0.01),
-        size: V3::new(0.15, 0.15, 0.04),
-    };
-    let setup = Setup {
-        layout: Layout {
-            table: Table {
-                top: 0.0,
-                centre: [0.5, 0.0],
-                size: [1.2, 1.2],
-            },
-            items: vec![cube(0.55, -0.05), cube(0.55, 0.05)],
-            trays: vec![tray(-0.3), tray(0.3)],
-            hand: FRANKA_HAND,
-            gravity: V3::new(0.0, 0.0, -9.81),
-        },
-        chain: Chain::builtin("panda").unwrap().unwrap(),
-        base: V3::ZERO,
-        device: TOUCH_X,
-        mapping: Mapping {
-            scale: 5.0,
-            offset: V3::new(0.5, 0.0, 0.25),
-        },
-        operator: OPERATOR,
-        plan: vec![(0, 0), (1, 1)],
-        changes: vec![],
-        guided: None,
-        duration: 25.0,
-        dt: 0.001,
-    };
+    let setup = two_cube_scene(25.0).unwrap();
     let mut g = c.benchmark_group("s4");
     g.sample_size(10);
     g.bench_function("trial_manual_2_objects_25s_1kHz_panda", |b| {

@@ -459,24 +459,14 @@ pub fn train(candidates: &[Candidate], lo: V3, hi: V3, cfg: &Config) -> Result<(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controllers::guidance::oracle::{PHASE_SAMPLES, intent};
-
-    fn line(id: usize, from: V3, to: V3) -> Candidate {
-        let n = PHASE_SAMPLES;
-        Candidate {
-            id,
-            path: (0..n)
-                .map(|i| from + (to - from) * (i as f64 / (n - 1) as f64))
-                .collect(),
-        }
-    }
+    use crate::controllers::guidance::oracle::intent;
 
     /// Four reaches from a common start fanning out to objects 10 cm apart, as in S4's scene.
     fn fan() -> Vec<Candidate> {
         let start = V3::new(0.5, 0.0, 0.25);
         (0..4)
             .map(|k| {
-                line(
+                Candidate::straight(
                     k,
                     start,
                     V3::new(0.45 + 0.1 * (k / 2) as f64, -0.05 + 0.1 * (k % 2) as f64, 0.02),

@@ -12,11 +12,11 @@
 //! flange, the button acts, and the remote world steps;
 //! (5) the tick is recorded.
 
-use super::device::{Device, Mapping, Stylus};
-use super::scene::{Close, Layout, Place, Remote, grasp_point};
+use super::device::{Device, Mapping, Stylus, TOUCH_X};
+use super::scene::{Close, FRANKA_HAND, Item, Layout, Place, Remote, Table, Tray, grasp_point};
 use crate::controllers::guidance::oracle::{Candidate, PHASE_SAMPLES, intent};
 use crate::controllers::guidance::{self, Guidance, Phase, feedback};
-use crate::humans::operator::{Button, Goal, Handle, Operator, OperatorParams, View};
+use crate::humans::operator::{Button, Goal, Handle, OPERATOR, Operator, OperatorParams, View};
 use crate::learning::dqn::Network;
 use crate::learning::promp::ProMp;
 use crate::math::{Pose, Quat, V3};
@@ -467,60 +467,67 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
     })
 }
 
+/// S4's scene reduced to two 4 cm cubes close together in front of a `panda` and a tray on
+/// each side, the Touch X mapped at scale 5 onto it, the default operator sorting object 1
+/// into tray 1 and object 2 into tray 2, manual mode: what the tests and benchmarks run.
+pub fn two_cube_scene(duration: f64) -> Result<Setup, TrialError> {
+    let cube = |name: &str, x: f64, y: f64| Item {
+        name: name.into(),
+        size: V3::new(0.04, 0.04, 0.04),
+        mass: 0.1,
+        at: V3::new(x, y, 0.02),
+        yaw: 0.0,
+    };
+    let chain = Chain::builtin("panda")
+        .unwrap_or(Err(crate::robots::urdf::UrdfError::NoBuiltin("panda".into())))
+        .map_err(|e| TrialError::Robot(RobotError::Urdf(e)))?;
+    Ok(Setup {
+        layout: Layout {
+            table: Table {
+                top: 0.0,
+                centre: [0.5, 0.0],
+                size: [1.2, 1.2],
+            },
+            items: vec![cube("red", 0.55, -0.05), cube("yellow", 0.55, 0.05)],
+            trays: vec![
+                Tray {
+                    name: "red".into(),
+                    at: V3::new(0.45, -0.3, 0.01),
+                    size: V3::new(0.15, 0.15, 0.04),
+                },
+                Tray {
+                    name: "yellow".into(),
+                    at: V3::new(0.45, 0.3, 0.01),
+                    size: V3::new(0.15, 0.15, 0.04),
+                },
+            ],
+            hand: FRANKA_HAND,
+            gravity: V3::new(0.0, 0.0, -9.81),
+        },
+        chain,
+        base: V3::ZERO,
+        device: TOUCH_X,
+        mapping: Mapping {
+            scale: 5.0,
+            offset: V3::new(0.5, 0.0, 0.25),
+        },
+        operator: OPERATOR,
+        plan: vec![(0, 0), (1, 1)],
+        changes: vec![],
+        guided: None,
+        duration,
+        dt: 0.001,
+    })
+}
+
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::humans::operator::OPERATOR;
-    use crate::teleop::device::TOUCH_X;
-    use crate::teleop::scene::{FRANKA_HAND, Item, Table, Tray};
     use rand::SeedableRng;
 
-    /// S4's scene, smaller: two cubes close together in front of the arm, a tray each side.
+    /// The shared two-cube scene.
     pub(crate) fn setup(duration: f64) -> Setup {
-        let cube = |name: &str, x: f64, y: f64| Item {
-            name: name.into(),
-            size: V3::new(0.04, 0.04, 0.04),
-            mass: 0.1,
-            at: V3::new(x, y, 0.02),
-            yaw: 0.0,
-        };
-        Setup {
-            layout: Layout {
-                table: Table {
-                    top: 0.0,
-                    centre: [0.5, 0.0],
-                    size: [1.2, 1.2],
-                },
-                items: vec![cube("red", 0.55, -0.05), cube("yellow", 0.55, 0.05)],
-                trays: vec![
-                    Tray {
-                        name: "red".into(),
-                        at: V3::new(0.45, -0.3, 0.01),
-                        size: V3::new(0.15, 0.15, 0.04),
-                    },
-                    Tray {
-                        name: "yellow".into(),
-                        at: V3::new(0.45, 0.3, 0.01),
-                        size: V3::new(0.15, 0.15, 0.04),
-                    },
-                ],
-                hand: FRANKA_HAND,
-                gravity: V3::new(0.0, 0.0, -9.81),
-            },
-            chain: Chain::builtin("panda").unwrap().unwrap(),
-            base: V3::ZERO,
-            device: TOUCH_X,
-            mapping: Mapping {
-                scale: 5.0,
-                offset: V3::new(0.5, 0.0, 0.25),
-            },
-            operator: OPERATOR,
-            plan: vec![(0, 0), (1, 1)],
-            changes: vec![],
-            guided: None,
-            duration,
-            dt: 0.001,
-        }
+        two_cube_scene(duration).unwrap()
     }
 
     #[test]

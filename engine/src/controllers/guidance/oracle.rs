@@ -25,6 +25,20 @@ pub struct Candidate {
     pub path: Vec<V3>,
 }
 
+impl Candidate {
+    /// A candidate whose path runs straight from `from` to `to` at the phase samples (a
+    /// reach without a primitive: what tests and benchmarks search).
+    pub fn straight(id: usize, from: V3, to: V3) -> Candidate {
+        let n = PHASE_SAMPLES;
+        Candidate {
+            id,
+            path: (0..n)
+                .map(|i| from + (to - from) * (i as f64 / (n - 1) as f64))
+                .collect(),
+        }
+    }
+}
+
 /// The oracle's answer for one end-effector position.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Intent {
@@ -106,20 +120,10 @@ pub fn intent(candidates: &[Candidate], s: V3, excluded: Option<usize>) -> Optio
 mod tests {
     use super::*;
 
-    fn line(id: usize, from: V3, to: V3) -> Candidate {
-        let n = PHASE_SAMPLES;
-        Candidate {
-            id,
-            path: (0..n)
-                .map(|i| from + (to - from) * (i as f64 / (n - 1) as f64))
-                .collect(),
-        }
-    }
-
     #[test]
     fn the_nearest_trajectory_is_intended_and_the_step_counts_are_manhattan() {
-        let a = line(7, V3::new(0.0, 0.0, 0.0), V3::new(1.0, 0.0, 0.0));
-        let b = line(9, V3::new(0.0, 0.5, 0.0), V3::new(1.0, 0.5, 0.0));
+        let a = Candidate::straight(7, V3::new(0.0, 0.0, 0.0), V3::new(1.0, 0.0, 0.0));
+        let b = Candidate::straight(9, V3::new(0.0, 0.5, 0.0), V3::new(1.0, 0.5, 0.0));
         // 3 cm above and 2 cm beside a's point at x = 0.4.
         let s = V3::new(0.4, 0.02, 0.03);
         let i = intent(&[a.clone(), b.clone()], s, None).unwrap();
@@ -133,7 +137,7 @@ mod tests {
 
     #[test]
     fn on_the_trajectory_the_step_follows_the_phase() {
-        let a = line(0, V3::ZERO, V3::new(1.0, 0.0, 0.0));
+        let a = Candidate::straight(0, V3::ZERO, V3::new(1.0, 0.0, 0.0));
         let i = intent(std::slice::from_ref(&a), V3::new(0.501, 0.0, 0.002), None).unwrap();
         assert_eq!((i.phase, i.steps), (50, 0));
         assert!((i.next - V3::new(0.51, 0.0, 0.0)).length() < 1e-12);
