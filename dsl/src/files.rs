@@ -18,8 +18,8 @@ pub struct Files<'a> {
     /// With `urdf`, its collision meshes' bytes by the `filename` the URDF writes (the
     /// trace's `robot.mesh:…` attachments); no mesh is then read from disk.
     pub meshes: Option<&'a BTreeMap<String, Vec<u8>>>,
-    /// The conflict resolver's classifier model when it does not come from disk (a trace's
-    /// `controller.model` attachment).
+    /// The scenario's model file (a classifier, a TP-GMM, a teleoperation task's primitives)
+    /// when it does not come from disk (a trace's `controller.model` attachment).
     pub classifier: Option<&'a [u8]>,
 }
 

@@ -137,6 +137,11 @@ impl Scenario {
         for t in &mut self.environment.targets {
             t.at.visit(&format!("environment.targets.{}", t.name), f);
         }
+        if let Some(t) = &mut self.teleop {
+            // A teleoperation task's placeholders are not parameters (`Scenario::teleop`).
+            t.visit("teleop", f);
+            return;
+        }
         let o = &mut self.object;
         shape(f, "object", &mut o.shape);
         f("object.mass", Slot::Num(&mut o.mass));
@@ -410,8 +415,9 @@ impl Instance {
                 obstacles,
                 targets,
             },
-            object,
-            partners: raw::RawPartners { human, robot },
+            object: s.teleop.is_none().then_some(object),
+            partners: s.teleop.is_none().then_some(raw::RawPartners { human, robot }),
+            teleop: s.teleop.as_ref().map(|t| t.write()),
             assume: s.assume.iter().map(prop).collect(),
             properties: s.properties.iter().map(prop).collect(),
         }

@@ -43,6 +43,7 @@ pub mod schema;
 pub mod signals;
 pub mod source;
 pub mod spans;
+pub mod teleop;
 pub mod templates;
 pub mod timeline;
 pub mod units;

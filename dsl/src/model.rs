@@ -511,12 +511,19 @@ pub struct Scenario {
     pub trials: Trials,
     /// The world.
     pub environment: Environment,
-    /// The object.
+    /// The object (a carrying task; see [`Scenario::teleop`]).
     pub object: Object,
-    /// The human.
+    /// The human (a carrying task).
     pub human: Human,
-    /// The robot.
+    /// The robot (a carrying task; a teleoperation task's arm is [`Scenario::teleop`]'s).
     pub robot: Robot,
+    /// A teleoperation task (S4). When it is `Some`, the file had no `object` and no
+    /// `partners`, and `object`, `human` and `robot` hold the inert placeholders of
+    /// [`crate::validate`] that nothing of the teleoperation loop reads [DECISION: a task
+    /// enum splitting the two kinds of scenario touches every reader of the carrying task's
+    /// fields (≈190 places); it is deferred, and these fields are never written back for a
+    /// teleoperation task].
+    pub teleop: Option<Box<crate::teleop::Teleop>>,
     /// Assumptions.
     pub assume: Vec<Property>,
     /// Properties.
@@ -559,6 +566,10 @@ impl Scenario {
 
     /// Names of the targets, in order.
     pub fn target_names(&self) -> Vec<String> {
+        if let Some(t) = &self.teleop {
+            // What `operator.goal` and `guidance.intent` name: the objects, then the trays.
+            return t.candidate_names();
+        }
         self.environment.targets.iter().map(|t| t.name.clone()).collect()
     }
 }

@@ -12,6 +12,7 @@ pub use crate::controllers::{RawApf, RawController, RawFusion, RawPassive, RawRe
 pub use crate::grasp::RawGrasp;
 pub use crate::model::{RawAdmittance, RawHuman, RawLimits, RawNoise, RawPlant, RawVirtual};
 pub use crate::params::kinds::RawFile;
+pub use crate::teleop::RawTeleop;
 pub use crate::templates::RawProperty;
 pub use crate::timeline::RawIntent;
 
@@ -52,10 +53,16 @@ pub struct RawScenario {
     /// The world.
     #[serde(default)]
     pub environment: RawEnvironment,
-    /// The manipulated object.
-    pub object: RawObject,
-    /// The human and the robot.
-    pub partners: RawPartners,
+    /// The manipulated object (a carrying task; absent in a teleoperation task).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub object: Option<RawObject>,
+    /// The human and the robot (a carrying task; absent in a teleoperation task).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub partners: Option<RawPartners>,
+    /// A shared-control teleoperation task (S4) instead of `object` and `partners`: the
+    /// stylus, the remote arm's scene, the operator and the guidance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub teleop: Option<crate::teleop::RawTeleop>,
     /// Restrictions on the human and the world: a run that breaks one is discarded.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub assume: Vec<RawProperty>,

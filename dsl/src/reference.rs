@@ -27,6 +27,9 @@ fn blocks() -> Vec<(String, String, Vec<FieldDoc>)> {
     for (word, doc, fields) in Controller::layouts() {
         out.push((format!("partners.robot.controller (kind: {word})"), doc, fields));
     }
+    for (path, doc, fields) in crate::teleop::reference_blocks() {
+        out.push((path.to_string(), doc.to_string(), fields));
+    }
     out
 }
 
@@ -125,7 +128,9 @@ fn signals(out: &mut String) {
             SignalKind::Flag => "flag (1 while true)".to_string(),
         };
         let published = match sig.availability {
-            Availability::Always => "always".to_string(),
+            Availability::Everywhere => "always".to_string(),
+            Availability::Always => "carrying tasks".to_string(),
+            Availability::Controller([crate::signals::TELEOP]) => "teleoperation tasks".to_string(),
             Availability::Controller(kinds) => format!("controllers {}", kinds.join(", ")),
         };
         out.push_str(&format!(

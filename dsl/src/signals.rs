@@ -37,7 +37,9 @@ pub enum SignalKind {
 /// Which scenarios publish a signal.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Availability {
-    /// Every scenario.
+    /// Every scenario, carrying or teleoperation (`t`).
+    Everywhere,
+    /// Every carrying scenario (not a teleoperation task, which publishes its own).
     Always,
     /// Only when the robot runs this controller kind (or one built on it).
     Controller(&'static [&'static str]),
@@ -57,6 +59,13 @@ pub struct SignalSpec {
     /// One line of meaning.
     pub doc: &'static str,
 }
+
+/// What publishes a teleoperation task's signals, in place of a controller kind (a
+/// teleoperation scenario's vocabulary and trace layout are built for this name).
+pub const TELEOP: &str = "teleop";
+/// Labels of `guidance.phase` (docs/algorithms.md §8.5).
+pub const GUIDANCE_PHASES: &[&str] = &["idle", "guiding", "releasing", "broken"];
+const TELEOPS: &[&str] = &[TELEOP];
 
 /// Labels of `robot.role`.
 pub const ROLES: &[&str] = &["follower", "proactive"];
@@ -98,7 +107,13 @@ const S2_USERS: &[&str] = &["tp-gmm-attractor", "demonstrator"];
 
 /// Every signal, in the order traces store them.
 pub const SIGNALS: &[SignalSpec] = &[
-    s("t", Scalar, Dim::TIME, "simulation time"),
+    SignalSpec {
+        name: "t",
+        kind: Scalar,
+        dim: Dim::TIME,
+        availability: Availability::Everywhere,
+        doc: "simulation time",
+    },
     s(
         "object.pose",
         Vector,
@@ -261,6 +276,126 @@ pub const SIGNALS: &[SignalSpec] = &[
         THMM_USERS,
         "Viterbi state of the tHMM",
     ),
+    c(
+        "device.stylus",
+        Vector,
+        Dim::LENGTH,
+        TELEOPS,
+        "the stylus tip (device frame, m from the workspace centre)",
+    ),
+    c(
+        "device.command",
+        Vector,
+        Dim::FORCE,
+        TELEOPS,
+        "the feedback commanded to the stylus (S4 eq. 1), before the device saturates it",
+    ),
+    c(
+        "device.force",
+        Vector,
+        Dim::FORCE,
+        TELEOPS,
+        "the force the stylus renders (the command saturated at the device's limit)",
+    ),
+    c(
+        "operator.force",
+        Vector,
+        Dim::FORCE,
+        TELEOPS,
+        "the operator's hand force on the stylus",
+    ),
+    c(
+        "operator.goal",
+        TargetEnum,
+        Dim::NONE,
+        TELEOPS,
+        "the object or tray the operator is heading for",
+    ),
+    c(
+        "operator.changed",
+        Event,
+        Dim::NONE,
+        TELEOPS,
+        "the tick the operator changed their mind",
+    ),
+    c(
+        "guidance.force",
+        Vector,
+        Dim::FORCE,
+        TELEOPS,
+        "the guidance force F = k·max(N − r, 0)·(s_{t+1} − s_t), smoothed",
+    ),
+    c(
+        "guidance.phase",
+        Enum(GUIDANCE_PHASES),
+        Dim::NONE,
+        TELEOPS,
+        "why the guidance is what it is: idle, guiding, releasing or broken",
+    ),
+    c(
+        "guidance.intent",
+        TargetEnum,
+        Dim::NONE,
+        TELEOPS,
+        "the object or tray the guidance pulls toward (none when it does not)",
+    ),
+    c(
+        "guidance.against",
+        Flag,
+        Dim::NONE,
+        TELEOPS,
+        "the guidance is guiding toward something other than the operator's goal (not its release's decaying tail)",
+    ),
+    c(
+        "remote.tool",
+        Vector,
+        Dim::LENGTH,
+        TELEOPS,
+        "the remote gripper's grasp point (world)",
+    ),
+    c(
+        "remote.contact",
+        Vector,
+        Dim::FORCE,
+        TELEOPS,
+        "F_eff, the normal contact forces on the gripper and the held object",
+    ),
+    c(
+        "remote.holding",
+        Flag,
+        Dim::NONE,
+        TELEOPS,
+        "the gripper holds an object",
+    ),
+    c(
+        "remote.attempts",
+        Scalar,
+        Dim::NONE,
+        TELEOPS,
+        "grasp attempts so far (every close counts)",
+    ),
+    c("remote.placed", Scalar, Dim::NONE, TELEOPS, "objects resting in a tray"),
+    c(
+        "remote.sorted",
+        Scalar,
+        Dim::NONE,
+        TELEOPS,
+        "objects resting in the tray of their colour",
+    ),
+    c(
+        "remote.dropped",
+        Scalar,
+        Dim::NONE,
+        TELEOPS,
+        "objects that were held and now rest outside every tray",
+    ),
+    c(
+        "remote.table_clearance",
+        Scalar,
+        Dim::LENGTH,
+        TELEOPS,
+        "height of the arm's lowest point (fingertips or link) above the table top",
+    ),
 ];
 
 /// Per-joint signals of articulated robots: `BASE.j1` … `BASE.jN`, root to end effector,
@@ -338,7 +473,8 @@ impl SignalSpec {
     /// Whether a scenario whose robot runs `controller` publishes this signal.
     pub fn available_for(&self, controller: &str) -> bool {
         match self.availability {
-            Availability::Always => true,
+            Availability::Everywhere => true,
+            Availability::Always => controller != TELEOP,
             Availability::Controller(list) => list.contains(&controller),
         }
     }

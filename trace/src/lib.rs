@@ -40,7 +40,12 @@ pub struct Layout {
 impl Layout {
     /// The layout of an instance's run.
     pub fn for_instance(inst: &Instance) -> Layout {
-        let kind = inst.robot.controller.kind();
+        let teleop = inst.teleop.is_some();
+        let kind = if teleop {
+            dyad_dsl::signals::TELEOP
+        } else {
+            inst.robot.controller.kind()
+        };
         let mut l = Layout {
             names: Vec::new(),
             index: BTreeMap::new(),
@@ -66,10 +71,19 @@ impl Layout {
                 _ => l.push(s.name.to_string()),
             }
         }
+        let joints = if teleop {
+            dyad_dsl::model::arm_joints("panda").len()
+        } else {
+            inst.robot.model.joints()
+        };
         for (base, _, _, _) in dyad_dsl::signals::JOINT_SIGNALS {
-            for i in 1..=inst.robot.model.joints() {
+            for i in 1..=joints {
                 l.push(dyad_dsl::signals::joint_column(base, i));
             }
+        }
+        if teleop {
+            // A teleoperation task's formulas name only its signals and the arm's joints.
+            return l;
         }
         if inst.robot.model.has_body() {
             for (name, _, _) in dyad_dsl::signals::BODY_SIGNALS {

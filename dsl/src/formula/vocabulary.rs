@@ -66,6 +66,12 @@ impl ScenarioVocabulary {
         self
     }
 
+    /// Whether this is a teleoperation task's vocabulary (`signals::TELEOP`): its own
+    /// signals and the arm's joints, no bodies, no derived distances.
+    fn teleop(&self) -> bool {
+        self.controller == signals::TELEOP
+    }
+
     /// The vocabulary of a robot that has a body even without joints (a mobile base).
     pub fn with_body(mut self, body: bool) -> ScenarioVocabulary {
         self.body |= body;
@@ -87,6 +93,7 @@ impl Vocabulary for ScenarioVocabulary {
         }
         if let Some((_, d, _)) = signals::BODY_SIGNALS.iter().find(|(n, _, _)| *n == name)
             && self.body
+            && !self.teleop()
         {
             return Some(NameInfo::Scalar(Some(*d)));
         }
@@ -117,7 +124,7 @@ impl Vocabulary for ScenarioVocabulary {
             .chain(
                 signals::BODY_SIGNALS
                     .iter()
-                    .filter(|_| self.body)
+                    .filter(|_| self.body && !self.teleop())
                     .map(|(n, _, _)| n.to_string()),
             )
             .chain(
@@ -129,12 +136,16 @@ impl Vocabulary for ScenarioVocabulary {
             .collect()
     }
     fn is_point(&self, name: &str) -> bool {
-        BODIES.iter().any(|(b, _)| *b == name) || self.targets.iter().any(|t| t == name)
+        // A teleoperation task has no carried object and no targets to measure against.
+        !self.teleop() && (BODIES.iter().any(|(b, _)| *b == name) || self.targets.iter().any(|t| t == name))
     }
     fn is_body(&self, name: &str) -> bool {
-        name == "object"
+        !self.teleop() && name == "object"
     }
     fn point_names(&self) -> Vec<String> {
+        if self.teleop() {
+            return Vec::new();
+        }
         let mut v: Vec<String> = BODIES.iter().map(|(b, _)| b.to_string()).collect();
         v.extend(self.targets.iter().cloned());
         v.extend(self.obstacles.iter().cloned());

@@ -308,6 +308,8 @@ impl Param for Option<ModelFile> {
 fn trainer(spec: &Field) -> &'static str {
     if spec.label.contains("TP-GMM") {
         "dyad train tp-gmm"
+    } else if spec.label.contains("primitives") {
+        "dyad train promp"
     } else {
         "dyad train conflict-classifier"
     }

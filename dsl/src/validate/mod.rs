@@ -284,8 +284,58 @@ pub(crate) fn validate(
     }
     let target_names: Vec<String> = targets.iter().map(|t| t.name.clone()).collect();
 
+    // The task: a carried object with its partners, or a teleoperation task.
+    let placeholder = placeholder_carry();
+    let (o, partners) = match (&raw.teleop, &raw.object, &raw.partners) {
+        (None, Some(o), Some(p)) => (o, p),
+        (Some(_), None, None) => (&placeholder.0, &placeholder.1),
+        (Some(_), _, _) => {
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::WrongType,
+                    cx.spans.key("teleop"),
+                    "a scenario is a carrying task (`object`, `partners`) or a teleoperation task (`teleop`), not both",
+                )
+                .help("remove `object` and `partners`, or `teleop`"),
+            );
+            (&placeholder.0, &placeholder.1)
+        }
+        (None, o, p) => {
+            for (key, missing) in [("object", o.is_none()), ("partners", p.is_none())] {
+                if missing {
+                    cx.push(
+                        Diagnostic::new(ErrorKind::MissingKey, cx.span(""), format!("`{key}` is missing"))
+                            .expected("`object` and `partners` (a carrying task) or `teleop` (a teleoperation task)"),
+                    );
+                }
+            }
+            (
+                o.as_ref().unwrap_or(&placeholder.0),
+                p.as_ref().unwrap_or(&placeholder.1),
+            )
+        }
+    };
+    let teleop = raw.teleop.as_ref().map(|t| {
+        if !obstacles.is_empty() || !targets.is_empty() {
+            cx.push(
+                Diagnostic::new(
+                    ErrorKind::WrongType,
+                    cx.span("environment"),
+                    "a teleoperation task's scene is `teleop.table`, its objects and its trays",
+                )
+                .help("remove `environment.obstacles` and `environment.targets`"),
+            );
+        }
+        let env = Env {
+            targets: &[],
+            grasps: &[],
+            vocab: None,
+            files,
+        };
+        Box::new(crate::teleop::read(&mut cx, "teleop", t, &env))
+    });
+
     // Object.
-    let o = &raw.object;
     let oshape = shape(
         &mut cx,
         "object",
@@ -323,7 +373,7 @@ pub(crate) fn validate(
     };
 
     // The robot's controller and model first: they decide which signals formulas may use.
-    let r = &raw.partners.robot;
+    let r = &partners.robot;
     let rp = "partners.robot";
     let env = Env {
         targets: &target_names,
@@ -344,14 +394,26 @@ pub(crate) fn validate(
             .help("use `kind: sng` for `space: pose`, or remove `space` to plan in the plane"),
         );
     }
-    let kind = controller.kind();
-    let tn: Vec<&str> = target_names.iter().map(String::as_str).collect();
+    // A teleoperation task's formulas name its own signals and its objects and trays.
+    let candidates = teleop.as_ref().map(|t| t.candidate_names());
+    let kind = if teleop.is_some() {
+        crate::signals::TELEOP
+    } else {
+        controller.kind()
+    };
+    let tn: Vec<&str> = candidates
+        .as_ref()
+        .unwrap_or(&target_names)
+        .iter()
+        .map(String::as_str)
+        .collect();
     let on: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
     let user_urdf = match &r.model {
         raw::RawRobotModel::Urdf(u) => crate::urdf::load(&mut cx, &format!("{rp}.model"), u, files),
         raw::RawRobotModel::Named(_) => None,
     };
     let joints = match (&r.model, &user_urdf) {
+        _ if teleop.is_some() => crate::model::arm_joints("panda"),
         (raw::RawRobotModel::Named(n), _) => crate::model::arm_joints(n),
         (raw::RawRobotModel::Urdf(_), Some(u)) => &u.motions[..],
         (raw::RawRobotModel::Urdf(_), None) => &[],
@@ -366,7 +428,7 @@ pub(crate) fn validate(
     };
 
     // The human, a declared block.
-    let human = Human::read(&mut cx, "partners.human", Some(&raw.partners.human), &HUMAN, &env);
+    let human = Human::read(&mut cx, "partners.human", Some(&partners.human), &HUMAN, &env);
 
     // The rest of the robot.
     let model = match &r.model {
@@ -533,7 +595,60 @@ pub(crate) fn validate(
         object,
         human,
         robot,
+        teleop,
         assume,
         properties,
     })
+}
+
+/// The carrying task's blocks a teleoperation scenario holds without reading them (see
+/// `Scenario::teleop`): a 4 cm box, a passive robot and an intent-driven human who holds.
+fn placeholder_carry() -> (raw::RawObject, raw::RawPartners) {
+    let zero = || {
+        [
+            raw::Scalar::Number(0.0),
+            raw::Scalar::Number(0.0),
+            raw::Scalar::Number(0.0),
+        ]
+    };
+    let object = raw::RawObject {
+        box_: Some([
+            raw::Scalar::Number(0.04),
+            raw::Scalar::Number(0.04),
+            raw::Scalar::Number(0.04),
+        ]),
+        sphere: None,
+        cylinder: None,
+        capsule: None,
+        mass: raw::Scalar::Number(0.1),
+        at: zero(),
+        rotation: None,
+        grasps: Default::default(),
+    };
+    let human = raw::RawHuman {
+        model: Some("intent-driven".into()),
+        grasp: Some(raw::RawGrasp::Point(zero())),
+        intent: Some(vec![raw::RawIntent {
+            at: Some(raw::Scalar::Number(0.0)),
+            when: None,
+            after: None,
+            goal: None,
+            park: None,
+            release: None,
+            hold: Some(true),
+            squeeze: None,
+        }]),
+        ..Default::default()
+    };
+    let robot = raw::RawRobot {
+        model: raw::RawRobotModel::Named("cartesian".into()),
+        grasp: raw::RawGrasp::Point(zero()),
+        base: None,
+        plant: None,
+        limits: None,
+        sensor_rate: None,
+        controller: raw::RawController::Passive(Default::default()),
+        roles: Vec::new(),
+    };
+    (object, raw::RawPartners { human, robot })
 }

@@ -9,5 +9,6 @@ mod params;
 mod quantities;
 mod roundtrip;
 mod schema;
+mod teleop;
 mod urdf;
 mod util;
