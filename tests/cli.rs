@@ -8,6 +8,7 @@ mod cli {
     pub mod robot;
     pub mod run;
     pub mod scenarios;
+    pub mod teleop;
     pub mod tidy;
     pub mod trace;
     pub mod train;

@@ -24,6 +24,7 @@ pub struct Resources {
     plans: Mutex<BTreeMap<String, Arc<Plan>>>,
     paths: Mutex<BTreeMap<String, Arc<PlannedPath>>>,
     forests: Mutex<BTreeMap<String, Arc<Forest>>>,
+    primitives: Mutex<BTreeMap<String, Arc<crate::teleop::trial::Primitives>>>,
 }
 
 impl std::fmt::Debug for Resources {
@@ -117,6 +118,22 @@ impl Resources {
         let c = Arc::new(compute());
         lock(&self.paths).insert(key.to_string(), c.clone());
         c
+    }
+
+    /// The teleoperation primitives known as `key` (a scene, its operator and the
+    /// demonstrations' seed), else `learn`ed and kept: demonstrating a scene takes seconds,
+    /// and every instance of a family with that scene uses the same primitives.
+    pub(crate) fn primitives<E>(
+        &self,
+        key: &str,
+        learn: impl FnOnce() -> Result<crate::teleop::trial::Primitives, E>,
+    ) -> Result<Arc<crate::teleop::trial::Primitives>, E> {
+        if let Some(p) = lock(&self.primitives).get(key) {
+            return Ok(p.clone());
+        }
+        let p = Arc::new(learn()?);
+        lock(&self.primitives).insert(key.to_string(), p.clone());
+        Ok(p)
     }
 
     /// The classifier a model file's `bytes` hold, read and checked once.

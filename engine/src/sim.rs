@@ -101,6 +101,8 @@ pub enum SetupReason {
     Human(crate::humans::HumanError),
     /// The run would hold more than a run may ([`dyad_trace::memory`]).
     Memory(dyad_trace::memory::RunMemory),
+    /// A teleoperation task cannot be set up.
+    Teleop(crate::teleop::scenario::TeleopError),
 }
 
 impl std::fmt::Display for SetupReason {
@@ -113,6 +115,7 @@ impl std::fmt::Display for SetupReason {
             SetupReason::Robot(e) => write!(f, "{e}"),
             SetupReason::Controller(e) => write!(f, "{e}"),
             SetupReason::Human(e) => write!(f, "{e}"),
+            SetupReason::Teleop(e) => write!(f, "{e}"),
             SetupReason::Memory(m) => write!(
                 f,
                 "the longest run would hold {m}, above the {:.2} GB a run may hold",
@@ -148,6 +151,11 @@ impl SetupError {
             SetupReason::Controller(_) => K::Unsupported,
             SetupReason::Human(_) => K::Internal,
             SetupReason::Memory(_) => K::Limit,
+            SetupReason::Teleop(crate::teleop::scenario::TeleopError::Primitives(_)) => K::BadModel,
+            SetupReason::Teleop(crate::teleop::scenario::TeleopError::Trial(
+                crate::teleop::trial::TrialError::Robot(R::Urdf(_)),
+            )) => K::BadUrdf,
+            SetupReason::Teleop(_) => K::Placement,
         }
     }
 
@@ -164,6 +172,12 @@ impl SetupError {
             }
             SetupReason::Human(_) => "see `dyad explain` for the human's timeline",
             SetupReason::Memory(_) => "shorten the duration or lower the rate (or check fewer properties per scenario)",
+            SetupReason::Teleop(crate::teleop::scenario::TeleopError::Primitives(_)) => {
+                "write the primitives for this scene with `dyad train promp`"
+            }
+            SetupReason::Teleop(_) => {
+                "move the objects, the trays or `teleop.mapping.offset` within the arm's reach, or lengthen `duration`"
+            }
         }
     }
 }
@@ -259,8 +273,110 @@ struct Cols {
     joints: [usize; 3],
 }
 
-/// A simulation of one instance.
-pub struct Sim {
+/// A simulation of one instance: a carrying task's loop, or a teleoperation task's
+/// (`crate::teleop::scenario`).
+pub struct Sim(Kind);
+
+enum Kind {
+    Carry(Box<Carry>),
+    Teleop(Box<crate::teleop::scenario::TeleopSim>),
+}
+
+impl Sim {
+    /// Builds the world of an instance, or explains why this build cannot run it.
+    /// For a multi-trial instance this is its first trial (a training trial, when it has
+    /// some, runs the passive follower); [`Sim::trial`] with [`Trial::FIRST`] builds the
+    /// controller itself, which is how setup errors are found before a session starts.
+    pub fn new(inst: &Instance, resources: &Resources) -> Result<Sim, SetupError> {
+        Sim::trial(
+            inst,
+            &Trial::of(inst, 1),
+            Memory::default(),
+            Adaptation::default(),
+            resources,
+        )
+    }
+
+    /// Builds trial `trial` of a multi-trial instance, its controller starting from `memory`
+    /// (what the earlier trials taught it) and a `person` partner from `adaptation` (what it
+    /// adapted to in them). The human's noise has a stream per trial, so the same person
+    /// repeats the task without repeating it exactly; trial 1 of a scenario without training
+    /// trials is [`Sim::new`]. `resources` holds what runs share (plans, classifiers,
+    /// primitives). A teleoperation task is one trial.
+    pub fn trial(
+        inst: &Instance,
+        trial: &Trial,
+        memory: Memory,
+        adaptation: Adaptation,
+        resources: &Resources,
+    ) -> Result<Sim, SetupError> {
+        if let Some(t) = &inst.teleop {
+            let layout = Layout::for_instance(inst);
+            check_memory(inst, &layout, inst.duration.value() * inst.rate.value())?;
+            let sim = crate::teleop::scenario::TeleopSim::new(inst, t, resources).map_err(|e| SetupError {
+                reason: SetupReason::Teleop(e),
+                span: t.base[0].span,
+            })?;
+            return Ok(Sim(Kind::Teleop(Box::new(sim))));
+        }
+        Carry::trial(inst, trial, memory, adaptation, resources).map(|c| Sim(Kind::Carry(Box::new(c))))
+    }
+
+    /// The columns this run records.
+    pub fn layout(&self) -> &Layout {
+        match &self.0 {
+            Kind::Carry(c) => &c.layout,
+            Kind::Teleop(t) => t.layout(),
+        }
+    }
+
+    /// Runs every tick and returns the trace.
+    pub fn run(self) -> RunResult {
+        self.run_with(&mut |_, _| {})
+    }
+
+    /// Runs every tick, handing each recorded row to `sink` as it is produced (the MCAP
+    /// recorder), and returns the trace.
+    pub fn run_with(self, sink: &mut dyn FnMut(u64, &[f64])) -> RunResult {
+        match self.0 {
+            Kind::Carry(mut c) => c.run_loop(sink),
+            Kind::Teleop(t) => teleop_result(t.run_with(sink)),
+        }
+    }
+
+    /// Runs the trial and returns its trace, what the controller learned in it and what the
+    /// person adapted to (a teleoperation task learns nothing across trials).
+    pub fn run_trial(self, sink: &mut dyn FnMut(u64, &[f64])) -> (RunResult, Memory, Adaptation) {
+        match self.0 {
+            Kind::Carry(mut c) => {
+                let r = c.run_loop(sink);
+                let m = c.controller.end_trial();
+                (r, m, c.human.adaptation_after())
+            }
+            Kind::Teleop(t) => (
+                teleop_result(t.run_with(sink)),
+                Memory::default(),
+                Adaptation::default(),
+            ),
+        }
+    }
+}
+
+/// A teleoperation run's trace and early stop as a [`RunResult`].
+fn teleop_result((trace, fault): (Trace, Option<crate::teleop::scenario::Fault>)) -> RunResult {
+    RunResult {
+        trace,
+        end: fault.map_or(RunEnd::Completed, |f| RunEnd::Fault {
+            tick: f.tick,
+            t: f.t,
+            what: f.what,
+        }),
+        planned_path: None,
+    }
+}
+
+/// A carrying task's simulation.
+struct Carry {
     layout: Layout,
     world: World,
     robot: Box<dyn Robot>,
@@ -314,33 +430,19 @@ fn check_memory(inst: &Instance, layout: &Layout, ticks: f64) -> Result<(), Setu
     Ok(())
 }
 
-impl Sim {
-    /// Builds the world of an instance, or explains why this build cannot run it.
-    /// For a multi-trial instance this is its first trial (a training trial, when it has
-    /// some, runs the passive follower); [`Sim::trial`] with [`Trial::FIRST`] builds the
-    /// controller itself, which is how setup errors are found before a session starts.
-    pub fn new(inst: &Instance, resources: &Resources) -> Result<Sim, SetupError> {
-        Sim::trial(
-            inst,
-            &Trial::of(inst, 1),
-            Memory::default(),
-            Adaptation::default(),
-            resources,
-        )
-    }
-
+impl Carry {
     /// Builds trial `trial` of a multi-trial instance, its controller starting from `memory`
     /// (what the earlier trials taught it) and a `person` partner from `adaptation` (what it
     /// adapted to in them). The human's noise has a stream per trial, so the same person
     /// repeats the task without repeating it exactly; trial 1 of a scenario without training
     /// trials is [`Sim::new`]. `resources` holds what runs share (plans, classifiers).
-    pub fn trial(
+    fn trial(
         inst: &Instance,
         trial: &Trial,
         memory: Memory,
         adaptation: Adaptation,
         resources: &Resources,
-    ) -> Result<Sim, SetupError> {
+    ) -> Result<Carry, SetupError> {
         let fail = |reason: SetupReason, span: Span| SetupError { reason, span };
         let layout = Layout::for_instance(inst);
         check_memory(inst, &layout, inst.duration.value() * inst.rate.value())?;
@@ -491,7 +593,7 @@ impl Sim {
         }
         let mut roles: Vec<(f64, Role)> = inst.robot.roles.iter().map(|r| (r.at.value(), r.role)).collect();
         roles.sort_by(|a, b| a.0.total_cmp(&b.0));
-        Ok(Sim {
+        Ok(Carry {
             rng: dyad_dsl::instance::param_rng(inst.seed, &trial.stream("partners.human")),
             layout,
             world,
@@ -510,36 +612,12 @@ impl Sim {
         })
     }
 
-    /// The columns this run records.
-    pub fn layout(&self) -> &Layout {
-        &self.layout
-    }
-
     fn scripted_role(&self, t: f64) -> Option<Role> {
         self.roles
             .iter()
             .rev()
             .find(|(at, _)| *at <= t + 1e-12)
             .map(|(_, r)| *r)
-    }
-
-    /// Runs every tick and returns the trace.
-    pub fn run(self) -> RunResult {
-        self.run_with(&mut |_, _| {})
-    }
-
-    /// Runs every tick, handing each recorded row to `sink` as it is produced (the MCAP
-    /// recorder), and returns the trace.
-    pub fn run_with(mut self, sink: &mut dyn FnMut(u64, &[f64])) -> RunResult {
-        self.run_loop(sink)
-    }
-
-    /// Runs the trial and returns its trace, what the controller learned in it and what the
-    /// person adapted to.
-    pub fn run_trial(mut self, sink: &mut dyn FnMut(u64, &[f64])) -> (RunResult, Memory, Adaptation) {
-        let r = self.run_loop(sink);
-        let m = self.controller.end_trial();
-        (r, m, self.human.adaptation_after())
     }
 
     fn run_loop(&mut self, sink: &mut dyn FnMut(u64, &[f64])) -> RunResult {

@@ -22,6 +22,7 @@ mod robot;
 mod run;
 mod schema;
 mod train;
+mod train_promp;
 mod train_tpgmm;
 mod trials;
 mod validate;

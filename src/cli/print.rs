@@ -54,8 +54,9 @@ pub(crate) fn unit(k: &str) -> &'static str {
         "V_AVE" => "m/s",
         "F_H_AVE" | "u_D" => "N",
         "P_AVE" => "W",
-        "TCT" | "completion_time" => "s",
-        "x_RMS" => "m",
+        "TCT" | "completion_time" | "time" => "s",
+        "x_RMS" | "path_length" => "m",
+        "energy" => "J",
         _ => "",
     }
 }

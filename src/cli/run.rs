@@ -98,7 +98,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     let wall = start.elapsed().as_secs_f64();
     let result = &ex.result;
-    let metrics = dyad_engine::metrics::metrics(&result.trace, dyad_engine::metrics::final_goal(&inst));
+    let metrics = dyad_engine::metrics::of_instance(&inst, &result.trace);
     let status = pipeline::outcome_word(&result.end, &ex.report);
     // Holds, or discarded by an assumption: neither is a failure of the robot (exit 0).
     let outcome = pipeline::run_outcome(&result.end, &ex.report);

@@ -27,6 +27,9 @@ pub enum TrainCommand {
     /// S2's task-parameterised GMM of the attractor path, from demonstrations, for
     /// `tp-gmm-attractor`.
     TpGmm(super::train_tpgmm::TpGmmArgs),
+    /// S4's ProMPs of a teleoperation scene (one per object and per tray), from the
+    /// demonstrator's runs, for `teleop.guidance.primitives`.
+    Promp(super::train_promp::PrompArgs),
 }
 
 /// Options of `dyad train conflict-classifier`.
@@ -104,6 +107,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let a = match args.command {
         TrainCommand::ConflictClassifier(a) => a,
         TrainCommand::TpGmm(a) => return super::train_tpgmm::run(a),
+        TrainCommand::Promp(a) => return super::train_promp::run(a),
     };
     let files = dyad_dsl::load::scenario_files(&a.scenarios);
     if files.is_empty() {

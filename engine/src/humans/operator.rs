@@ -84,6 +84,46 @@ pub struct View<'a> {
     pub placed: &'a [bool],
     /// Each tray's floor centre (m).
     pub trays: &'a [V3],
+    /// Each tray's inner length, width and wall height (m).
+    pub tray_sizes: &'a [V3],
+}
+
+/// Where in tray `j` the operator sets object `k` down: of the tray's centre and its four
+/// quadrants' centres, the one farthest from every other object already over the tray
+/// [DECISION: a person puts a cube beside the ones in a tray, not on them; the first goes to
+/// the centre].
+pub fn free_spot(view: &View, j: usize, k: usize) -> V3 {
+    let (c, size) = (view.trays[j], view.tray_sizes.get(j).copied().unwrap_or(V3::ZERO));
+    let inside: Vec<V3> = view
+        .items
+        .iter()
+        .enumerate()
+        .filter(|(i, p)| *i != k && (p.x - c.x).abs() <= size.x / 2.0 && (p.y - c.y).abs() <= size.y / 2.0)
+        .map(|(_, p)| *p)
+        .collect();
+    let (qx, qy) = (size.x / 4.0, size.y / 4.0);
+    let spots = [
+        V3::new(0.0, 0.0, 0.0),
+        V3::new(qx, qy, 0.0),
+        V3::new(qx, -qy, 0.0),
+        V3::new(-qx, qy, 0.0),
+        V3::new(-qx, -qy, 0.0),
+    ];
+    let clearance = |s: &V3| {
+        let p = c + *s;
+        inside
+            .iter()
+            .map(|q| (q.x - p.x).hypot(q.y - p.y))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut best = spots[0];
+    for s in &spots[1..] {
+        // Strictly farther only, so an empty tray's spot is its centre.
+        if clearance(s) > clearance(&best) {
+            best = *s;
+        }
+    }
+    c + best
 }
 
 /// The stylus in the operator's hand this tick.
@@ -153,6 +193,9 @@ pub struct Operator {
     rng: ChaCha8Rng,
     pressed: Option<Button>,
     changed: bool,
+    /// Whether the current object was in the gripper, and in a tray, when last seen.
+    holding: bool,
+    placed: bool,
     dt: f64,
 }
 
@@ -184,15 +227,25 @@ impl Operator {
             rng,
             pressed: None,
             changed: false,
+            holding: false,
+            placed: false,
             dt,
         }
     }
 
-    /// What the operator is heading for now.
+    /// What the operator is heading for now: lifting an object they hold, its tray; leaving
+    /// an object resting in its tray, the next object [DECISION: what they move the stylus
+    /// toward once the lift or the leave is over, which is what guidance toward it agrees
+    /// with].
     pub fn goal(&self) -> Goal {
         match (self.step, self.plan.get(self.current)) {
             (Step::Done, _) | (_, None) => Goal::Idle,
+            (Step::Lift, Some(&(k, j))) if self.holding => Goal::Tray(j, k),
             (Step::Approach | Step::Descend | Step::Grasp | Step::Lift, Some(&(k, _))) => Goal::Object(k),
+            (Step::Leave, Some(_)) if self.placed => match self.plan.get(self.current + 1) {
+                Some(&(k2, _)) => Goal::Object(k2),
+                None => Goal::Idle,
+            },
             (_, Some(&(k, j))) => Goal::Tray(j, k),
         }
     }
@@ -240,6 +293,8 @@ impl Operator {
             self.step = Step::Done;
             return;
         };
+        self.holding = view.held == Some(k);
+        self.placed = view.placed.get(k) == Some(&true);
         if t < self.until {
             return;
         }
@@ -264,7 +319,7 @@ impl Operator {
             }
             Step::Lift => {
                 if view.held == Some(k) {
-                    let to = self.perceive(view.trays[j]) + hover;
+                    let to = self.perceive(free_spot(view, j, k)) + hover;
                     self.step = Step::Carry;
                     self.start(t, here, to);
                 } else {

@@ -49,6 +49,15 @@ impl TaskEnd {
     }
 }
 
+/// The measures of one run of `inst`, by name: S4's for a teleoperation task
+/// (`crate::teleop::measures`), else [`metrics`] toward the human's final goal.
+pub fn of_instance(inst: &dyad_dsl::Instance, trace: &Trace) -> BTreeMap<String, f64> {
+    match &inst.teleop {
+        Some(t) => crate::teleop::measures::from_trace(trace, t.objects.len()).by_name(),
+        None => metrics(trace, final_goal(inst)),
+    }
+}
+
 /// The measures of one run, by name (V_AVE, F_H_AVE, P_AVE, TCT, u_D, completion_time,
 /// x_RMS, reached). Units: m/s, N, W, s, N, s, m, 0/1.
 pub fn metrics(trace: &Trace, final_goal: Option<[f64; 3]>) -> BTreeMap<String, f64> {

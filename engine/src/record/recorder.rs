@@ -130,9 +130,13 @@ impl<W: Write + Seek> Recorder<W> {
                 })?;
             }
         }
-        if let Some(m) = inst.robot.controller.model_file() {
-            // The model the run used (a classifier, a TP-GMM), byte for byte (the instance
-            // names its SHA-256).
+        let model = match &inst.teleop {
+            Some(t) => t.guidance.primitives.as_ref(),
+            None => inst.robot.controller.model_file(),
+        };
+        if let Some(m) = model {
+            // The model the run used (a classifier, a TP-GMM, teleoperation primitives), byte
+            // for byte (the instance names its SHA-256).
             writer.attach(&mcap::Attachment {
                 log_time: 0,
                 create_time: 0,
@@ -141,14 +145,25 @@ impl<W: Write + Seek> Recorder<W> {
                 data: std::borrow::Cow::Borrowed(&m.bytes),
             })?;
         }
-        let names: Vec<String> = crate::robots::joint_names(&inst.robot.model);
-        let links = super::links::Links::new(inst, layout);
+        // A teleoperation task's arm is its `teleop.robot` (the placeholder robot is not drawn).
+        let teleop = inst.teleop.is_some();
+        let model = if teleop {
+            dyad_dsl::model::RobotModel::Arm("panda")
+        } else {
+            inst.robot.model.clone()
+        };
+        let names: Vec<String> = crate::robots::joint_names(&model);
+        let links = if teleop {
+            None
+        } else {
+            super::links::Links::new(inst, layout)
+        };
         let joints = match (
             layout.get("robot.joints.q.j1"),
             layout.get("robot.joints.qd.j1"),
             layout.get("robot.joints.tau.j1"),
         ) {
-            (Some(q), Some(qd), Some(tau)) if names.len() == inst.robot.model.joints() => Some((names, [q, qd, tau])),
+            (Some(q), Some(qd), Some(tau)) if names.len() == model.joints() => Some((names, [q, qd, tau])),
             _ => None,
         };
         let meshes = links.as_ref().and_then(|l| l.meshes());
@@ -157,6 +172,7 @@ impl<W: Write + Seek> Recorder<W> {
             if (*t == "/robot/joint_states" && joints.is_none())
                 || (*t == "/robot/meshes" && meshes.is_none())
                 || *t == "/robot/plan"
+                || (teleop && super::topics::CARRY_TOPICS.contains(t))
             {
                 channels.push(None);
                 continue;

@@ -59,6 +59,22 @@ pub(super) const TOPICS: &[(&str, &str)] = &[
     ("/robot/plan", "foxglove.SceneUpdate"),
 ];
 
+/// The topics of a carrying task's object, partners and scene, which a teleoperation
+/// task's recording leaves out (its signals are on `/signals`, its arm on
+/// `/robot/joint_states`).
+pub(super) const CARRY_TOPICS: &[&str] = &[
+    "/object/pose",
+    "/robot/ee",
+    "/human/wrench",
+    "/robot/wrench",
+    "/robot/role",
+    "/robot/prediction",
+    "/human/intent",
+    "/robot/command",
+    "/tf",
+    "/scene",
+];
+
 /// The index of `name` in [`TOPICS`]. Called in `const` blocks, so the tick does no string
 /// search and a misspelt topic does not compile.
 pub(super) const fn topic(name: &str) -> usize {

@@ -12,6 +12,7 @@
 //!   (docs/algorithms.md §6), over the trial up to `time`.
 
 use super::trial::TrialRun;
+use crate::math::V3;
 use crate::metrics::sparc::mean_joint_sparc;
 
 /// A trial's measures.
@@ -37,32 +38,117 @@ pub struct Measures {
 pub fn measures(run: &TrialRun) -> Measures {
     let s = &run.samples;
     let n_items = run.places.len();
-    let end = s.iter().position(|x| x.placed == n_items && n_items > 0);
-    let last = end.unwrap_or(s.len().saturating_sub(1));
-    let dt = if s.len() > 1 { s[1].t - s[0].t } else { 0.0 };
-    let window = &s[..=last.min(s.len().saturating_sub(1))];
-    let energy = window
-        .iter()
-        .map(|x| x.tau.iter().zip(&x.qd).map(|(t, v)| t * v).sum::<f64>() * dt)
-        .sum();
-    let path_length = window.windows(2).map(|w| (w[1].tool - w[0].tool).length()).sum();
-    let joints = window.first().map_or(0, |x| x.qd.len());
-    let speeds: Vec<Vec<f64>> = (0..joints)
-        .map(|j| window.iter().map(|x| x.qd[j].abs()).collect())
+    let ticks = Ticks {
+        len: s.len(),
+        dt: if s.len() > 1 { s[1].t - s[0].t } else { 0.0 },
+        joints: s.first().map_or(0, |x| x.qd.len()),
+        placed: &|k| s[k].placed,
+        tool: &|k| s[k].tool,
+        power: &|k| s[k].tau.iter().zip(&s[k].qd).map(|(t, v)| t * v).sum(),
+        speed: &|k, j| s[k].qd[j].abs(),
+    };
+    let sorted = run.sorted.iter().filter(|b| **b).count() as u32;
+    compute(&ticks, n_items, sorted, run.attempts)
+}
+
+/// The measures of a teleoperation trace (`dyad run`'s metrics): its columns
+/// `remote.placed`, `remote.sorted`, `remote.attempts`, `remote.tool.*` and the arm's
+/// `robot.joints.{qd,tau}.jK`; `n_items` objects in the scene.
+pub fn from_trace(trace: &dyad_trace::Trace, n_items: usize) -> Measures {
+    let col = |name: &str| trace.column(name).unwrap_or(&[]);
+    let n = trace.len();
+    let joints = (1..)
+        .take_while(|j| trace.column(&format!("robot.joints.qd.j{j}")).is_some())
+        .count();
+    let qd: Vec<&[f64]> = (1..=joints).map(|j| col(&format!("robot.joints.qd.j{j}"))).collect();
+    let tau: Vec<&[f64]> = (1..=joints).map(|j| col(&format!("robot.joints.tau.j{j}"))).collect();
+    let (placed, sorted, attempts) = (col("remote.placed"), col("remote.sorted"), col("remote.attempts"));
+    let (x, y, z) = (col("remote.tool.x"), col("remote.tool.y"), col("remote.tool.z"));
+    let complete = placed.len() == n
+        && x.len() == n
+        && y.len() == n
+        && z.len() == n
+        && qd.iter().chain(&tau).all(|c| c.len() == n);
+    if !complete || n == 0 {
+        return compute(
+            &Ticks {
+                len: 0,
+                dt: trace.dt,
+                joints: 0,
+                placed: &|_| 0,
+                tool: &|_| V3::ZERO,
+                power: &|_| 0.0,
+                speed: &|_, _| 0.0,
+            },
+            n_items,
+            0,
+            0,
+        );
+    }
+    let ticks = Ticks {
+        len: n,
+        dt: trace.dt,
+        joints,
+        placed: &|k| placed[k].round().max(0.0) as usize,
+        tool: &|k| V3::new(x[k], y[k], z[k]),
+        power: &|k| (0..joints).map(|j| tau[j][k] * qd[j][k]).sum(),
+        speed: &|k, j| qd[j][k].abs(),
+    };
+    let last = |c: &[f64]| c.last().map_or(0, |v| v.round().max(0.0) as u32);
+    compute(&ticks, n_items, last(sorted), last(attempts))
+}
+
+/// A trial's ticks, however they are held.
+struct Ticks<'a> {
+    len: usize,
+    dt: f64,
+    joints: usize,
+    placed: &'a dyn Fn(usize) -> usize,
+    tool: &'a dyn Fn(usize) -> V3,
+    power: &'a dyn Fn(usize) -> f64,
+    speed: &'a dyn Fn(usize, usize) -> f64,
+}
+
+fn compute(s: &Ticks, n_items: usize, sorted: u32, attempts: u32) -> Measures {
+    let end = (0..s.len).position(|k| (s.placed)(k) == n_items && n_items > 0);
+    let last = end.unwrap_or(s.len.saturating_sub(1));
+    let window = if s.len == 0 { 0 } else { last.min(s.len - 1) + 1 };
+    let energy = (0..window).map(|k| (s.power)(k) * s.dt).sum();
+    let path_length = (1..window).map(|k| ((s.tool)(k) - (s.tool)(k - 1)).length()).sum();
+    let speeds: Vec<Vec<f64>> = (0..s.joints)
+        .map(|j| (0..window).map(|k| (s.speed)(k, j)).collect())
         .collect();
-    let sparc = if dt > 0.0 {
-        mean_joint_sparc(&speeds, 1.0 / dt)
+    let sparc = if s.dt > 0.0 && window > 0 {
+        mean_joint_sparc(&speeds, 1.0 / s.dt)
     } else {
         f64::NAN
     };
     Measures {
-        time: window.last().map_or(0.0, |x| x.t),
+        time: window.saturating_sub(1) as f64 * s.dt,
         completed: end.is_some(),
-        sorted: run.sorted.iter().filter(|b| **b).count() as u32,
-        attempts: run.attempts,
+        sorted,
+        attempts,
         energy,
         path_length,
         sparc,
+    }
+}
+
+impl Measures {
+    /// By name, as `dyad run` prints metrics (completed as 0/1).
+    pub fn by_name(&self) -> std::collections::BTreeMap<String, f64> {
+        [
+            ("time", self.time),
+            ("completed", f64::from(u8::from(self.completed))),
+            ("sorted", f64::from(self.sorted)),
+            ("attempts", f64::from(self.attempts)),
+            ("energy", self.energy),
+            ("path_length", self.path_length),
+            ("sparc", self.sparc),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect()
     }
 }
 
@@ -70,7 +156,6 @@ pub fn measures(run: &TrialRun) -> Measures {
 mod tests {
     use super::*;
     use crate::controllers::guidance::Phase;
-    use crate::math::V3;
     use crate::teleop::scene::Place;
     use crate::teleop::trial::Sample;
 
@@ -94,6 +179,10 @@ mod tests {
             attempts: 0,
             placed,
             changed: false,
+            rendered: V3::ZERO,
+            sorted: 0,
+            dropped: 0,
+            table_clearance: 1.0,
         }
     }
 

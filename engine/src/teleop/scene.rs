@@ -20,7 +20,8 @@
 //!   object pressed onto a surface is pushed into the fingers, not out of them; against the
 //!   kinematic hand such a press shows as a large F_eff, not as a slip].
 //! - **Placing** is read from an object's pose: resting (slower than 1 cm/s), not held, its
-//!   centre over a tray's inner floor and its bottom within 1 cm of that floor.
+//!   centre over a tray's inner floor and its bottom between 1 cm below that floor and the top of
+//!   the walls (on the floor, or on an object lying there).
 //! - **Contact force** F_eff: the normal contact forces on the hand and on the held object
 //!   from everything else (S4 renders 0.0002·F_eff on the stylus, eq. 1). rapier reports the
 //!   normal part of a contact pair's impulse; friction is not in the reading [DECISION].
@@ -137,7 +138,7 @@ const TABLE_THICKNESS: f64 = 0.05;
 /// Time constant of the held object's acceleration filter for slipping (s) [DECISION].
 const SLIP_FILTER: f64 = 0.01;
 /// Resting speed below which a placed object counts as placed (m/s).
-const RESTING: f64 = 0.01;
+pub(crate) const RESTING: f64 = 0.01;
 /// How far above a tray's floor a placed object's bottom may be (m).
 const ON_FLOOR: f64 = 0.01;
 
@@ -302,6 +303,21 @@ impl Remote {
         self.contact
     }
 
+    /// Puts object k, at rest and keeping its yaw, with its centre at `at` (the experimenter
+    /// moving it, S4 §IV); a held object is not taken from the gripper (`false`).
+    pub fn move_item(&mut self, k: usize, at: V3) -> bool {
+        if self.held() == Some(k) {
+            return false;
+        }
+        let it = &self.layout.items[k];
+        if let Some(b) = self.physics.bodies.get_mut(self.items[k].0) {
+            b.set_position(Pose::from_parts(at, Quat::from_rotation_z(it.yaw)), true);
+            b.set_linvel(V3::ZERO, true);
+            b.set_angvel(V3::ZERO, true);
+        }
+        true
+    }
+
     /// Where object k is.
     pub fn place(&self, k: usize) -> Place {
         if self.held() == Some(k) {
@@ -319,14 +335,25 @@ impl Remote {
         let bottom = pose.translation.z - depth;
         for (i, tray) in self.layout.trays.iter().enumerate() {
             let d = pose.translation - tray.at;
+            let rise = bottom - tray.at.z;
             if d.x.abs() <= tray.size.x / 2.0
                 && d.y.abs() <= tray.size.y / 2.0
-                && (bottom - tray.at.z).abs() <= ON_FLOOR
+                && rise >= -ON_FLOOR
+                && rise <= tray.size.z
             {
                 return Place::InTray(i);
             }
         }
         Place::Loose
+    }
+
+    /// Whether object k's centre lies over some tray's inner floor (wherever it rests).
+    pub fn over_tray(&self, k: usize) -> bool {
+        let p = self.item_pose(k).translation;
+        self.layout.trays.iter().any(|tray| {
+            let d = p - tray.at;
+            d.x.abs() <= tray.size.x / 2.0 && d.y.abs() <= tray.size.y / 2.0
+        })
     }
 
     /// Closes the fingers: an attempt that grasps the object within the tolerance, if any.

@@ -94,6 +94,9 @@ pub struct Setup {
     pub plan: Vec<(usize, usize)>,
     /// Changes of mind: (time, object).
     pub changes: Vec<(f64, usize)>,
+    /// Objects the experimenter moves: (time, object, new centre), applied at the first tick
+    /// at or after the time (an object in the gripper then stays where it is).
+    pub moves: Vec<(f64, usize, V3)>,
     /// `None`: manual mode.
     pub guided: Option<Guided>,
     /// Longest trial (s).
@@ -117,7 +120,8 @@ pub struct Sample {
     pub guidance: V3,
     /// The guidance's phase.
     pub phase: Phase,
-    /// The intended candidate (objects 0..n, trays n..).
+    /// The candidate whose path the guidance follows while it guides or releases (objects
+    /// 0..n, trays n..).
     pub intent: Option<usize>,
     /// The operator's goal (same numbering), if any.
     pub goal: Option<usize>,
@@ -141,6 +145,14 @@ pub struct Sample {
     pub placed: usize,
     /// Whether the operator changed their mind this tick.
     pub changed: bool,
+    /// The force the stylus renders this tick (the feedback saturated at its limit; N).
+    pub rendered: V3,
+    /// Objects resting in the tray of their colour.
+    pub sorted: usize,
+    /// Objects that were held and now rest outside every tray.
+    pub dropped: usize,
+    /// Height of the arm's lowest point (a link or the fingertips) above the table top (m).
+    pub table_clearance: f64,
 }
 
 /// A finished trial.
@@ -252,8 +264,16 @@ pub fn flange_for(p: V3, base: Pose, home_tool: Quat) -> V3 {
     base.inverse_transform_point(p - r_flange * in_flange)
 }
 
-/// Runs a trial. `rng` is the operator's stream.
+/// Runs a trial, keeping every tick. `rng` is the operator's stream.
 pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
+    let mut samples = Vec::with_capacity((setup.duration / setup.dt).round() as usize + 1);
+    let mut run = run_with(setup, rng, &mut |s| samples.push(s.clone()))?;
+    run.samples = samples;
+    Ok(run)
+}
+
+/// Runs a trial, handing each tick to `sink` (the returned run's `samples` are empty).
+pub fn run_with(setup: &Setup, rng: ChaCha8Rng, sink: &mut dyn FnMut(&Sample)) -> Result<TrialRun, TrialError> {
     let dt = setup.dt;
     let base = Pose::from_translation(setup.base);
     let home = setup.chain.home();
@@ -294,8 +314,33 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
     let mut conditioned: Vec<Option<Conditioned>> = (0..n_items + n_trays).map(|_| None).collect();
     let heights: Vec<f64> = setup.layout.items.iter().map(|i| i.size.z).collect();
     let trays: Vec<V3> = setup.layout.trays.iter().map(|t| t.at).collect();
+    let tray_sizes: Vec<V3> = setup.layout.trays.iter().map(|t| t.size).collect();
     let ticks = (setup.duration / dt).round() as u64;
-    let mut samples = Vec::with_capacity(ticks as usize + 1);
+    let mut moves = setup.moves.clone();
+    moves.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut next_move = 0;
+    let mut ever_held = vec![false; n_items];
+    let want: Vec<Option<usize>> = (0..n_items)
+        .map(|i| setup.plan.iter().find(|(o, _)| *o == i).map(|(_, j)| *j))
+        .collect();
+    let table_top = setup.layout.table.top;
+    // The links' clearance above the table top: exact for the primitive shapes parry
+    // measures against a half-space, their bounding box's bottom otherwise.
+    let above_table = move |shape: &dyn rapier3d_f64::parry::shape::Shape,
+                            pose: &Pose,
+                            aabb: &rapier3d_f64::parry::bounding_volume::Aabb,
+                            below: f64| {
+        if aabb.mins.z - table_top >= below {
+            return below;
+        }
+        let plane = rapier3d_f64::parry::shape::HalfSpace::new(V3::Z);
+        let at = Pose::from_translation(V3::Z * table_top);
+        let d = match rapier3d_f64::parry::query::contact(&at, &plane, pose, shape, f64::INFINITY) {
+            Ok(Some(c)) => c.dist,
+            _ => aabb.mins.z - table_top,
+        };
+        d.min(below)
+    };
     let mut contact_prev = V3::ZERO;
     let mut finished = None;
     let mut placed = vec![false; n_items];
@@ -306,6 +351,15 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
     let floor = setup.layout.table.top + FLOOR_CLEARANCE + super::scene::GRASP_DEPTH;
     for k in 0..=ticks {
         let t = k as f64 * dt;
+        while let Some(&(at, i, to)) = moves.get(next_move) {
+            if at > t + 1e-12 {
+                break;
+            }
+            if i < n_items {
+                remote.move_item(i, to);
+            }
+            next_move += 1;
+        }
         let poses: Vec<Pose> = (0..n_items).map(|i| remote.item_pose(i)).collect();
         let items: Vec<V3> = poses.iter().map(|p| p.translation).collect();
         for i in 0..n_items {
@@ -326,6 +380,7 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
             held: remote.held(),
             placed: &placed,
             trays: &trays,
+            tray_sizes: &tray_sizes,
         };
         let goal = match operator.goal() {
             Goal::Object(i) => Some(i),
@@ -389,7 +444,7 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
                 answer.map(|i| i.id)
             };
             f_guidance = state.step(t, tool_point, mapped_v, answer, free);
-            named = if state.phase() == Phase::Guiding {
+            named = if matches!(state.phase(), Phase::Guiding | Phase::Releasing) {
                 state.target()
             } else {
                 None
@@ -407,7 +462,32 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
         // (3) Feedback and the stylus.
         let fb = feedback(f_guidance, contact_prev);
         let joints = arm.joints().cloned().unwrap_or_default();
-        samples.push(Sample {
+        if let Some(i) = remote.held() {
+            ever_held[i] = true;
+        }
+        let mut sorted = 0;
+        let mut dropped = 0;
+        for i in 0..n_items {
+            match remote.place(i) {
+                Place::InTray(j) if Some(j) == want[i] => sorted += 1,
+                Place::Loose
+                    if ever_held[i]
+                        && !remote.over_tray(i)
+                        && remote.item_velocity(i).length() <= super::scene::RESTING =>
+                {
+                    dropped += 1
+                }
+                _ => {}
+            }
+        }
+        let fingertips = remote.tool().translation.z - table_top;
+        let max_force = setup.device.max_force;
+        let rendered = if fb.length() > max_force {
+            fb * (max_force / fb.length())
+        } else {
+            fb
+        };
+        sink(&Sample {
             t,
             stylus: (stylus.x, stylus.v),
             hand,
@@ -426,6 +506,10 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
             attempts: remote.attempts(),
             placed: placed.iter().filter(|p| **p).count(),
             changed: operator.changed(),
+            rendered,
+            sorted,
+            dropped,
+            table_clearance: arm.clearance(&above_table).min(fingertips),
         });
         if finished.is_none() && operator.done() {
             finished = Some(t);
@@ -458,7 +542,7 @@ pub fn run(setup: &Setup, rng: ChaCha8Rng) -> Result<TrialRun, TrialError> {
         })
         .collect();
     Ok(TrialRun {
-        samples,
+        samples: Vec::new(),
         finished,
         places,
         sorted,
@@ -514,6 +598,7 @@ pub fn two_cube_scene(duration: f64) -> Result<Setup, TrialError> {
         operator: OPERATOR,
         plan: vec![(0, 0), (1, 1)],
         changes: vec![],
+        moves: vec![],
         guided: None,
         duration,
         dt: 0.001,
