@@ -17,6 +17,7 @@ mod plot;
 mod print;
 mod replay;
 mod report;
+mod report_teleop;
 mod report_transport;
 mod robot;
 mod run;

@@ -29,6 +29,9 @@ pub enum ReportCommand {
     /// S2: the five demonstrations and the three reproduction tests (nominal, pushed high
     /// then low, released), measured as S2 §V-B describes them, with Fig. 5's plot.
     Transport(super::report_transport::TransportArgs),
+    /// S4: simulated operators × manual and guided mode × three trials, S4's measures and
+    /// paired tests.
+    Teleop(super::report_teleop::TeleopArgs),
 }
 
 /// Options of `dyad report maze`.
@@ -287,6 +290,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         ReportCommand::Conflict(a) => a,
         ReportCommand::Maze(m) => return run_maze(m),
         ReportCommand::Transport(t) => return super::report_transport::run(t),
+        ReportCommand::Teleop(t) => return super::report_teleop::run(t),
     };
     let mut scenarios = Vec::new();
     for f in dyad_dsl::load::scenario_files(&a.dir) {

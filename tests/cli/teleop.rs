@@ -120,3 +120,56 @@ fn train_promp_writes_the_primitives_a_guided_run_uses_and_its_trace_carries() {
     let r = dyad(&["run", d.join("three.yaml").to_str().unwrap()]);
     assert_eq!(r.code, 2, "{}{}", r.stdout, r.stderr);
 }
+
+#[test]
+fn report_teleop_runs_the_balanced_design_and_tests_each_measure() {
+    let r = dyad(&["report", "teleop", "--subjects", "2", "--trials", "1", "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let trials = v["trials"].as_array().unwrap();
+    assert_eq!(trials.len(), 4);
+    // Operator 0 starts manual, operator 1 guided (S4's two groups).
+    let block = |c: &str, s: u64| {
+        trials
+            .iter()
+            .find(|t| t["condition"] == c && t["subject"] == s)
+            .unwrap()["block"]
+            .as_u64()
+            .unwrap()
+    };
+    assert_eq!((block("manual", 0), block("guided", 0)), (1, 2));
+    assert_eq!((block("manual", 1), block("guided", 1)), (2, 1));
+    let c = v["comparisons"].as_array().unwrap();
+    let names: Vec<&str> = c.iter().map(|x| x["measure"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        [
+            "completion time",
+            "energy",
+            "trajectory length",
+            "SPARC",
+            "grasping attempts",
+            "correctly sorted"
+        ]
+    );
+    for x in c {
+        let counts = matches!(x["measure"].as_str(), Some("grasping attempts" | "correctly sorted"));
+        assert_eq!(x["test"], if counts { "W" } else { "t" }, "{x}");
+        let p = x["p"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&p), "{x}");
+    }
+    // The means are the trials' own: the guided time is the mean of the two guided trials.
+    let mean = |c: &str| {
+        trials
+            .iter()
+            .filter(|t| t["condition"] == c)
+            .map(|t| t["measures"]["time"].as_f64().unwrap())
+            .sum::<f64>()
+            / 2.0
+    };
+    assert!((c[0]["guided"][0].as_f64().unwrap() - mean("guided")).abs() < 1e-9);
+    assert!((c[0]["manual"][0].as_f64().unwrap() - mean("manual")).abs() < 1e-9);
+    let r = dyad(&["report", "teleop", "--file", "scenarios/conflict/es1-c1.yaml"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("not a teleoperation scenario"), "{}", r.stderr);
+}

@@ -1,6 +1,7 @@
 //! The seed papers' evaluation studies in simulation, over simulated subjects:
 //! [`conflict`] is S3's (conditions C1–C3 × scenarios ES1–ES3), [`maze`] is S0's (conditions
-//! a–e over repeated trials). `dyad report` prints them.
+//! a–e over repeated trials), [`teleop`] is S4's (operators × manual and guided mode × three
+//! trials). `dyad report` prints them.
 //!
 //! Who the subjects are is the study's choice ([`with_partner`]): `person`
 //! (docs/human-models.md) by default, or v1's `intent-driven`, whatever the files name. Under
@@ -11,6 +12,7 @@
 pub mod claims;
 pub mod conflict;
 pub mod maze;
+pub mod teleop;
 pub mod transport;
 
 use dyad_dsl::controllers::Controller;
