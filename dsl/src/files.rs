@@ -21,6 +21,9 @@ pub struct Files<'a> {
     /// The scenario's model file (a classifier, a TP-GMM, a teleoperation task's primitives)
     /// when it does not come from disk (a trace's `controller.model` attachment).
     pub classifier: Option<&'a [u8]>,
+    /// A teleoperation task's intent networks when they do not come from disk (a trace's
+    /// `teleop.intent` attachment).
+    pub intent: Option<&'a [u8]>,
 }
 
 /// Largest classifier model read (the shipped one is 2.7 MB).

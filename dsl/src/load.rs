@@ -97,6 +97,7 @@ pub fn load_str_with_files(
             urdf,
             meshes: urdf.map(|_| meshes),
             classifier: None,
+            intent: None,
         },
     )
 }
@@ -110,8 +111,10 @@ pub struct Carried<'a> {
     pub urdf: Option<&'a str>,
     /// With `urdf`, its meshes by the `filename` the URDF writes.
     pub meshes: Option<&'a BTreeMap<String, Vec<u8>>>,
-    /// The classifier model's bytes.
+    /// The classifier model's bytes (or a teleoperation task's primitives).
     pub classifier: Option<&'a [u8]>,
+    /// A teleoperation task's intent networks.
+    pub intent: Option<&'a [u8]>,
 }
 
 /// [`load_str`] with the files the instance names taken from `carried` (replay).
@@ -178,6 +181,7 @@ fn finish(mut sources: SourceMap, file: FileId, dir: Option<PathBuf>, carried: &
         urdf: carried.urdf,
         meshes: carried.meshes,
         classifier: carried.classifier,
+        intent: carried.intent,
     };
     match crate::validate::validate(&raw, &spans, &sources, &files) {
         Ok(scenario) => Ok(Loaded { scenario, sources, dir }),

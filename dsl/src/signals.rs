@@ -347,6 +347,20 @@ pub const SIGNALS: &[SignalSpec] = &[
         "the guidance is guiding toward something other than the operator's goal (not its release's decaying tail)",
     ),
     c(
+        "guidance.compared",
+        Flag,
+        Dim::NONE,
+        TELEOPS,
+        "an intent network's answer is set against the exact oracle's (away from trajectory overlaps)",
+    ),
+    c(
+        "guidance.agrees",
+        Flag,
+        Dim::NONE,
+        TELEOPS,
+        "compared, and the network named the oracle's candidate",
+    ),
+    c(
         "remote.tool",
         Vector,
         Dim::LENGTH,

@@ -139,6 +139,9 @@ block! {
         /// The learned primitives (`dyad train promp` writes them); absent: learned from
         /// the demonstrator on this scenario's scene before the run.
         primitives: Option<ModelFile> = Field::name("the primitives file").source("learned before the run"),
+        /// The trained intent networks (`dyad train intent-dqn` writes them); absent: the
+        /// exact nearest-phase oracle (docs/algorithms.md §8.5).
+        intent: Option<ModelFile> = Field::name("the intent networks file").source("the exact oracle"),
     }
 }
 

@@ -299,6 +299,7 @@ pub fn attached_instance(
         .get("robot.urdf")
         .map(|u| String::from_utf8_lossy(u).into_owned());
     let classifier = rec.attachments.get(dyad_engine::record::CLASSIFIER);
+    let intent = rec.attachments.get(dyad_engine::record::INTENT);
     let meshes: std::collections::BTreeMap<String, Vec<u8>> = rec
         .attachments
         .iter()
@@ -314,6 +315,7 @@ pub fn attached_instance(
             urdf: urdf.as_deref(),
             meshes: urdf.as_ref().map(|_| &meshes),
             classifier: classifier.map(Vec::as_slice),
+            intent: intent.map(Vec::as_slice),
         },
     ))
 }

@@ -23,6 +23,7 @@ mod robot;
 mod run;
 mod schema;
 mod train;
+mod train_intent;
 mod train_promp;
 mod train_tpgmm;
 mod trials;

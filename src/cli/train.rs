@@ -30,6 +30,9 @@ pub enum TrainCommand {
     /// S4's ProMPs of a teleoperation scene (one per object and per tray), from the
     /// demonstrator's runs, for `teleop.guidance.primitives`.
     Promp(super::train_promp::PrompArgs),
+    /// S4's DQN intent detector of a teleoperation scene (reach and carry networks), for
+    /// `teleop.guidance.intent`.
+    IntentDqn(super::train_intent::IntentArgs),
 }
 
 /// Options of `dyad train conflict-classifier`.
@@ -108,6 +111,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         TrainCommand::ConflictClassifier(a) => a,
         TrainCommand::TpGmm(a) => return super::train_tpgmm::run(a),
         TrainCommand::Promp(a) => return super::train_promp::run(a),
+        TrainCommand::IntentDqn(a) => return super::train_intent::run(a),
     };
     let files = dyad_dsl::load::scenario_files(&a.scenarios);
     if files.is_empty() {

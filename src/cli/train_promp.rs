@@ -27,25 +27,42 @@ pub struct PrompArgs {
     pub out: PathBuf,
 }
 
-/// Runs `dyad train promp`.
-pub fn run(a: PrompArgs) -> anyhow::Result<Outcome> {
-    if let Err(e) = dyad_dsl::files::writable(&a.out, "a primitives file") {
+/// The nominal instance of the teleoperation scenario at `scenario`, with `out` checked for
+/// writing `what` first; `None` after printing why not (a bad file, not a teleoperation
+/// task, an unwritable output). The train commands of S4 share it.
+pub(super) fn teleop_instance(
+    scenario: &std::path::Path,
+    out: &std::path::Path,
+    what: &'static str,
+) -> Option<dyad_dsl::Instance> {
+    if let Err(e) = dyad_dsl::files::writable(out, what) {
         errln!("error: {e}");
-        return Ok(Outcome::Invalid);
+        return None;
     }
-    let loaded = match load(Some(&a.scenario)) {
+    let loaded = match load(Some(scenario)) {
         Ok(l) => l,
         Err(e) => {
             report_load_error(&e);
-            return Ok(Outcome::Invalid);
+            return None;
         }
     };
     let inst = loaded.scenario.nominal();
-    let Some(t) = inst.teleop.as_deref() else {
+    if inst.teleop.is_none() {
         errln!(
             "error: {} is not a teleoperation scenario (it has no `teleop:` block)",
-            a.scenario.display()
+            scenario.display()
         );
+        return None;
+    }
+    Some(inst)
+}
+
+/// Runs `dyad train promp`.
+pub fn run(a: PrompArgs) -> anyhow::Result<Outcome> {
+    let Some(inst) = teleop_instance(&a.scenario, &a.out, "a primitives file") else {
+        return Ok(Outcome::Invalid);
+    };
+    let Some(t) = inst.teleop.as_deref() else {
         return Ok(Outcome::Invalid);
     };
     let setup = match scenario::manual_setup(&inst, t) {

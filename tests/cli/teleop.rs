@@ -101,6 +101,48 @@ fn train_promp_writes_the_primitives_a_guided_run_uses_and_its_trace_carries() {
     let r = dyad(&["replay", trace.to_str().unwrap()]);
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     assert!(r.stdout.contains("bit for bit"), "{}", r.stdout);
+    // The DQN trained on the scene (briefly: a test of the command, not of the learner,
+    // whose agreement the engine's tests assert) drives a guided run that reports how often
+    // it agreed with the oracle.
+    let intent = d.join("two.intent");
+    std::fs::write(&file, &bytes).unwrap();
+    let r = dyad(&[
+        "train",
+        "intent-dqn",
+        guided.to_str().unwrap(),
+        "--steps",
+        "300",
+        "--out",
+        intent.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stdout.contains("reach") && r.stdout.contains("held-out positions"),
+        "{}",
+        r.stdout
+    );
+    let dqn = d.join("dqn.yaml");
+    std::fs::write(
+        &dqn,
+        two_cubes("{ mode: guided, primitives: two.promp, intent: two.intent }"),
+    )
+    .unwrap();
+    let trace2 = d.join("dqn.mcap");
+    let r = dyad(&[
+        "run",
+        dqn.to_str().unwrap(),
+        "--json",
+        "--record",
+        trace2.to_str().unwrap(),
+    ]);
+    assert!(r.code == 0 || r.code == 1, "{}{}", r.stdout, r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let a = v["metrics"]["intent_agreement"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&a), "{v}");
+    std::fs::remove_file(&intent).unwrap();
+    std::fs::remove_file(&file).unwrap();
+    let r = dyad(&["replay", trace2.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     // A primitives file for another scene is refused by name, before anything runs.
     let three = two_cubes("{ mode: guided, primitives: other.promp }").replace(
         "  trays:",

@@ -68,8 +68,8 @@ fn every_runnable_shipped_scenario_replays_bit_for_bit() {
         replayed += 1;
     }
     assert_eq!(
-        replayed, 61,
-        "C1-C3 for ES1-ES3 and C2, C3 on the UR5, ES2/C2 on the user URDF elbow6 (primitives and meshes) and on mobile-2x7, ES2/C2 and C3 with a person, the two planted families, TS1-TS16, the five maze conditions and SNG on the ThrustTube, the door, the out-of-reach UR5, the telepresence tray, S2's five demonstrations, three tests and family, S4's five teleoperation scenarios; refused: {refused:#?}"
+        replayed, 63,
+        "C1-C3 for ES1-ES3 and C2, C3 on the UR5, ES2/C2 on the user URDF elbow6 (primitives and meshes) and on mobile-2x7, ES2/C2 and C3 with a person, the two planted families, TS1-TS16, the five maze conditions and SNG on the ThrustTube, the door, the out-of-reach UR5, the telepresence tray, S2's five demonstrations, three tests and family, S4's seven teleoperation scenarios; refused: {refused:#?}"
     );
 }
 

@@ -308,6 +308,8 @@ impl Param for Option<ModelFile> {
 fn trainer(spec: &Field) -> &'static str {
     if spec.label.contains("TP-GMM") {
         "dyad train tp-gmm"
+    } else if spec.label.contains("intent") {
+        "dyad train intent-dqn"
     } else if spec.label.contains("primitives") {
         "dyad train promp"
     } else {
@@ -336,7 +338,14 @@ fn model_file(
         _ => p.to_path_buf(),
     };
     let shown = path.display().to_string();
-    let bytes: Vec<u8> = match files.classifier {
+    // A trace carries intent networks in their own slot, every other model in the one a
+    // controller's model (or a teleoperation task's primitives) uses.
+    let carried = if train == "dyad train intent-dqn" {
+        files.intent
+    } else {
+        files.classifier
+    };
+    let bytes: Vec<u8> = match carried {
         Some(b) => b.to_vec(),
         None => match crate::files::read_bounded(&path, crate::files::MAX_MODEL_BYTES, "a model file") {
             Ok(b) => b,

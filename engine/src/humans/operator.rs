@@ -286,7 +286,8 @@ impl Operator {
         self.until = t + duration;
     }
 
-    /// Moves on to the next segment when this one is over; returns a button press.
+    /// Moves on to the next segment when this one is over, setting the button press of this
+    /// tick (`pressed`) when the step ends with one.
     fn advance(&mut self, t: f64, view: &View) {
         self.pressed = None;
         let Some(&(k, j)) = self.plan.get(self.current) else {
@@ -349,7 +350,9 @@ impl Operator {
             }
             Step::Leave => {
                 if view.placed[k] || view.held == Some(k) {
-                    // Placed (or somehow still held: let go again on the next object).
+                    // Placed — or, should the release not have freed it, still in the
+                    // gripper: either way the operator moves on to the next object;
+                    // `remote.sorted` and `remote.dropped` show what became of this one.
                     self.current += 1;
                 } else {
                     // Dropped short of the tray: pick it up again where it lies.

@@ -128,7 +128,7 @@ impl Network {
     pub fn q(&self, s: V3) -> [f64; 6] {
         let mut x: Vec<f32> = self.input(s).to_vec();
         for (l, (w, b)) in self.layers.iter().enumerate() {
-            let (n_in, n_out) = (self.widths[l], self.widths[l + 1]);
+            let n_in = self.widths[l];
             let mut y = b.clone();
             for (o, yo) in y.iter_mut().enumerate() {
                 let row = &w[o * n_in..(o + 1) * n_in];
@@ -139,7 +139,6 @@ impl Network {
                     *v = v.max(0.0);
                 }
             }
-            let _ = n_out;
             x = y;
         }
         std::array::from_fn(|a| x.get(a).copied().unwrap_or(f32::NEG_INFINITY) as f64)
@@ -218,6 +217,14 @@ impl Network {
         let body = crate::learning::framing::unframe(bytes, MAGIC, FORMAT, "intent network", "dyad train intent-dqn")
             .map_err(DqnError)?;
         let n: Network = serde_json::from_slice(body).map_err(|e| DqnError(format!("file is not valid: {e}")))?;
+        n.check()?;
+        Ok(n)
+    }
+
+    /// Checks a network read from a file: widths 3 → … → 6 of at most [`MAX_WIDTH`], weight
+    /// and bias counts that match them, finite numbers, a box with positive half extents.
+    pub fn check(&self) -> Result<(), DqnError> {
+        let n = self;
         let w = &n.widths;
         if w.len() < 2 || w[0] != 3 || w[w.len() - 1] != 6 || w.iter().any(|x| *x == 0 || *x > MAX_WIDTH) {
             return Err(DqnError(format!(
@@ -253,8 +260,46 @@ impl Network {
                 "file's input box is not finite with positive half extents".into(),
             ));
         }
-        Ok(n)
+        Ok(())
     }
+}
+
+/// How often `net` names the oracle's candidate (docs/algorithms.md §8.5) at `samples`
+/// held-out positions drawn uniformly in the box `lo`–`hi` from the stream `seed`, kept where
+/// the nearest trajectory is at least 1 cm nearer than the second (away from overlaps) and
+/// within N = 20 steps: (agreeing, compared). Gives up after 100 draws per sample (a box
+/// with no such position compares fewer).
+pub fn agreement(net: &Network, cands: &[Candidate], lo: V3, hi: V3, samples: usize, seed: u64) -> (usize, usize) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut agree, mut total) = (0, 0);
+    let span = |a: f64, b: f64| if b > a { (a, b) } else { (a, a + 1e-9) };
+    let (x, y, z) = (span(lo.x, hi.x), span(lo.y, hi.y), span(lo.z, hi.z));
+    for _ in 0..samples.saturating_mul(100) {
+        if total >= samples || cands.len() < 2 {
+            break;
+        }
+        let s = V3::new(
+            rng.random_range(x.0..x.1),
+            rng.random_range(y.0..y.1),
+            rng.random_range(z.0..z.1),
+        );
+        let mut d: Vec<f64> = cands
+            .iter()
+            .map(|c| c.path.iter().map(|p| (*p - s).length()).fold(f64::INFINITY, f64::min))
+            .collect();
+        d.sort_by(f64::total_cmp);
+        let Some(o) = crate::controllers::guidance::oracle::intent(cands, s, None) else {
+            continue;
+        };
+        if d[1] - d[0] < 0.01 || o.steps > 20 {
+            continue;
+        }
+        total += 1;
+        if net.intent(cands, s, None, 20).is_some_and(|n| n.id == o.id) {
+            agree += 1;
+        }
+    }
+    (agree, total)
 }
 
 /// The reward of arriving at `s` and whether the episode ends there.
@@ -459,7 +504,6 @@ pub fn train(candidates: &[Candidate], lo: V3, hi: V3, cfg: &Config) -> Result<(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controllers::guidance::oracle::intent;
 
     /// Four reaches from a common start fanning out to objects 10 cm apart, as in S4's scene.
     fn fan() -> Vec<Candidate> {
@@ -486,31 +530,7 @@ mod tests {
         };
         let (net, stats) = train(&cands, lo, hi, &cfg).unwrap();
         assert!(stats.reached > stats.episodes / 2, "{stats:?}");
-        // Held-out points (another stream), kept where the nearest trajectory is at least
-        // 1 cm nearer than the second (away from overlaps) and within N = 20 steps.
-        let mut rng = ChaCha8Rng::seed_from_u64(999);
-        let (mut agree, mut total) = (0, 0);
-        while total < 300 {
-            let s = V3::new(
-                rng.random_range(lo.x..hi.x),
-                rng.random_range(lo.y..hi.y),
-                rng.random_range(lo.z..hi.z),
-            );
-            let mut d: Vec<f64> = cands
-                .iter()
-                .map(|c| c.path.iter().map(|p| (*p - s).length()).fold(f64::INFINITY, f64::min))
-                .collect();
-            d.sort_by(f64::total_cmp);
-            let Some(o) = intent(&cands, s, None) else { continue };
-            if d[1] - d[0] < 0.01 || o.steps > 20 {
-                continue;
-            }
-            total += 1;
-            let got = net.intent(&cands, s, None, 20);
-            if got.is_some_and(|n| n.id == o.id) {
-                agree += 1;
-            }
-        }
+        let (agree, total) = agreement(&net, &cands, lo, hi, 300, 999);
         let rate = agree as f64 / total as f64;
         assert!(
             rate >= 0.95,

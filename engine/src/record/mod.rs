@@ -56,6 +56,8 @@ pub const MESH_PREFIX: &str = "robot.mesh:";
 /// Attachment name of the controller's own model file (a conflict resolver's classifier, a
 /// `tp-gmm-attractor`'s TP-GMM).
 pub const CLASSIFIER: &str = "controller.model";
+/// The attachment holding a teleoperation task's intent networks.
+pub const INTENT: &str = "teleop.intent";
 /// Rate of `/tf` and `/scene` (Hz).
 pub const SCENE_RATE: f64 = 50.0;
 

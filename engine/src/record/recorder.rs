@@ -145,6 +145,16 @@ impl<W: Write + Seek> Recorder<W> {
                 data: std::borrow::Cow::Borrowed(&m.bytes),
             })?;
         }
+        if let Some(m) = inst.teleop.as_ref().and_then(|t| t.guidance.intent.as_ref()) {
+            // A teleoperation task's intent networks, byte for byte.
+            writer.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: super::INTENT.into(),
+                media_type: "application/octet-stream".into(),
+                data: std::borrow::Cow::Borrowed(&m.bytes),
+            })?;
+        }
         // A teleoperation task's arm is its `teleop.robot` (the placeholder robot is not drawn).
         let teleop = inst.teleop.is_some();
         let model = if teleop {

@@ -204,6 +204,75 @@ impl PrimitivesFile {
     }
 }
 
+/// The header word of an intent-networks file.
+pub const INTENT_MAGIC: &str = "DYADINTENT";
+/// Its format version.
+pub const INTENT_FORMAT: u32 = 1;
+
+/// What an intent-networks file holds: S4's DQN for a scene, one network over the objects'
+/// reaches and one over the trays' carries (`dyad train intent-dqn`), with the names of the
+/// candidates each was trained on and its agreement with the exact oracle on held-out
+/// positions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntentFile {
+    /// The dyad version that trained them.
+    pub dyad: String,
+    /// The objects, in the scene's order.
+    pub objects: Vec<String>,
+    /// The trays, in the scene's order.
+    pub trays: Vec<String>,
+    /// Over the objects' reaches.
+    pub reach: crate::learning::dqn::Network,
+    /// Over the trays' carries.
+    pub carry: crate::learning::dqn::Network,
+    /// Agreement with the oracle on held-out positions away from overlaps: reach, carry.
+    pub agreement: [f64; 2],
+}
+
+impl IntentFile {
+    /// The file's bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        framing::frame(
+            INTENT_MAGIC,
+            INTENT_FORMAT,
+            &serde_json::to_vec(self).unwrap_or_default(),
+        )
+    }
+
+    /// Reads and checks an intent-networks file (the framing's checksum, both networks).
+    pub fn from_bytes(bytes: &[u8]) -> Result<IntentFile, String> {
+        let body = framing::unframe(
+            bytes,
+            INTENT_MAGIC,
+            INTENT_FORMAT,
+            "intent networks file",
+            "dyad train intent-dqn",
+        )
+        .map_err(|e| format!("the intent networks {e}"))?;
+        let f: IntentFile =
+            serde_json::from_slice(body).map_err(|e| format!("the intent networks file is not valid: {e}"))?;
+        for n in [&f.reach, &f.carry] {
+            n.check().map_err(|e| e.to_string())?;
+        }
+        Ok(f)
+    }
+
+    /// The networks, for a scene with these objects and trays (by name, in order).
+    pub fn networks(&self, objects: &[String], trays: &[String]) -> Result<super::trial::Networks, String> {
+        if self.objects != objects || self.trays != trays {
+            return Err(format!(
+                "intent networks were trained on objects {:?} and trays {:?}, the scene has {objects:?} and {trays:?}: train them for this scene",
+                self.objects, self.trays
+            ));
+        }
+        Ok(super::trial::Networks {
+            reach: self.reach.clone(),
+            carry: self.carry.clone(),
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

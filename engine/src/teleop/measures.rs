@@ -32,6 +32,10 @@ pub struct Measures {
     pub path_length: f64,
     /// Mean joint SPARC (≤ 0; closer to 0 is smoother).
     pub sparc: f64,
+    /// With an intent network: the fraction of the ticks where it could be told from the
+    /// oracle (away from trajectory overlaps) on which it named the oracle's candidate; NaN
+    /// without one.
+    pub agreement: f64,
 }
 
 /// The measures of `run`.
@@ -48,7 +52,15 @@ pub fn measures(run: &TrialRun) -> Measures {
         speed: &|k, j| s[k].qd[j].abs(),
     };
     let sorted = run.sorted.iter().filter(|b| **b).count() as u32;
-    compute(&ticks, n_items, sorted, run.attempts)
+    let compared: Vec<bool> = s.iter().filter_map(|x| x.oracle).collect();
+    Measures {
+        agreement: fraction(compared.iter().filter(|a| **a).count(), compared.len()),
+        ..compute(&ticks, n_items, sorted, run.attempts)
+    }
+}
+
+fn fraction(a: usize, n: usize) -> f64 {
+    if n == 0 { f64::NAN } else { a as f64 / n as f64 }
 }
 
 /// The measures of a teleoperation trace (`dyad run`'s metrics): its columns
@@ -95,7 +107,12 @@ pub fn from_trace(trace: &dyad_trace::Trace, n_items: usize) -> Measures {
         speed: &|k, j| qd[j][k].abs(),
     };
     let last = |c: &[f64]| c.last().map_or(0, |v| v.round().max(0.0) as u32);
-    compute(&ticks, n_items, last(sorted), last(attempts))
+    let (compared, agrees) = (col("guidance.compared"), col("guidance.agrees"));
+    let count = |c: &[f64]| c.iter().filter(|v| **v == 1.0).count();
+    Measures {
+        agreement: fraction(count(agrees), count(compared)),
+        ..compute(&ticks, n_items, last(sorted), last(attempts))
+    }
 }
 
 /// A trial's ticks, however they are held.
@@ -131,6 +148,7 @@ fn compute(s: &Ticks, n_items: usize, sorted: u32, attempts: u32) -> Measures {
         energy,
         path_length,
         sparc,
+        agreement: f64::NAN,
     }
 }
 
@@ -145,8 +163,11 @@ impl Measures {
             ("energy", self.energy),
             ("path_length", self.path_length),
             ("sparc", self.sparc),
+            ("intent_agreement", self.agreement),
         ]
         .into_iter()
+        // Without an intent network there is no agreement to print.
+        .filter(|(_, v)| !v.is_nan())
         .map(|(k, v)| (k.to_string(), v))
         .collect()
     }
@@ -183,6 +204,7 @@ mod tests {
             sorted: 0,
             dropped: 0,
             table_clearance: 1.0,
+            oracle: None,
         }
     }
 

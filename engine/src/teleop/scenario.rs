@@ -6,11 +6,12 @@
 //! Guided mode needs the scene's primitives: the file `teleop.guidance.primitives` names
 //! (`dyad train promp` writes it), or, without one, the demonstrator's on this instance's own
 //! scene ([`demos`]), learned once per scene and kept in [`Resources`]. The intent engine is
-//! the exact nearest-phase oracle (docs/algorithms.md §8.5).
+//! the trained networks `teleop.guidance.intent` names (`dyad train intent-dqn`), or without
+//! them the exact nearest-phase oracle (docs/algorithms.md §8.5).
 
 use super::demos::{self, DemoError};
 use super::device::{Mapping, TOUCH_X};
-use super::file::PrimitivesFile;
+use super::file::{IntentFile, PrimitivesFile};
 use super::scene::{FRANKA_HAND, Item, Layout as Scene, Table, Tray};
 use super::trial::{Guided, Primitives, Sample, Setup, TrialError, run_with};
 use crate::controllers::guidance::{self, Phase};
@@ -185,10 +186,17 @@ pub fn setup(inst: &Instance, t: &Teleop, resources: &Resources) -> Result<Setup
                     .map_err(TeleopError::Demonstration)?
             }
         };
+        let network = match &t.guidance.intent {
+            Some(file) => {
+                let f = IntentFile::from_bytes(&file.bytes).map_err(TeleopError::Primitives)?;
+                Some(Arc::new(f.networks(&objects, &trays).map_err(TeleopError::Primitives)?))
+            }
+            None => None,
+        };
         s.guided = Some(Guided {
             params: guidance_params(t),
             primitives,
-            network: None,
+            network,
         });
     }
     Ok(s)
@@ -207,6 +215,8 @@ struct Cols {
     phase: usize,
     intent: usize,
     against: usize,
+    compared: usize,
+    agrees: usize,
     tool: usize,
     contact: usize,
     holding: usize,
@@ -245,6 +255,8 @@ impl TeleopSim {
             phase: col("guidance.phase"),
             intent: col("guidance.intent"),
             against: col("guidance.against"),
+            compared: col("guidance.compared"),
+            agrees: col("guidance.agrees"),
             tool: col("remote.tool.x"),
             contact: col("remote.contact.x"),
             holding: col("remote.holding"),
@@ -382,6 +394,8 @@ fn fill(row: &mut [f64], c: &Cols, s: &Sample) {
     // go by construction, docs/algorithms.md §8.5).
     let against = s.phase == Phase::Guiding && s.guidance != V3::ZERO && s.intent.is_some() && s.intent != s.goal;
     set(row, c.against, if against { 1.0 } else { 0.0 });
+    set(row, c.compared, if s.oracle.is_some() { 1.0 } else { 0.0 });
+    set(row, c.agrees, if s.oracle == Some(true) { 1.0 } else { 0.0 });
     put(row, c.tool, s.tool);
     put(row, c.contact, s.contact);
     set(row, c.holding, if s.held.is_some() { 1.0 } else { 0.0 });

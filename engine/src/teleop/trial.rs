@@ -153,6 +153,9 @@ pub struct Sample {
     pub dropped: usize,
     /// Height of the arm's lowest point (a link or the fingertips) above the table top (m).
     pub table_clearance: f64,
+    /// With an intent network, where its answer can be told from another's: whether it
+    /// named the exact oracle's candidate.
+    pub oracle: Option<bool>,
 }
 
 /// A finished trial.
@@ -391,6 +394,7 @@ pub fn run_with(setup: &Setup, rng: ChaCha8Rng, sink: &mut dyn FnMut(&Sample)) -
         // when it holds one.
         let mut f_guidance = V3::ZERO;
         let mut named = None;
+        let mut compared = None;
         if let (Some(g), Some(state)) = (&setup.guided, guidance_state.as_mut()) {
             let mut candidates = Vec::new();
             let ids: Vec<usize> = if remote.held().is_some() {
@@ -436,6 +440,28 @@ pub fn run_with(setup: &Setup, rng: ChaCha8Rng, sink: &mut dyn FnMut(&Sample)) -
                 None => intent(&candidates, tool_point, excluded),
             };
             let answer = ask(state.suppressed());
+            // A network's answer set against the exact oracle's, where they can be told
+            // apart (away from overlaps: the nearest path 1 cm nearer than the second, within
+            // N steps; as `dqn::agreement` samples them).
+            if g.network.is_some() && candidates.len() > 1 {
+                let mut d: Vec<f64> = candidates
+                    .iter()
+                    .map(|c| {
+                        c.path
+                            .iter()
+                            .map(|p| (*p - tool_point).length())
+                            .fold(f64::INFINITY, f64::min)
+                    })
+                    .collect();
+                d.sort_by(f64::total_cmp);
+                if let Some(o) = intent(&candidates, tool_point, state.suppressed())
+                    && d[1] - d[0] >= 0.01
+                    && o.steps <= g.params.threshold
+                    && state.suppressed().is_none()
+                {
+                    compared = Some(answer.is_some_and(|a| a.id == o.id));
+                }
+            }
             // Asked again without the suppression only while one holds: that answer is what
             // lifts it.
             let free = if state.suppressed().is_some() {
@@ -510,6 +536,7 @@ pub fn run_with(setup: &Setup, rng: ChaCha8Rng, sink: &mut dyn FnMut(&Sample)) -
             sorted,
             dropped,
             table_clearance: arm.clearance(&above_table).min(fingertips),
+            oracle: compared,
         });
         if finished.is_none() && operator.done() {
             finished = Some(t);
