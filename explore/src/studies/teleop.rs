@@ -246,9 +246,33 @@ pub fn paired_t(d: &[f64]) -> (f64, f64, f64) {
     (t, df, p.clamp(0.0, 1.0))
 }
 
+/// Largest number of non-zero differences the signed-rank test counts exactly (SciPy's
+/// limit too); beyond it the distribution's table would grow as n² and its counts past
+/// what an f64 holds, and the normal approximation is used.
+pub const EXACT_UP_TO: usize = 50;
+
+/// The two-sided p of W+ = `w` under the normal approximation, with the variance reduced for
+/// ties (`ranks2`: twice the ranks), without continuity correction (SciPy's `method='approx'`,
+/// `correction=False`).
+fn normal_p(w: f64, ranks2: &[usize]) -> f64 {
+    use statrs::distribution::Normal;
+    let n = ranks2.len() as f64;
+    let mean = n * (n + 1.0) / 4.0;
+    // Σ r² / 4 equals n(n+1)(2n+1)/24 without ties and is the tie-corrected variance with them.
+    let var: f64 = ranks2.iter().map(|r| (*r as f64 / 2.0).powi(2)).sum::<f64>() / 4.0;
+    if var <= 0.0 {
+        return 1.0;
+    }
+    let z = (w - mean) / var.sqrt();
+    match Normal::new(0.0, 1.0) {
+        Ok(nd) => (2.0 * (1.0 - nd.cdf(z.abs()))).clamp(0.0, 1.0),
+        Err(_) => f64::NAN,
+    }
+}
+
 /// The Wilcoxon signed-rank test on the differences `d`: zeros dropped (Wilcoxon's rule),
 /// ties given their mean rank; W is the sum of the positive differences' ranks; the two-sided
-/// p is exact, from the distribution of W over every sign assignment of these ranks (counted
+/// p is exact up to [`EXACT_UP_TO`] differences (normal beyond), from the distribution of W over every sign assignment of these ranks (counted
 /// by dynamic programming over twice the ranks, which are whole with ties' half ranks).
 /// (W, non-zero differences, p); no non-zero difference gives p = 1.
 pub fn wilcoxon(d: &[f64]) -> (f64, usize, f64) {
@@ -273,6 +297,9 @@ pub fn wilcoxon(d: &[f64]) -> (f64, usize, f64) {
         i = j + 1;
     }
     let w2: usize = nz.iter().zip(&ranks2).filter(|(x, _)| **x > 0.0).map(|(_, r)| *r).sum();
+    if n > EXACT_UP_TO {
+        return ((w2 as f64) / 2.0, n, normal_p(w2 as f64 / 2.0, &ranks2));
+    }
     let total: usize = ranks2.iter().sum();
     // counts[s]: sign assignments whose doubled positive-rank sum is s (as f64: 2^n grows).
     let mut counts = vec![0.0f64; total + 1];
@@ -323,5 +350,20 @@ mod tests {
         assert_eq!((w, n), (8.5, 4));
         assert!((p - 0.375).abs() < 1e-12, "{p}");
         assert_eq!(wilcoxon(&[0.0, 0.0]), (0.0, 0, 1.0));
+        // Beyond 50 differences, the normal approximation: d_i = ±(i + 1), negative every third,
+        // d_10 = d_11 = 12 (a tie): SciPy's wilcoxon(method='approx', correction=False) gives
+        // W− = 590 (W+ = 1830 − 590 = 1240) and p = 0.016732702.
+        let mut d: Vec<f64> = (0..60)
+            .map(|i| if i % 3 == 0 { -(i as f64 + 1.0) } else { i as f64 + 1.0 })
+            .collect();
+        d[10] = d[11];
+        let (w, n, p) = wilcoxon(&d);
+        assert_eq!((w, n), (1240.0, 60));
+        assert!((p - 0.016_732_702).abs() < 1e-8, "{p}");
+        // A study far past the exact table's reach stays bounded and finite.
+        let big: Vec<f64> = (0..100_000).map(|i| if i % 2 == 0 { 1.0 } else { -2.0 }).collect();
+        let (_, n, p) = wilcoxon(&big);
+        assert_eq!(n, 100_000);
+        assert!(p.is_finite() && (0.0..=1.0).contains(&p), "{p}");
     }
 }
